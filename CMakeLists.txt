@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.25)
+project(bolyai LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# The renderer's inner loops rely on auto-vectorisation; -fno-math-errno lets GCC vectorise sqrt.
+option(BOLYAI_NATIVE "Tune for this machine's CPU (-march=native)" ON)
+add_compile_options(-fno-math-errno)
+if(BOLYAI_NATIVE)
+  add_compile_options(-march=native)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+add_subdirectory(server)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,176 @@
+#include "app/commands.h"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "image/compare.h"
+#include "render/renderer.h"
+#include "scene/load.h"
+#include "scene/thesis_import.h"
+
+namespace bolyai {
+namespace {
+
+int g_exit_code = 0;
+
+struct RenderOptions {
+    std::string scene, out, size = "800x600", pose, shading = "phong";
+    int spp = 1, jpeg_quality = 90;
+};
+
+bool parse_size(const std::string& text, int& width, int& height) {
+    char x = 0;
+    std::istringstream in(text);
+    return (in >> width >> x >> height) && x == 'x' && in.eof() && width > 0 && height > 0 && width <= 16384 &&
+           height <= 16384;
+}
+
+bool parse_pose(const std::string& text, Camera& camera) {
+    std::istringstream in(text);
+    double x, y, z, yaw, pitch;
+    if (!(in >> x >> y >> z >> yaw >> pitch)) return false;
+    std::string rest;
+    if (in >> rest) return false;
+    camera.position = {x, y, z};
+    camera.orientation = orientation_from_yaw_pitch(yaw, pitch);
+    return true;
+}
+
+int run_render(const RenderOptions& options) {
+    auto scene = load_scene(options.scene);
+    if (!scene) {
+        std::fprintf(stderr, "%s\n", scene.error().c_str());
+        return 1;
+    }
+    RenderSettings settings;
+    if (!parse_size(options.size, settings.width, settings.height)) {
+        std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", options.size.c_str());
+        return 2;
+    }
+    Camera camera;
+    camera.position = scene->start.position;
+    camera.orientation = orientation_from_yaw_pitch(scene->start.yaw_deg, scene->start.pitch_deg);
+    camera.fov_deg = scene->fov_deg;
+    if (!options.pose.empty() && !parse_pose(options.pose, camera)) {
+        std::fprintf(stderr, "--pose: expected \"x y z yaw pitch\" (five numbers, degrees), got '%s'\n", options.pose.c_str());
+        return 2;
+    }
+    settings.shading = options.shading == "lambert" ? Shading::Lambert : Shading::Phong;
+    settings.samples_per_pixel = options.spp;
+
+    auto start = std::chrono::steady_clock::now();
+    Renderer renderer(scene.value());
+    auto built = std::chrono::steady_clock::now();
+    Image8 image = renderer.render(camera, settings);
+    auto rendered = std::chrono::steady_clock::now();
+    if (auto written = write_image(options.out, image, options.jpeg_quality); !written) {
+        std::fprintf(stderr, "%s\n", written.error().c_str());
+        return 1;
+    }
+    using ms = std::chrono::duration<double, std::milli>;
+    std::printf("%s: %dx%d, %d spp, %s; scene set-up %.1f ms, render %.1f ms\n", options.out.c_str(), settings.width,
+                settings.height, settings.samples_per_pixel, options.shading.c_str(), ms(built - start).count(),
+                ms(rendered - built).count());
+    return 0;
+}
+
+void add_render(CLI::App& app) {
+    auto options = std::make_shared<RenderOptions>();
+    auto* cmd = app.add_subcommand("render", "Render one image of a scene");
+    cmd->add_option("scene", options->scene, "Scene file (.json)")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--out,-o", options->out, "Output image (.png, .jpg)")->required();
+    cmd->add_option("--size", options->size, "WIDTHxHEIGHT")->capture_default_str();
+    cmd->add_option("--pose", options->pose, "\"x y z yaw pitch\" (degrees); default: the scene's start");
+    cmd->add_option("--shading", options->shading, "lambert or phong")
+        ->check(CLI::IsMember({"lambert", "phong"}))
+        ->capture_default_str();
+    cmd->add_option("--spp", options->spp, "Samples per pixel")->check(CLI::Range(1, 4096))->capture_default_str();
+    cmd->add_option("--jpeg-quality", options->jpeg_quality, "1..100")->check(CLI::Range(1, 100))->capture_default_str();
+    cmd->callback([options] { g_exit_code = run_render(*options); });
+}
+
+void add_check(CLI::App& app) {
+    auto scenes = std::make_shared<std::vector<std::string>>();
+    auto* cmd = app.add_subcommand("check", "Validate scene files without rendering");
+    cmd->add_option("scenes", *scenes, "Scene files (.json)")->required();
+    cmd->callback([scenes] {
+        for (const auto& path : *scenes) {
+            auto scene = load_scene(path);
+            if (!scene) {
+                std::fprintf(stderr, "%s\n", scene.error().c_str());
+                g_exit_code = 1;
+                continue;
+            }
+            std::printf("%s: ok (%s: %zu objects, %zu lights, %zu portals, %zu regions)\n", path.c_str(),
+                        scene->name.c_str(), scene->objects.size(), scene->lights.size(), scene->portals.size(),
+                        scene->regions.size());
+        }
+    });
+}
+
+void add_compare(CLI::App& app) {
+    struct Options {
+        std::string a, b;
+        double min_psnr = 0, max_bad = 1;
+        int threshold = 8;
+    };
+    auto options = std::make_shared<Options>();
+    auto* cmd = app.add_subcommand("compare", "PSNR and bad-pixel fraction of two images");
+    cmd->add_option("a", options->a)->required()->check(CLI::ExistingFile);
+    cmd->add_option("b", options->b)->required()->check(CLI::ExistingFile);
+    cmd->add_option("--min-psnr", options->min_psnr, "Fail below this PSNR (dB)");
+    cmd->add_option("--max-bad", options->max_bad, "Fail above this fraction of bad pixels");
+    cmd->add_option("--threshold", options->threshold, "A pixel is bad when a channel differs by more (8-bit steps)")
+        ->check(CLI::Range(0, 255))
+        ->capture_default_str();
+    cmd->callback([options] {
+        auto a = read_image(options->a);
+        auto b = a ? read_image(options->b) : Expected<Image8>(Error{""});
+        if (!a || !b) {
+            std::fprintf(stderr, "%s\n", (!a ? a.error() : b.error()).c_str());
+            g_exit_code = 2;
+            return;
+        }
+        auto difference = compare_images(a.value(), b.value(), options->threshold);
+        if (!difference) {
+            std::fprintf(stderr, "%s\n", difference.error().c_str());
+            g_exit_code = 2;
+            return;
+        }
+        std::printf("psnr_db %.3f\nbad_fraction %.6f\n", difference->psnr_db, difference->bad_pixel_fraction);
+        bool pass = difference->psnr_db >= options->min_psnr && difference->bad_pixel_fraction <= options->max_bad;
+        if (!pass) std::fprintf(stderr, "compare: outside the thresholds (min psnr %.2f dB, max bad %.6f)\n",
+                                options->min_psnr, options->max_bad);
+        g_exit_code = pass ? 0 : 1;
+    });
+}
+
+void add_import_thesis(CLI::App& app) {
+    auto dirs = std::make_shared<std::pair<std::string, std::string>>();
+    auto* cmd = app.add_subcommand("import-thesis", "Convert the thesis' OBJ/MTL resources into Bolyai scenes");
+    cmd->add_option("resources", dirs->first, "The thesis' resources folder")->required()->check(CLI::ExistingDirectory);
+    cmd->add_option("--out,-o", dirs->second, "Folder for the scene files")->required();
+    cmd->callback([dirs] {
+        auto written = import_thesis(dirs->first, dirs->second);
+        if (!written) {
+            std::fprintf(stderr, "%s\n", written.error().c_str());
+            g_exit_code = 1;
+            return;
+        }
+        for (const auto& path : written.value()) std::printf("%s\n", path.c_str());
+    });
+}
+
+}  // namespace
+
+void add_commands(CLI::App& app) {
+    add_render(app);
+    add_check(app);
+    add_compare(app);
+    add_import_thesis(app);
+}
+
+int exit_code() { return g_exit_code; }
+
+}  // namespace bolyai

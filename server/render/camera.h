@@ -1,0 +1,29 @@
+// A pinhole camera (SPEC section 2): right-handed, +y up, looking down -z before it turns.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace bolyai {
+
+struct Camera {
+    glm::dvec3 position{0};
+    glm::dquat orientation{1, 0, 0, 0};  // camera space -> world space
+    double fov_deg = 90;                 // vertical
+};
+
+// Yaw turns left about +y, then pitch tilts up about the turned right axis.
+inline glm::dquat orientation_from_yaw_pitch(double yaw_deg, double pitch_deg) {
+    glm::dquat yaw = glm::angleAxis(glm::radians(yaw_deg), glm::dvec3(0, 1, 0));
+    glm::dquat pitch = glm::angleAxis(glm::radians(pitch_deg), glm::dvec3(1, 0, 0));
+    return glm::normalize(yaw * pitch);
+}
+
+// Camera-space direction through the image point (x, y) in pixels (a pixel's centre is at
+// +0.5): dx = (2x/W - 1) (W/H) tan(a/2), dy = (1 - 2y/H) tan(a/2), dz = -1. Not normalised.
+inline glm::vec3 camera_ray_direction(float x, float y, int width, int height, float tan_half_fov) {
+    float aspect = float(width) / float(height);
+    return {(2 * x / width - 1) * aspect * tan_half_fov, (1 - 2 * y / height) * tan_half_fov, -1};
+}
+
+}  // namespace bolyai

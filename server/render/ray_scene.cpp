@@ -1,0 +1,65 @@
+#include "render/ray_scene.h"
+
+#include <cstdio>
+#include <cstring>
+
+namespace bolyai {
+namespace {
+
+void report_embree_error(void*, RTCError code, const char* message) {
+    std::fprintf(stderr, "embree error %d: %s\n", int(code), message ? message : "");
+}
+
+}  // namespace
+
+RTCDevice embree_device() {
+    static RTCDevice device = [] {
+        RTCDevice d = rtcNewDevice(nullptr);
+        if (!d) {
+            std::fprintf(stderr, "cannot create the Embree device (error %d)\n", int(rtcGetDeviceError(nullptr)));
+            std::abort();
+        }
+        rtcSetDeviceErrorFunction(d, report_embree_error, nullptr);
+        return d;
+    }();
+    return device;
+}
+
+RayScene::RayScene(const Scene& scene) : scene_(rtcNewScene(embree_device())) {
+    // Medium BVH quality traced faster than high in measurements of the thesis scenes; static
+    // scenes are committed once.
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+        add(scene.objects[i].mesh, SurfaceKind::Object, int(i), kSolidMask);
+    for (std::size_t i = 0; i < scene.portals.size(); ++i)
+        add(scene.portals[i].mesh, SurfaceKind::Portal, int(i), kPortalMask);
+    for (std::size_t i = 0; i < scene.regions.size(); ++i)
+        add(scene.regions[i].mesh, SurfaceKind::Region, int(i), kRegionMask);
+    rtcCommitScene(scene_);
+}
+
+RayScene::~RayScene() { rtcReleaseScene(scene_); }
+
+void RayScene::add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsigned mask) {
+    RTCGeometry geometry = rtcNewGeometry(embree_device(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                 3 * sizeof(float), mesh.positions.size()));
+    std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                   3 * sizeof(unsigned), mesh.triangles.size()));
+    std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+    rtcSetGeometryMask(geometry, mask);
+    rtcCommitGeometry(geometry);
+    unsigned id = rtcAttachGeometry(scene_, geometry);
+    rtcReleaseGeometry(geometry);
+
+    Surface surface{kind, index, &mesh, {}};
+    surface.normals.reserve(mesh.triangles.size());
+    for (const auto& t : mesh.triangles)
+        surface.normals.push_back(glm::normalize(
+            glm::cross(mesh.positions[t.y] - mesh.positions[t.x], mesh.positions[t.z] - mesh.positions[t.x])));
+    if (surfaces_.size() <= id) surfaces_.resize(id + 1);
+    surfaces_[id] = std::move(surface);
+}
+
+}  // namespace bolyai

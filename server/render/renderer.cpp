@@ -1,0 +1,174 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "render/colour.h"
+#include "render/ray_offset.h"
+#include "util/thread_pool.h"
+
+namespace bolyai {
+namespace {
+
+constexpr int kTileSize = 16;
+
+float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const MipTexture& texture) {
+    const auto& tri = mesh.triangles[t];
+    glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
+    glm::vec2 t1 = mesh.uvs[tri.y] - mesh.uvs[tri.x], t2 = mesh.uvs[tri.z] - mesh.uvs[tri.x];
+    float world_area = glm::length(glm::cross(e1, e2));
+    float texel_area = std::abs(t1.x * t2.y - t1.y * t2.x) * float(texture.width()) * float(texture.height());
+    return world_area > 0 ? std::sqrt(texel_area / world_area) : 0;
+}
+
+// A small, fast hash for per-pixel sample jitter: deterministic, so renders are repeatable.
+float hash_to_unit(std::uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352dU;
+    x ^= x >> 15;
+    x *= 0x846ca68bU;
+    x ^= x >> 16;
+    return float(x >> 8) * (1.0f / 16777216.0f);
+}
+
+}  // namespace
+
+Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), sky_(scene.sky) {
+    textures_.reserve(scene.textures.size());
+    for (const auto& texture : scene.textures) textures_.emplace_back(texture.image);
+    texel_density_.resize(scene.objects.size());
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        const SceneObject& object = scene.objects[o];
+        int texture = scene.materials[object.material].texture;
+        if (texture < 0 || object.mesh.uvs.empty()) continue;
+        for (std::size_t t = 0; t < object.mesh.triangles.size(); ++t)
+            texel_density_[o].push_back(triangle_texel_density(object.mesh, t, textures_[texture]));
+    }
+}
+
+bool Renderer::light_visible(const glm::vec3& from, const glm::vec3& normal, const glm::vec3& to_light,
+                             float distance) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay ray{};
+    glm::vec3 origin = offset_ray_origin(from, normal);
+    ray.org_x = origin.x, ray.org_y = origin.y, ray.org_z = origin.z;
+    ray.dir_x = to_light.x, ray.dir_y = to_light.y, ray.dir_z = to_light.z;
+    ray.tnear = 0;
+    ray.tfar = distance;
+    ray.mask = kSolidMask;  // portal and region surfaces cast no shadows
+    rtcOccluded1(rays_.handle(), &context, &ray);
+    return ray.tfar >= 0;  // Embree sets tfar to -inf when occluded
+}
+
+glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const {
+    const Material& m = *hit.material;
+    glm::vec3 albedo = m.albedo;
+    if (m.texture >= 0) {
+        // Isotropic footprint: the pixel's width at this distance, widened by the geometric
+        // mean of the stretch a slanted view causes along one axis.
+        float cosine = std::max(std::abs(glm::dot(hit.normal, direction)), 1e-3f);
+        float texels = footprint * hit.distance * hit.texel_density / std::sqrt(cosine);
+        albedo = textures_[m.texture].sample(hit.uv, std::log2(std::max(texels, 1e-8f)));
+    }
+    glm::vec3 diffuse(0), specular(0);
+    glm::vec3 view = -direction;
+    for (const Light& light : scene_.lights) {
+        glm::vec3 to_light, irradiance;
+        float distance;
+        if (light.kind == Light::Kind::Distant) {
+            to_light = -light.direction;
+            distance = std::numeric_limits<float>::infinity();
+            irradiance = light.intensity * light.colour;
+        } else {
+            glm::vec3 offset = light.position - hit.position;
+            distance = glm::length(offset);
+            to_light = offset / distance;
+            irradiance = light.intensity * light.colour / (4 * std::numbers::pi_v<float> * distance * distance);
+        }
+        float cosine = glm::dot(hit.normal, to_light);
+        if (cosine <= 0 || !light_visible(hit.position, hit.normal, to_light, distance)) continue;
+        diffuse += irradiance * cosine;
+        if (shading == Shading::Phong && m.ks > 0) {
+            glm::vec3 reflected = 2 * cosine * hit.normal - to_light;
+            specular += irradiance * std::pow(std::max(0.0f, glm::dot(reflected, view)), m.ns);
+        }
+    }
+    if (shading == Shading::Lambert) return albedo * diffuse;
+    return m.kd * albedo * diffuse + m.ks * specular + m.ka * albedo * scene_.ambient;
+}
+
+glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCRayHit query{};
+    query.ray.org_x = origin.x, query.ray.org_y = origin.y, query.ray.org_z = origin.z;
+    query.ray.dir_x = direction.x, query.ray.dir_y = direction.y, query.ray.dir_z = direction.z;
+    query.ray.tnear = 0;
+    query.ray.tfar = std::numeric_limits<float>::infinity();
+    query.ray.mask = kSolidMask;
+    query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(rays_.handle(), &context, &query);
+    if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return sky_.lookup(direction);
+
+    const Surface& surface = rays_.surface(query.hit.geomID);
+    const SceneObject& object = scene_.objects[surface.index];
+    unsigned t = query.hit.primID;
+    Hit hit;
+    hit.distance = query.ray.tfar;
+    // From the triangle, not origin + t*direction: the offset of secondary rays assumes a hit
+    // point accurate to the triangle's own coordinates, which t*direction is not far away.
+    const auto& tri = object.mesh.triangles[t];
+    const float u = query.hit.u, v = query.hit.v;
+    hit.position = (1 - u - v) * object.mesh.positions[tri.x] + u * object.mesh.positions[tri.y] +
+                   v * object.mesh.positions[tri.z];
+    hit.normal = surface.normals[t];
+    if (glm::dot(hit.normal, direction) > 0) hit.normal = -hit.normal;  // surfaces are two-sided
+    hit.material = &scene_.materials[object.material];
+    hit.uv = glm::vec2(0);
+    hit.texel_density = 0;
+    if (!object.mesh.uvs.empty()) {
+        hit.uv = (1 - u - v) * object.mesh.uvs[tri.x] + u * object.mesh.uvs[tri.y] + v * object.mesh.uvs[tri.z];
+        if (!texel_density_[surface.index].empty()) hit.texel_density = texel_density_[surface.index][t];
+    }
+    return shade(hit, direction, footprint, shading);
+}
+
+Image8 Renderer::render(const Camera& camera, const RenderSettings& settings) const {
+    const int width = settings.width, height = settings.height;
+    const int spp = std::max(1, settings.samples_per_pixel);
+    const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
+    const float footprint = 2 * tan_half_fov / float(height);
+    const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
+    const glm::vec3 origin(camera.position);
+    const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
+    // Stratified jitter on a sqrt(spp) grid (rounded up) keeps samples spread over the pixel.
+    const int strata = int(std::ceil(std::sqrt(float(spp))));
+
+    Image8 image(width, height, 3);
+    ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
+        int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
+        for (int y = y0; y < std::min(y0 + kTileSize, height); ++y)
+            for (int x = x0; x < std::min(x0 + kTileSize, width); ++x) {
+                glm::vec3 sum(0);
+                for (int s = 0; s < spp; ++s) {
+                    float jx = 0.5f, jy = 0.5f;
+                    if (spp > 1) {
+                        std::uint32_t key = (std::uint32_t(y) * 65521u + std::uint32_t(x)) * 977u + std::uint32_t(s);
+                        jx = (float(s % strata) + hash_to_unit(key * 2)) / strata;
+                        jy = (float(s / strata % strata) + hash_to_unit(key * 2 + 1)) / strata;
+                    }
+                    glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + jx, y + jy, width, height, tan_half_fov));
+                    sum += trace(origin, d, footprint, settings.shading);
+                }
+                glm::vec3 colour = sum / float(spp);
+                std::uint8_t* out = image.at(x, y);
+                out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
+            }
+    });
+    return image;
+}
+
+}  // namespace bolyai

@@ -1,0 +1,54 @@
+// Renders images of a loaded scene: Embree for visibility, Lambert or Phong shading with hard
+// shadows, trilinear textures, a cube-map sky, linear shading written as sRGB.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "image/image.h"
+#include "render/camera.h"
+#include "render/ray_scene.h"
+#include "render/sky.h"
+#include "render/texture.h"
+#include "scene/scene.h"
+
+namespace bolyai {
+
+enum class Shading { Lambert, Phong };
+
+struct RenderSettings {
+    int width = 800, height = 600;
+    Shading shading = Shading::Phong;
+    int samples_per_pixel = 1;  // 1: the pixel centre; more: stratified jitter
+};
+
+class Renderer {
+public:
+    // The scene must outlive the renderer.
+    explicit Renderer(const Scene& scene);
+
+    Image8 render(const Camera& camera, const RenderSettings& settings) const;
+    // Linear radiance of the ray from origin along the unit direction; footprint is the world
+    // size of a pixel at unit distance (drives texture filtering).
+    glm::vec3 trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading) const;
+
+private:
+    struct Hit {
+        glm::vec3 position, normal;  // normal faces the incoming ray
+        glm::vec2 uv;
+        float distance;
+        const Material* material;
+        float texel_density;  // texels per world unit on this triangle, for mip selection
+    };
+    glm::vec3 shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const;
+    bool light_visible(const glm::vec3& from, const glm::vec3& normal, const glm::vec3& to_light, float distance) const;
+
+    const Scene& scene_;
+    RayScene rays_;
+    SkyMap sky_;
+    std::vector<MipTexture> textures_;
+    std::vector<std::vector<float>> texel_density_;  // per object, per triangle
+};
+
+}  // namespace bolyai

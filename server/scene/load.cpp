@@ -1,0 +1,504 @@
+#include "scene/load.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "image/procedural.h"
+#include "scene/mesh.h"
+
+namespace bolyai {
+namespace {
+
+using nlohmann::json;
+
+// Thrown inside the loader only; load_scene turns it into an Error value.
+struct SceneError {
+    std::string message;
+};
+
+// A JSON value together with where it sits (file and JSON pointer), so that every complaint
+// can say where and what was expected.
+class Node {
+public:
+    Node(const json& value, std::string file, std::string pointer)
+        : value_(value), file_(std::move(file)), pointer_(std::move(pointer)) {}
+
+    [[noreturn]] void fail(const std::string& expected) const {
+        throw SceneError{file_ + ": at " + (pointer_.empty() ? "/" : pointer_) + ": " + expected};
+    }
+    const std::string& file() const { return file_; }
+    const std::string& pointer() const { return pointer_; }
+    const json& raw() const { return value_; }
+
+    bool has(const char* key) const { return value_.contains(key); }
+    Node operator[](const std::string& key) const {
+        if (!value_.contains(key)) fail("missing required field '" + key + "'");
+        return {value_.at(key), file_, pointer_ + "/" + key};
+    }
+    Node at(std::size_t index) const { return {value_.at(index), file_, pointer_ + "/" + std::to_string(index)}; }
+    std::size_t size() const { return value_.size(); }
+
+    // An object whose keys all come from allowed.
+    const Node& object(std::initializer_list<const char*> allowed) const {
+        if (!value_.is_object()) fail("expected an object, got " + describe());
+        for (const auto& item : value_.items()) {
+            bool known = false;
+            for (const char* key : allowed) known = known || item.key() == key;
+            if (!known) {
+                std::string list;
+                for (const char* key : allowed) list += std::string(list.empty() ? "" : ", ") + key;
+                fail("unknown field '" + item.key() + "'; expected one of: " + list);
+            }
+        }
+        return *this;
+    }
+    const Node& array() const {
+        if (!value_.is_array()) fail("expected an array, got " + describe());
+        return *this;
+    }
+    double number() const {
+        if (!value_.is_number()) fail("expected a number, got " + describe());
+        double x = value_.get<double>();
+        if (!std::isfinite(x)) fail("expected a finite number");
+        return x;
+    }
+    double positive() const {
+        double x = number();
+        if (x <= 0) fail("expected a number greater than 0, got " + describe());
+        return x;
+    }
+    double non_negative() const {
+        double x = number();
+        if (x < 0) fail("expected a number of at least 0, got " + describe());
+        return x;
+    }
+    long integer(long min, long max) const {
+        if (!value_.is_number_integer()) fail("expected a whole number, got " + describe());
+        long x = value_.get<long>();
+        if (x < min || x > max) fail("expected a whole number from " + std::to_string(min) + " to " + std::to_string(max));
+        return x;
+    }
+    bool boolean() const {
+        if (!value_.is_boolean()) fail("expected true or false, got " + describe());
+        return value_.get<bool>();
+    }
+    std::string string() const {
+        if (!value_.is_string()) fail("expected a string, got " + describe());
+        return value_.get<std::string>();
+    }
+    std::string one_of(std::initializer_list<const char*> choices) const {
+        std::string s = string();
+        std::string list;
+        for (const char* choice : choices) {
+            if (s == choice) return s;
+            list += std::string(list.empty() ? "" : ", ") + "'" + choice + "'";
+        }
+        fail("expected one of " + list + ", got '" + s + "'");
+    }
+    glm::dvec3 vec3() const {
+        if (!value_.is_array() || value_.size() != 3) fail("expected an array of 3 numbers, got " + describe());
+        return {at(0).number(), at(1).number(), at(2).number()};
+    }
+    glm::dvec3 axis() const {
+        glm::dvec3 v = vec3();
+        if (glm::length(v) == 0) fail("expected a non-zero axis, got [0, 0, 0]");
+        return glm::normalize(v);
+    }
+    glm::vec3 colour() const {
+        glm::dvec3 c = vec3();
+        if (glm::any(glm::lessThan(c, glm::dvec3(0)))) fail("expected colour components of at least 0");
+        return glm::vec3(c);
+    }
+
+private:
+    std::string describe() const {
+        std::string text = value_.dump();
+        return text.size() > 40 ? text.substr(0, 37) + "..." : text;
+    }
+
+    const json& value_;
+    std::string file_, pointer_;
+};
+
+std::string line_and_column(const std::string& text, std::size_t byte) {
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
+    }
+    return std::to_string(line) + ":" + std::to_string(column);
+}
+
+class SceneReader {
+public:
+    explicit SceneReader(const std::filesystem::path& path) : path_(path), dir_(path.parent_path()) {}
+
+    Scene read() {
+        std::ifstream file(path_);
+        if (!file) throw SceneError{path_.string() + ": cannot open the scene file"};
+        std::stringstream buffer;
+        buffer << file.rdbuf();
+        std::string text = buffer.str();
+        json document;
+        try {
+            document = json::parse(text);
+        } catch (const json::parse_error& e) {
+            // nlohmann reports a byte offset; people look for a line and column.
+            std::string what = e.what();
+            auto detail = what.find("syntax error");
+            throw SceneError{path_.string() + ":" + line_and_column(text, e.byte == 0 ? 0 : e.byte - 1) +
+                             ": invalid JSON: " + (detail == std::string::npos ? what : what.substr(detail))};
+        } catch (const json::out_of_range& e) {
+            // Numbers beyond double range (1e999) fail while parsing, before any path is known.
+            std::string what = e.what();
+            auto detail = what.find("number overflow");
+            throw SceneError{path_.string() + ": " + (detail == std::string::npos ? what : what.substr(detail)) +
+                             "; expected finite numbers"};
+        }
+        Node root(document, path_.string(), "");
+        root.object({"format", "name", "description", "floor_y", "eye_height", "body_radius", "walk_speed", "fov_deg",
+                     "start", "ambient", "max_portal_depth", "exhausted_colour", "sky", "textures", "materials",
+                     "objects", "lights", "portals", "regions"});
+        if (root["format"].string() != "bolyai-scene/1") root["format"].fail("expected \"bolyai-scene/1\"");
+        scene_.source_path = path_.string();
+        scene_.name = root["name"].string();
+        if (scene_.name.empty()) root["name"].fail("expected a non-empty name");
+        if (root.has("description")) scene_.description = root["description"].string();
+        if (root.has("floor_y")) scene_.floor_y = root["floor_y"].number();
+        if (root.has("eye_height")) scene_.eye_height = root["eye_height"].positive();
+        if (root.has("body_radius")) scene_.body_radius = root["body_radius"].positive();
+        if (root.has("walk_speed")) scene_.walk_speed = root["walk_speed"].positive();
+        if (root.has("fov_deg")) {
+            scene_.fov_deg = root["fov_deg"].positive();
+            if (scene_.fov_deg >= 180) root["fov_deg"].fail("expected a field of view below 180 degrees");
+        }
+        if (root.has("start")) read_start(root["start"]);
+        if (root.has("ambient")) scene_.ambient = root["ambient"].colour();
+        if (root.has("max_portal_depth")) scene_.max_portal_depth = int(root["max_portal_depth"].integer(0, 4096));
+        if (root.has("exhausted_colour")) scene_.exhausted_colour = root["exhausted_colour"].colour();
+        if (root.has("sky")) read_sky(root["sky"]);
+        if (root.has("textures")) read_textures(root["textures"]);
+        if (root.has("materials")) read_materials(root["materials"]);
+        read_objects(root["objects"]);
+        if (root.has("lights")) read_lights(root["lights"]);
+        if (root.has("portals")) read_portals(root["portals"]);
+        if (root.has("regions")) read_regions(root["regions"]);
+        return std::move(scene_);
+    }
+
+private:
+    std::filesystem::path resolve(const Node& node) const {
+        std::filesystem::path relative = node.string();
+        std::filesystem::path full = dir_ / relative;
+        if (!std::filesystem::is_regular_file(full)) node.fail("file not found: '" + full.string() + "'");
+        return full;
+    }
+
+    void read_start(const Node& node) {
+        node.object({"position", "yaw_deg", "pitch_deg"});
+        if (node.has("position")) scene_.start.position = node["position"].vec3();
+        if (node.has("yaw_deg")) scene_.start.yaw_deg = node["yaw_deg"].number();
+        if (node.has("pitch_deg")) {
+            scene_.start.pitch_deg = node["pitch_deg"].number();
+            if (std::abs(scene_.start.pitch_deg) > 89.9) node["pitch_deg"].fail("expected a pitch from -89.9 to 89.9 degrees");
+        }
+    }
+
+    void read_sky(const Node& node) {
+        node.object({"colour", "cube_cross", "procedural", "size", "seed"});
+        int sources = node.has("colour") + node.has("cube_cross") + node.has("procedural");
+        if (sources != 1) node.fail("expected exactly one of 'colour', 'cube_cross', 'procedural'");
+        if (node.has("colour")) {
+            scene_.sky.kind = SkyKind::Colour;
+            scene_.sky.colour = node["colour"].colour();
+            return;
+        }
+        scene_.sky.kind = SkyKind::CubeCross;
+        if (node.has("cube_cross")) {
+            auto image = read_image(resolve(node["cube_cross"]));
+            if (!image) node["cube_cross"].fail(image.error());
+            if (image->width % 4 != 0 || image->height % 3 != 0 || image->width / 4 != image->height / 3)
+                node["cube_cross"].fail("expected a 4:3 cross layout image (width/4 == height/3), got " +
+                                        std::to_string(image->width) + "x" + std::to_string(image->height));
+            scene_.sky.cube_cross = std::move(image.value());
+            return;
+        }
+        node["procedural"].one_of({"stars"});
+        int size = node.has("size") ? int(node["size"].integer(8, 2048)) : 512;
+        auto seed = node.has("seed") ? std::uint32_t(node["seed"].integer(0, 0xffffffffL)) : 1u;
+        scene_.sky.cube_cross = generate_star_sky(size, seed);
+    }
+
+    void read_textures(const Node& node) {
+        node.raw().is_object() ? void() : node.fail("expected an object of named textures");
+        for (const auto& item : node.raw().items()) {
+            Node texture = node[item.key()];
+            texture.object({"file", "procedural", "size", "seed"});
+            if (texture.has("file") == texture.has("procedural")) texture.fail("expected exactly one of 'file', 'procedural'");
+            TextureImage loaded{item.key(), {}};
+            if (texture.has("file")) {
+                if (texture.has("size") || texture.has("seed")) texture.fail("'size' and 'seed' apply to procedural textures only");
+                auto image = read_image(resolve(texture["file"]));
+                if (!image) texture["file"].fail(image.error());
+                loaded.image = std::move(image.value());
+            } else {
+                ProceduralTexture kind;
+                std::string name = texture["procedural"].string();
+                if (!parse_procedural_texture(name, kind))
+                    texture["procedural"].fail("expected one of 'tiles', 'bricks', 'rock', 'wall', 'checker', got '" + name + "'");
+                int size = texture.has("size") ? int(texture["size"].integer(8, 4096)) : 512;
+                auto seed = texture.has("seed") ? std::uint32_t(texture["seed"].integer(0, 0xffffffffL)) : 1u;
+                loaded.image = generate_texture(kind, size, seed);
+            }
+            texture_index_[item.key()] = int(scene_.textures.size());
+            scene_.textures.push_back(std::move(loaded));
+        }
+    }
+
+    void read_materials(const Node& node) {
+        node.raw().is_object() ? void() : node.fail("expected an object of named materials");
+        for (const auto& item : node.raw().items()) {
+            Node m = node[item.key()];
+            m.object({"albedo", "texture", "ka", "kd", "ks", "ns"});
+            Material material;
+            material.name = item.key();
+            if (m.has("albedo")) material.albedo = m["albedo"].colour();
+            if (m.has("texture")) {
+                std::string name = m["texture"].string();
+                auto found = texture_index_.find(name);
+                if (found == texture_index_.end()) m["texture"].fail("no texture named '" + name + "' in /textures");
+                material.texture = found->second;
+            }
+            if (m.has("ka")) material.ka = float(m["ka"].non_negative());
+            if (m.has("kd")) material.kd = float(m["kd"].non_negative());
+            if (m.has("ks")) material.ks = float(m["ks"].non_negative());
+            if (m.has("ns")) material.ns = float(m["ns"].non_negative());
+            material_index_[item.key()] = int(scene_.materials.size());
+            scene_.materials.push_back(material);
+        }
+    }
+
+    TriangleMesh read_mesh(const Node& node) {
+        node.object({"obj", "box", "quad", "uv_scale", "transform"});
+        int sources = node.has("obj") + node.has("box") + node.has("quad");
+        if (sources != 1) node.fail("expected exactly one of 'obj', 'box', 'quad'");
+        float uv_scale = node.has("uv_scale") ? float(node["uv_scale"].positive()) : 0;
+        TriangleMesh mesh;
+        std::string where = node.file() + ": at " + node.pointer();
+        if (node.has("obj")) {
+            if (node.has("uv_scale")) node["uv_scale"].fail("'uv_scale' applies to box and quad meshes only");
+            auto path = resolve(node["obj"]);
+            auto loaded = read_obj(path);
+            if (!loaded) throw SceneError{loaded.error()};
+            mesh = std::move(loaded.value());
+            where = path.string();
+        } else if (node.has("box")) {
+            mesh = read_box(node["box"], uv_scale);
+        } else {
+            mesh = read_quad(node["quad"], uv_scale);
+        }
+        if (node.has("transform")) {
+            Similarity t = read_similarity(node["transform"]);
+            transform_mesh(mesh, float(t.scale), glm::quat(t.rotation), glm::vec3(t.translation));
+        }
+        if (auto checked = check_mesh_geometry(mesh, where); !checked) throw SceneError{checked.error()};
+        return mesh;
+    }
+
+    void read_extent(const Node& node, glm::vec3& min, glm::vec3& max, int allowed_flat_axes) {
+        min = glm::vec3(node["min"].vec3());
+        max = glm::vec3(node["max"].vec3());
+        int flat = 0;
+        for (int axis = 0; axis < 3; ++axis) {
+            if (min[axis] > max[axis]) node["max"].fail("expected max >= min in every coordinate (" + std::string(1, "xyz"[axis]) + ")");
+            flat += min[axis] == max[axis];
+        }
+        if (flat != allowed_flat_axes)
+            node.fail(allowed_flat_axes == 0 ? "expected a box with positive size in x, y and z"
+                                             : "expected min and max to agree in exactly one coordinate (the quad's plane)");
+    }
+
+    TriangleMesh read_box(const Node& node, float uv_scale) {
+        node.object({"min", "max", "omit", "facing"});
+        glm::vec3 min, max;
+        read_extent(node, min, max, 0);
+        BoxFaces faces;
+        if (node.has("omit")) {
+            Node omit = node["omit"];
+            omit.array();
+            for (std::size_t i = 0; i < omit.size(); ++i) {
+                static const char* names[6] = {"-x", "+x", "-y", "+y", "-z", "+z"};
+                std::string face = omit.at(i).one_of({"-x", "+x", "-y", "+y", "-z", "+z"});
+                for (int f = 0; f < 6; ++f)
+                    if (face == names[f]) faces.present[f] = false;
+            }
+        }
+        Facing facing = node.has("facing") && node["facing"].one_of({"outward", "inward"}) == "inward" ? Facing::Inward
+                                                                                                         : Facing::Outward;
+        return make_box(min, max, faces, facing, uv_scale);
+    }
+
+    TriangleMesh read_quad(const Node& node, float uv_scale) {
+        node.object({"min", "max", "facing"});
+        glm::vec3 min, max;
+        read_extent(node, min, max, 1);
+        int axis = min.x == max.x ? 0 : min.y == max.y ? 1 : 2;
+        bool positive = true;
+        if (node.has("facing")) {
+            std::string facing = node["facing"].one_of({"-x", "+x", "-y", "+y", "-z", "+z"});
+            if (facing[1] - 'x' != axis)
+                node["facing"].fail("expected the quad to face along " + std::string(1, char('x' + axis)) +
+                                    ", the axis its min and max agree in");
+            positive = facing[0] == '+';
+        }
+        return make_quad(min, max, axis, positive, uv_scale);
+    }
+
+    Similarity read_similarity(const Node& node) {
+        node.object({"scale", "rotation", "translation"});
+        Similarity t;
+        if (node.has("scale")) t.scale = node["scale"].positive();
+        if (node.has("rotation")) {
+            Node r = node["rotation"];
+            r.object({"axis", "angle_deg"});
+            t.rotation = glm::angleAxis(glm::radians(r["angle_deg"].number()), r["axis"].axis());
+        }
+        if (node.has("translation")) t.translation = node["translation"].vec3();
+        return t;
+    }
+
+    void read_objects(const Node& node) {
+        node.array();
+        for (std::size_t i = 0; i < node.size(); ++i) {
+            Node o = node.at(i);
+            o.object({"name", "mesh", "material"});
+            SceneObject object;
+            object.name = o.has("name") ? o["name"].string() : "object " + std::to_string(i);
+            std::string material = o["material"].string();
+            auto found = material_index_.find(material);
+            if (found == material_index_.end()) o["material"].fail("no material named '" + material + "' in /materials");
+            object.material = found->second;
+            object.mesh = read_mesh(o["mesh"]);
+            scene_.objects.push_back(std::move(object));
+        }
+    }
+
+    void read_lights(const Node& node) {
+        node.array();
+        for (std::size_t i = 0; i < node.size(); ++i) {
+            Node l = node.at(i);
+            std::string type = (l.raw().is_object() && l.has("type")) ? l["type"].one_of({"distant", "point"}) : "";
+            Light light;
+            if (type == "point") {
+                l.object({"type", "position", "intensity", "colour"});
+                light.kind = Light::Kind::Point;
+                light.position = glm::vec3(l["position"].vec3());
+            } else {
+                l.object({"type", "direction", "intensity", "colour"});
+                l["type"];  // reports the missing type
+                light.direction = glm::vec3(l["direction"].axis());
+            }
+            light.intensity = float(l["intensity"].non_negative());
+            if (l.has("colour")) light.colour = l["colour"].colour();
+            scene_.lights.push_back(light);
+        }
+    }
+
+    void read_portals(const Node& node) {
+        node.array();
+        for (std::size_t i = 0; i < node.size(); ++i) {
+            Node p = node.at(i);
+            p.object({"name", "mesh", "centre", "exit", "transform", "two_way"});
+            Portal portal;
+            portal.name = p.has("name") ? p["name"].string() : "portal " + std::to_string(i);
+            portal.mesh = read_mesh(p["mesh"]);
+            bool thesis_form = p.has("centre") || p.has("exit");
+            if (thesis_form == p.has("transform")) p.fail("expected either 'centre' and 'exit' (thesis form) or 'transform'");
+            if (thesis_form) {
+                portal.transform.translation = p["exit"].vec3() - p["centre"].vec3();
+            } else {
+                portal.transform = read_similarity(p["transform"]);
+            }
+            bool two_way = p.has("two_way") && p["two_way"].boolean();
+            int index = int(scene_.portals.size());
+            if (two_way) portal.twin = index + 1;
+            scene_.portals.push_back(portal);
+            if (two_way) {
+                // The twin is the image of this surface; crossing it maps back by the inverse.
+                Portal twin;
+                twin.name = portal.name + " (return)";
+                twin.mesh = portal.mesh;
+                const Similarity& m = portal.transform;
+                for (auto& v : twin.mesh.positions) v = glm::vec3(m.apply_point(glm::dvec3(v)));
+                twin.transform = m.inverse();
+                twin.twin = index;
+                scene_.portals.push_back(std::move(twin));
+            }
+        }
+    }
+
+    void read_regions(const Node& node) {
+        node.array();
+        std::vector<std::string> pointers;
+        for (std::size_t i = 0; i < node.size(); ++i) {
+            Node r = node.at(i);
+            std::string kind = (r.raw().is_object() && r.has("kind")) ? r["kind"].one_of({"warped", "scaling", "rotating"}) : "";
+            Region region{};
+            if (kind == "scaling") {
+                r.object({"name", "kind", "mesh", "axis", "final_size", "length", "ceiling"});
+                region.kind = Region::Kind::Scaling;
+                region.scaling = {r["axis"].axis(), r["final_size"].positive(), r["length"].positive(), r["ceiling"].number()};
+            } else if (kind == "rotating") {
+                r.object({"name", "kind", "mesh", "axis", "angle_deg", "body_axis", "length"});
+                region.kind = Region::Kind::Rotating;
+                region.rotating = {r["axis"].axis(), r["angle_deg"].number(), r["body_axis"].axis(), r["length"].positive()};
+            } else {
+                r.object({"name", "kind", "mesh", "axis", "mode", "intensity"});
+                r["kind"];  // reports the missing kind
+                region.kind = Region::Kind::Warped;
+                bool compressed = r["mode"].one_of({"compressed", "stretched"}) == "compressed";
+                double intensity = r["intensity"].positive();
+                if (!compressed && intensity >= 1)
+                    r["intensity"].fail("expected a stretched intensity below 1 (1 would be an endless tunnel)");
+                region.warped = {r["axis"].axis(), intensity, compressed};
+            }
+            region.name = r.has("name") ? r["name"].string() : kind + " region " + std::to_string(i);
+            region.mesh = read_mesh(r["mesh"]);
+            std::string where = r.file() + ": at " + r.pointer() + "/mesh";
+            if (auto closed = check_mesh_closed(region.mesh, where); !closed) throw SceneError{closed.error()};
+            for (std::size_t other = 0; other < scene_.regions.size(); ++other) {
+                const Region& earlier = scene_.regions[other];
+                if (region.affects_rays() && earlier.affects_rays() && closed_meshes_overlap(region.mesh, earlier.mesh))
+                    r.fail("this warped region overlaps the warped region at " + pointers[other] +
+                           "; regions that bend rays may not overlap");
+            }
+            pointers.push_back(r.pointer());
+            scene_.regions.push_back(std::move(region));
+        }
+    }
+
+    std::filesystem::path path_, dir_;
+    Scene scene_;
+    std::map<std::string, int> texture_index_, material_index_;
+};
+
+}  // namespace
+
+Expected<Scene> load_scene(const std::filesystem::path& scene_file) {
+    try {
+        return SceneReader(scene_file).read();
+    } catch (const SceneError& e) {
+        return Error{e.message};
+    }
+}
+
+}  // namespace bolyai

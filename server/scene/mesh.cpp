@@ -1,0 +1,246 @@
+#include "scene/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <tuple>
+
+#include <tiny_obj_loader.h>
+
+namespace bolyai {
+namespace {
+
+// Texture coordinates for a face of an axis-aligned shape: vertical faces run u along their
+// horizontal axis and v down the height so textures stand upright; floors and ceilings map x, z.
+glm::vec2 face_uv(const glm::vec3& p, int normal_axis, const glm::vec3& min, const glm::vec3& max, float uv_scale) {
+    int u_axis = normal_axis == 0 ? 2 : 0;
+    int v_axis = normal_axis == 1 ? 2 : 1;
+    if (uv_scale > 0) {
+        float v = normal_axis == 1 ? p[v_axis] : -p[v_axis];
+        return {p[u_axis] / uv_scale, v / uv_scale};
+    }
+    auto fraction = [&](int axis) { return max[axis] > min[axis] ? (p[axis] - min[axis]) / (max[axis] - min[axis]) : 0.0f; };
+    float v = normal_axis == 1 ? fraction(v_axis) : 1 - fraction(v_axis);
+    return {fraction(u_axis), v};
+}
+
+void append_face(TriangleMesh& mesh, const glm::vec3& min, const glm::vec3& max, int axis, bool positive,
+                 bool reverse_winding, float uv_scale) {
+    // (axis, a1, a2) is a right-handed cycle, so e_a1 x e_a2 = e_axis: spanning the face by
+    // (a1, a2) winds it counter-clockwise about +axis, by (a2, a1) about -axis.
+    int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    if (!positive) std::swap(a1, a2);
+    glm::vec3 base = min;
+    base[axis] = positive ? max[axis] : min[axis];
+    glm::vec3 du(0), dv(0);
+    du[a1] = max[a1] - min[a1];
+    dv[a2] = max[a2] - min[a2];
+    auto first = std::uint32_t(mesh.positions.size());
+    for (glm::vec3 corner : {base, base + du, base + du + dv, base + dv}) {
+        mesh.positions.push_back(corner);
+        mesh.uvs.push_back(face_uv(corner, axis, min, max, uv_scale));
+    }
+    glm::uvec3 t0{first, first + 1, first + 2}, t1{first, first + 2, first + 3};
+    if (reverse_winding) {
+        std::swap(t0.y, t0.z);
+        std::swap(t1.y, t1.z);
+    }
+    mesh.triangles.push_back(t0);
+    mesh.triangles.push_back(t1);
+    mesh.source_lines.insert(mesh.source_lines.end(), 2, 0);
+}
+
+}  // namespace
+
+TriangleMesh make_box(const glm::vec3& min, const glm::vec3& max, BoxFaces faces, Facing facing, float uv_scale) {
+    TriangleMesh mesh;
+    for (int face = 0; face < 6; ++face)
+        if (faces.present[face]) append_face(mesh, min, max, face / 2, face % 2 == 1, facing == Facing::Inward, uv_scale);
+    return mesh;
+}
+
+TriangleMesh make_quad(const glm::vec3& min, const glm::vec3& max, int normal_axis, bool positive, float uv_scale) {
+    TriangleMesh mesh;
+    append_face(mesh, min, max, normal_axis, positive, false, uv_scale);
+    return mesh;
+}
+
+Expected<TriangleMesh> read_obj(const std::filesystem::path& path) {
+    std::ifstream file(path);
+    if (!file) return Error{path.string() + ": cannot open the OBJ file"};
+    // tinyobjloader keeps faces in file order but not their lines; recover them for messages.
+    std::vector<int> face_lines;
+    std::string line;
+    for (int number = 1; std::getline(file, line); ++number) {
+        auto start = line.find_first_not_of(" \t");
+        if (start != std::string::npos && line[start] == 'f' && start + 1 < line.size() &&
+            (line[start + 1] == ' ' || line[start + 1] == '\t'))
+            face_lines.push_back(number);
+    }
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string warnings, errors;
+    std::string base_dir = path.parent_path().string() + "/";
+    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &errors, path.string().c_str(), base_dir.c_str(),
+                          /*triangulate=*/false))
+        return Error{path.string() + ": " + (errors.empty() ? "not a readable OBJ file" : errors)};
+
+    TriangleMesh mesh;
+    std::map<std::pair<int, int>, std::uint32_t> corner_ids;  // (position, uv) -> mesh vertex
+    std::size_t face_number = 0;
+    const int vertex_count = int(attrib.vertices.size() / 3), uv_count = int(attrib.texcoords.size() / 2);
+    for (const auto& shape : shapes) {
+        std::size_t index = 0;
+        for (unsigned char corners : shape.mesh.num_face_vertices) {
+            int source_line = face_number < face_lines.size() ? face_lines[face_number] : 0;
+            ++face_number;
+            std::string where = path.string() + ":" + std::to_string(source_line);
+            if (corners < 3) return Error{where + ": a face needs at least 3 vertices"};
+            std::vector<std::uint32_t> ids;
+            for (unsigned c = 0; c < corners; ++c) {
+                const tinyobj::index_t& corner = shape.mesh.indices[index + c];
+                if (corner.vertex_index < 0 || corner.vertex_index >= vertex_count)
+                    return Error{where + ": vertex index out of range"};
+                if (corner.texcoord_index >= uv_count) return Error{where + ": texture coordinate index out of range"};
+                auto key = std::make_pair(corner.vertex_index, corner.texcoord_index);
+                auto [it, inserted] = corner_ids.try_emplace(key, std::uint32_t(mesh.positions.size()));
+                if (inserted) {
+                    const float* v = &attrib.vertices[3 * corner.vertex_index];
+                    mesh.positions.emplace_back(v[0], v[1], v[2]);
+                    glm::vec2 uv(0);
+                    if (corner.texcoord_index >= 0) {
+                        const float* t = &attrib.texcoords[2 * corner.texcoord_index];
+                        uv = {t[0], 1 - t[1]};  // OBJ's v points up, our images' rows go down
+                    }
+                    mesh.uvs.push_back(uv);
+                }
+                ids.push_back(it->second);
+            }
+            for (unsigned c = 1; c + 1 < corners; ++c) {
+                mesh.triangles.emplace_back(ids[0], ids[c], ids[c + 1]);
+                mesh.source_lines.push_back(source_line);
+            }
+            index += corners;
+        }
+    }
+    if (mesh.triangles.empty()) return Error{path.string() + ": the OBJ file has no faces"};
+    return mesh;
+}
+
+void transform_mesh(TriangleMesh& mesh, float scale, const glm::quat& rotation, const glm::vec3& translation) {
+    for (auto& p : mesh.positions) p = rotation * (scale * p) + translation;
+}
+
+Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& where) {
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+        if (glm::any(glm::isnan(mesh.positions[v])) || glm::any(glm::isinf(mesh.positions[v])))
+            return Error{where + ": vertex " + std::to_string(v + 1) + " has a non-finite coordinate"};
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& tri = mesh.triangles[t];
+        glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x];
+        glm::vec3 e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
+        float longest = std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
+        // Relative to the longest edge: a sliver whose area is at float rounding level has no
+        // usable normal, whatever the scene's scale.
+        if (glm::length(glm::cross(e1, e2)) <= 1e-6f * longest * longest) {
+            int line = t < mesh.source_lines.size() ? mesh.source_lines[t] : 0;
+            std::string at = line > 0 ? where + ":" + std::to_string(line) : where + ": triangle " + std::to_string(t + 1);
+            return Error{at + ": degenerate triangle (zero area); expected three distinct, non-collinear corners"};
+        }
+    }
+    return {};
+}
+
+Expected<void> check_mesh_closed(const TriangleMesh& mesh, const std::string& where) {
+    std::map<std::tuple<float, float, float>, std::uint32_t> welded;
+    std::vector<std::uint32_t> weld(mesh.positions.size());
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+        const auto& p = mesh.positions[v];
+        weld[v] = welded.try_emplace({p.x, p.y, p.z}, std::uint32_t(welded.size())).first->second;
+    }
+    // Directed edge -> count; a closed, consistently wound surface has each directed edge once
+    // and its reverse once.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+    for (const auto& tri : mesh.triangles) {
+        std::uint32_t c[3] = {weld[tri.x], weld[tri.y], weld[tri.z]};
+        for (int e = 0; e < 3; ++e) ++directed[{c[e], c[(e + 1) % 3]}];
+    }
+    for (const auto& [edge, count] : directed) {
+        auto reverse = directed.find({edge.second, edge.first});
+        int reverse_count = reverse == directed.end() ? 0 : reverse->second;
+        if (count != 1 || reverse_count != 1) {
+            const auto& p = mesh.positions[std::find(weld.begin(), weld.end(), edge.first) - weld.begin()];
+            return Error{where + ": the region's mesh is not closed (an edge at (" + std::to_string(p.x) + ", " +
+                         std::to_string(p.y) + ", " + std::to_string(p.z) +
+                         ") is not shared by exactly two consistently wound triangles); expected a closed surface"};
+        }
+    }
+    return {};
+}
+
+namespace {
+
+bool segment_crosses_triangle(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& v0, const glm::dvec3& v1,
+                              const glm::dvec3& v2) {
+    // Moller-Trumbore on the segment, strict inequalities: touching is not overlapping.
+    glm::dvec3 d = b - a, e1 = v1 - v0, e2 = v2 - v0;
+    glm::dvec3 p = glm::cross(d, e2);
+    double det = glm::dot(e1, p);
+    if (std::abs(det) < 1e-300) return false;
+    glm::dvec3 s = a - v0;
+    double u = glm::dot(s, p) / det;
+    if (u <= 0 || u >= 1) return false;
+    glm::dvec3 q = glm::cross(s, e1);
+    double v = glm::dot(d, q) / det;
+    if (v <= 0 || u + v >= 1) return false;
+    double t = glm::dot(e2, q) / det;
+    return t > 0 && t < 1;
+}
+
+bool point_inside_closed(const glm::vec3& point, const TriangleMesh& mesh) {
+    // Parity of crossings along a direction no axis-aligned scene is likely to graze.
+    const glm::dvec3 direction = glm::normalize(glm::dvec3(0.5773, 0.6123, 0.5403));
+    glm::dvec3 a(point), b = a + direction * 1e30;
+    int crossings = 0;
+    for (const auto& tri : mesh.triangles)
+        crossings += segment_crosses_triangle(a, b, mesh.positions[tri.x], mesh.positions[tri.y], mesh.positions[tri.z]);
+    return crossings % 2 == 1;
+}
+
+bool surfaces_cross(const TriangleMesh& a, const TriangleMesh& b) {
+    for (const auto& ta : a.triangles) {
+        glm::dvec3 corners[3] = {a.positions[ta.x], a.positions[ta.y], a.positions[ta.z]};
+        for (int e = 0; e < 3; ++e)
+            for (const auto& tb : b.triangles)
+                if (segment_crosses_triangle(corners[e], corners[(e + 1) % 3], b.positions[tb.x], b.positions[tb.y],
+                                             b.positions[tb.z]))
+                    return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+Bounds mesh_bounds(const TriangleMesh& mesh) {
+    Bounds bounds;
+    for (const auto& p : mesh.positions) bounds.extend(p);
+    return bounds;
+}
+
+bool closed_meshes_overlap(const TriangleMesh& a, const TriangleMesh& b) {
+    Bounds ba = mesh_bounds(a), bb = mesh_bounds(b);
+    if (glm::any(glm::lessThanEqual(ba.max, bb.min)) || glm::any(glm::lessThanEqual(bb.max, ba.min))) return false;
+    if (surfaces_cross(a, b) || surfaces_cross(b, a)) return true;
+    // No crossing surfaces: overlap only if one lies wholly inside the other. A vertex may sit
+    // on the other's surface (identical boxes), so also try each mesh's bounds centre.
+    auto inside_both = [](const glm::vec3& p, const TriangleMesh& own, const TriangleMesh& other) {
+        return point_inside_closed(p, own) && point_inside_closed(p, other);
+    };
+    glm::vec3 centre_a = (ba.min + ba.max) * 0.5f, centre_b = (bb.min + bb.max) * 0.5f;
+    return point_inside_closed(a.positions[0], b) || point_inside_closed(b.positions[0], a) ||
+           inside_both(centre_a, a, b) || inside_both(centre_b, b, a);
+}
+
+}  // namespace bolyai

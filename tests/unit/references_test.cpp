@@ -1,0 +1,109 @@
+// Renders the fixed views of tests/references/views.json and compares them with the stored
+// images, and renders the same views of the scenes imported from the thesis-format fixtures.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "image/compare.h"
+#include "render/renderer.h"
+#include "scene/load.h"
+#include "scene/thesis_import.h"
+
+namespace bolyai {
+namespace {
+
+const std::filesystem::path kSource = BOLYAI_SOURCE_DIR;
+
+nlohmann::json read_views() {
+    std::ifstream file(kSource / "tests/references/views.json");
+    EXPECT_TRUE(file) << "cannot open tests/references/views.json";
+    return nlohmann::json::parse(file);
+}
+
+std::string view_name(const nlohmann::json& view) {
+    return std::filesystem::path(view["scene"].get<std::string>()).stem().string() + "-" + view["view"].get<std::string>();
+}
+
+Image8 render_view(const Scene& scene, const nlohmann::json& view, int width, int height) {
+    Renderer renderer(scene);
+    const auto& pose = view["pose"];
+    Camera camera;
+    camera.position = {pose[0], pose[1], pose[2]};
+    camera.orientation = orientation_from_yaw_pitch(pose[3], pose[4]);
+    camera.fov_deg = scene.fov_deg;
+    RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    settings.shading = view.value("shading", "phong") == "lambert" ? Shading::Lambert : Shading::Phong;
+    return renderer.render(camera, settings);
+}
+
+void expect_close(const Image8& image, const Image8& reference, const nlohmann::json& spec) {
+    auto difference = compare_images(image, reference);
+    ASSERT_TRUE(difference.ok()) << difference.error();
+    EXPECT_GE(difference->psnr_db, spec["min_psnr_db"].get<double>());
+    EXPECT_LE(difference->bad_pixel_fraction, spec["max_bad_fraction"].get<double>());
+}
+
+std::filesystem::path artifact_dir(const std::string& name) {
+    auto dir = std::filesystem::current_path() / "build/test-artifacts" / name;
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+TEST(References, ThesisScenesMatchStoredImages) {
+    nlohmann::json spec = read_views();
+    const bool update = std::getenv("BOLYAI_UPDATE_REFERENCES") != nullptr;
+    const auto artifacts = artifact_dir("references");
+    for (const auto& view : spec["views"]) {
+        std::string name = view_name(view);
+        SCOPED_TRACE(name);
+        auto scene = load_scene(kSource / view["scene"].get<std::string>());
+        ASSERT_TRUE(scene.ok()) << scene.error();
+        Image8 image = render_view(scene.value(), view, spec["size"][0], spec["size"][1]);
+        ASSERT_TRUE(write_image(artifacts / (name + ".png"), image).ok());
+
+        std::filesystem::path reference_path = kSource / "tests/references" / (name + ".png");
+        if (update || !std::filesystem::exists(reference_path)) {
+            ASSERT_TRUE(write_image(reference_path, image).ok());
+            if (!update) ADD_FAILURE() << "no reference existed; wrote " << reference_path << ": look at it and commit it";
+            continue;
+        }
+        auto reference = read_image(reference_path);
+        ASSERT_TRUE(reference.ok()) << reference.error();
+        expect_close(image, reference.value(), spec);
+    }
+}
+
+TEST(References, ImportedThesisScenesRenderLikeTheAuthoredOnes) {
+    nlohmann::json spec = read_views();
+    auto out = std::filesystem::temp_directory_path() / ("bolyai-import-" + std::to_string(std::random_device{}()));
+    auto written = import_thesis(kSource / "tests/data/thesis", out);
+    ASSERT_TRUE(written.ok()) << written.error();
+    const auto artifacts = artifact_dir("imported");
+    int compared = 0;
+    for (const auto& view : spec["views"]) {
+        if (view.value("importer_differs", false)) continue;
+        std::string name = view_name(view);
+        SCOPED_TRACE(name);
+        std::filesystem::path authored_path = kSource / view["scene"].get<std::string>();
+        auto authored = load_scene(authored_path);
+        auto imported = load_scene(out / authored_path.filename());
+        ASSERT_TRUE(authored.ok()) << authored.error();
+        ASSERT_TRUE(imported.ok()) << imported.error();
+        Image8 a = render_view(authored.value(), view, spec["size"][0], spec["size"][1]);
+        Image8 b = render_view(imported.value(), view, spec["size"][0], spec["size"][1]);
+        ASSERT_TRUE(write_image(artifacts / (name + ".png"), b).ok());
+        expect_close(b, a, spec);
+        ++compared;
+    }
+    EXPECT_GE(compared, 8);
+    std::filesystem::remove_all(out);
+}
+
+}  // namespace
+}  // namespace bolyai

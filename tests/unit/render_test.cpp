@@ -1,0 +1,145 @@
+// Camera rays and shading against hand-computed values.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "render/colour.h"
+#include "render/renderer.h"
+#include "scene/mesh.h"
+
+namespace bolyai {
+namespace {
+
+TEST(Camera, RayThroughPixelCentresFollowsTheSpecFormula) {
+    // 4x2 image, 90 degrees vertical: tan(45) = 1, aspect 2.
+    glm::vec3 d = camera_ray_direction(0.5f, 0.5f, 4, 2, 1.0f);
+    EXPECT_FLOAT_EQ(d.x, (2 * 0.5f / 4 - 1) * 2);
+    EXPECT_FLOAT_EQ(d.y, 1 - 2 * 0.5f / 2);
+    EXPECT_FLOAT_EQ(d.z, -1);
+    glm::vec3 centre = camera_ray_direction(2, 1, 4, 2, 1.0f);
+    EXPECT_FLOAT_EQ(centre.x, 0);
+    EXPECT_FLOAT_EQ(centre.y, 0);
+}
+
+TEST(Camera, YawTurnsLeftAndPitchLooksUp) {
+    glm::dvec3 forward(0, 0, -1);
+    glm::dvec3 left = orientation_from_yaw_pitch(90, 0) * forward;
+    EXPECT_NEAR(left.x, -1, 1e-12);
+    glm::dvec3 up = orientation_from_yaw_pitch(90, 30) * forward;
+    EXPECT_NEAR(up.y, 0.5, 1e-12);
+    EXPECT_NEAR(up.x, -std::sqrt(3.0) / 2, 1e-12);
+}
+
+TEST(Colour, SrgbRoundTripAndKnownValues) {
+    EXPECT_EQ(linear_to_srgb8(0), 0);
+    EXPECT_EQ(linear_to_srgb8(1), 255);
+    EXPECT_EQ(linear_to_srgb8(0.5f), 188);  // 1.055 * 0.5^(1/2.4) - 0.055 = 0.7354
+    EXPECT_NEAR(srgb_to_linear(linear_to_srgb(0.2f)), 0.2f, 1e-6);
+}
+
+// A floor quad at y = 0 facing up, albedo 0.5, lit by the given lights.
+Scene floor_scene(std::vector<Light> lights, Material material = {}) {
+    Scene scene;
+    scene.name = "floor";
+    material.albedo = glm::vec3(0.5f);
+    scene.materials.push_back(material);
+    scene.objects.push_back({"floor", make_quad({-100, 0, -100}, {100, 0, 100}, 1, true, 0), 0});
+    scene.lights = std::move(lights);
+    scene.ambient = glm::vec3(0.1f);
+    return scene;
+}
+
+Light distant(glm::vec3 direction, float intensity) {
+    Light light;
+    light.direction = glm::normalize(direction);
+    light.intensity = intensity;
+    return light;
+}
+
+Light point(glm::vec3 position, float intensity) {
+    Light light;
+    light.kind = Light::Kind::Point;
+    light.position = position;
+    light.intensity = intensity;
+    return light;
+}
+
+TEST(Shading, LambertDistantLight) {
+    Scene scene = floor_scene({distant({0, -1, 0}, 1), distant({1, -1, 0}, 2)});
+    Renderer renderer(scene);
+    glm::vec3 c = renderer.trace({0, 10, 0}, {0, -1, 0}, 0.001f, Shading::Lambert);
+    // 0.5 * (1 * cos 0 + 2 * cos 45)
+    EXPECT_NEAR(c.x, 0.5f * (1 + 2 * std::sqrt(0.5f)), 1e-5);
+}
+
+TEST(Shading, PointLightFallsOffWithTheSquareOfDistance) {
+    Scene scene = floor_scene({point({0, 20, 0}, 1000)});
+    Renderer renderer(scene);
+    glm::vec3 below = renderer.trace({0, 10, 0}, {0, -1, 0}, 0.001f, Shading::Lambert);
+    EXPECT_NEAR(below.x, 0.5f * 1000 / (4 * std::numbers::pi_v<float> * 400), 1e-5);
+    // At (20, 0, 0): r^2 = 800, cos = 20 / sqrt(800).
+    glm::vec3 dir = glm::normalize(glm::vec3(20, -10, 0));
+    glm::vec3 aside = renderer.trace({0, 10, 0}, dir, 0.001f, Shading::Lambert);
+    EXPECT_NEAR(aside.x, 0.5f * 1000 / (4 * std::numbers::pi_v<float> * 800) * (20 / std::sqrt(800.0f)), 1e-5);
+}
+
+TEST(Shading, PhongAddsAmbientAndSpecularAtTheMirrorDirection) {
+    Material shiny;
+    shiny.ka = 0.5f;
+    shiny.kd = 0.8f;
+    shiny.ks = 0.25f;
+    shiny.ns = 10;
+    Scene scene = floor_scene({distant({1, -1, 0}, 1)}, shiny);
+    Renderer renderer(scene);
+    // Viewing along the mirror direction of the light: R.V = 1.
+    // The light travels along (1, -1, 0); its mirror image leaves along (1, 1, 0), so the viewer
+    // sits up that way and looks back along (-1, -1, 0).
+    glm::vec3 view_dir = glm::normalize(glm::vec3(-1, -1, 0));
+    glm::vec3 c = renderer.trace(glm::vec3(10, 10, 0), view_dir, 0.001f, Shading::Phong);
+    float diffuse = 0.5f * std::sqrt(0.5f);
+    EXPECT_NEAR(c.x, 0.8f * diffuse + 0.25f * 1 + 0.5f * 0.5f * 0.1f, 1e-5);
+}
+
+TEST(Shading, ShadowRaysAreBlockedBySolidsOnly) {
+    Scene scene = floor_scene({distant({0, -1, 0}, 1)});
+    scene.objects.push_back({"roof", make_box({-1, 5, -1}, {1, 6, 1}, {}, Facing::Outward, 0), 0});
+    Renderer renderer(scene);
+    glm::vec3 shadowed = renderer.trace({0, 1, 0}, {0, -1, 0}, 0.001f, Shading::Phong);
+    EXPECT_NEAR(shadowed.x, 0.5f * 0.1f, 1e-6);  // ambient only
+    glm::vec3 lit = renderer.trace({3, 1, 0}, {0, -1, 0}, 0.001f, Shading::Phong);
+    EXPECT_NEAR(lit.x, 0.5f + 0.05f, 1e-5);
+
+    // A portal surface in the same place casts no shadow.
+    Scene with_portal = floor_scene({distant({0, -1, 0}, 1)});
+    with_portal.portals.push_back({"p", make_quad({-1, 5, -1}, {1, 5, 1}, 1, true, 0), {}, -1});
+    Renderer portal_renderer(with_portal);
+    glm::vec3 under_portal = portal_renderer.trace({0, 1, 0}, {0, -1, 0}, 0.001f, Shading::Phong);
+    EXPECT_NEAR(under_portal.x, 0.55f, 1e-5);
+}
+
+TEST(Shading, MissShowsTheSky) {
+    Scene scene = floor_scene({});
+    scene.sky.colour = glm::vec3(0.25f, 0.5f, 0.75f);
+    Renderer renderer(scene);
+    glm::vec3 c = renderer.trace({0, 10, 0}, {0, 1, 0}, 0.001f, Shading::Phong);
+    EXPECT_FLOAT_EQ(c.z, 0.75f);
+}
+
+TEST(Render, ImageOfALitFloorMatchesTheClosedForm) {
+    Scene scene = floor_scene({distant({0, -1, 0}, 1)});
+    Renderer renderer(scene);
+    Camera camera;
+    camera.position = {0, 10, 0};
+    camera.orientation = orientation_from_yaw_pitch(0, -89);
+    RenderSettings settings;
+    settings.width = 40;
+    settings.height = 30;
+    settings.shading = Shading::Lambert;
+    Image8 image = renderer.render(camera, settings);
+    ASSERT_EQ(image.width, 40);
+    EXPECT_EQ(image.at(20, 15)[0], linear_to_srgb8(0.5f));
+    EXPECT_EQ(image.at(0, 0)[1], linear_to_srgb8(0.5f));
+}
+
+}  // namespace
+}  // namespace bolyai
