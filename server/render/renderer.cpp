@@ -6,6 +6,7 @@
 
 #include "render/colour.h"
 #include "render/ray_offset.h"
+#include "space/ray_path.h"
 #include "util/thread_pool.h"
 
 namespace bolyai {
@@ -99,41 +100,31 @@ glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float foot
     return m.kd * albedo * diffuse + m.ks * specular + m.ka * albedo * scene_.ambient;
 }
 
-glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading) const {
+glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
+                          int warped_region) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    RTCRayHit query{};
-    query.ray.org_x = origin.x, query.ray.org_y = origin.y, query.ray.org_z = origin.z;
-    query.ray.dir_x = direction.x, query.ray.dir_y = direction.y, query.ray.dir_z = direction.z;
-    query.ray.tnear = 0;
-    query.ray.tfar = std::numeric_limits<float>::infinity();
-    query.ray.mask = kSolidMask;
-    query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(rays_.handle(), &context, &query);
-    if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return sky_.lookup(direction);
+    PathEnd end = trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, scene_.max_portal_depth, context);
+    if (end.kind == PathEnd::Kind::Sky) return sky_.lookup(end.direction);
+    if (end.kind == PathEnd::Kind::Exhausted) return scene_.exhausted_colour;
 
-    const Surface& surface = rays_.surface(query.hit.geomID);
+    const Surface& surface = rays_.surface(end.geometry);
     const SceneObject& object = scene_.objects[surface.index];
-    unsigned t = query.hit.primID;
     Hit hit;
-    hit.distance = query.ray.tfar;
-    // From the triangle, not origin + t*direction: the offset of secondary rays assumes a hit
-    // point accurate to the triangle's own coordinates, which t*direction is not far away.
-    const auto& tri = object.mesh.triangles[t];
-    const float u = query.hit.u, v = query.hit.v;
-    hit.position = (1 - u - v) * object.mesh.positions[tri.x] + u * object.mesh.positions[tri.y] +
-                   v * object.mesh.positions[tri.z];
-    hit.normal = surface.normals[t];
-    if (glm::dot(hit.normal, direction) > 0) hit.normal = -hit.normal;  // surfaces are two-sided
+    hit.distance = end.apparent_distance * end.scale;
+    hit.position = end.position;
+    hit.normal = surface.normals[end.primitive];
+    if (glm::dot(hit.normal, end.direction) > 0) hit.normal = -hit.normal;  // surfaces are two-sided
     hit.material = &scene_.materials[object.material];
     hit.uv = glm::vec2(0);
     hit.texel_density = 0;
     if (!object.mesh.uvs.empty()) {
-        hit.uv = (1 - u - v) * object.mesh.uvs[tri.x] + u * object.mesh.uvs[tri.y] + v * object.mesh.uvs[tri.z];
-        if (!texel_density_[surface.index].empty()) hit.texel_density = texel_density_[surface.index][t];
+        const auto& tri = object.mesh.triangles[end.primitive];
+        hit.uv = (1 - end.u - end.v) * object.mesh.uvs[tri.x] + end.u * object.mesh.uvs[tri.y] + end.v * object.mesh.uvs[tri.z];
+        if (!texel_density_[surface.index].empty()) hit.texel_density = texel_density_[surface.index][end.primitive];
     }
-    return shade(hit, direction, footprint, shading);
+    return shade(hit, end.direction, footprint, shading);
 }
 
 Image8 Renderer::render(const Camera& camera, const RenderSettings& settings) const {
@@ -143,6 +134,8 @@ Image8 Renderer::render(const Camera& camera, const RenderSettings& settings) co
     const float footprint = 2 * tan_half_fov / float(height);
     const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
     const glm::vec3 origin(camera.position);
+    // A viewer whose eye is inside a warped region sends its primary rays already warped.
+    const int eye_region = warped_region_at(scene_, origin);
     const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
     // Stratified jitter on a sqrt(spp) grid (rounded up) keeps samples spread over the pixel.
     const int strata = int(std::ceil(std::sqrt(float(spp))));
@@ -161,7 +154,7 @@ Image8 Renderer::render(const Camera& camera, const RenderSettings& settings) co
                         jy = (float(s / strata % strata) + hash_to_unit(key * 2 + 1)) / strata;
                     }
                     glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + jx, y + jy, width, height, tan_half_fov));
-                    sum += trace(origin, d, footprint, settings.shading);
+                    sum += trace(origin, d, footprint, settings.shading, eye_region);
                 }
                 glm::vec3 colour = sum / float(spp);
                 std::uint8_t* out = image.at(x, y);

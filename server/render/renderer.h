@@ -8,7 +8,7 @@
 
 #include "image/image.h"
 #include "render/camera.h"
-#include "render/ray_scene.h"
+#include "space/ray_scene.h"
 #include "render/sky.h"
 #include "render/texture.h"
 #include "scene/scene.h"
@@ -29,9 +29,11 @@ public:
     explicit Renderer(const Scene& scene);
 
     Image8 render(const Camera& camera, const RenderSettings& settings) const;
-    // Linear radiance of the ray from origin along the unit direction; footprint is the world
-    // size of a pixel at unit distance (drives texture filtering).
-    glm::vec3 trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading) const;
+    // Linear radiance of the light arriving at origin from the unit direction, along its path
+    // through portals and warped regions; footprint is the world size of a pixel at unit
+    // distance (drives texture filtering); warped_region is the one containing origin, or -1.
+    glm::vec3 trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
+                    int warped_region = -1) const;
 
 private:
     struct Hit {

@@ -199,6 +199,8 @@ bool segment_crosses_triangle(const glm::dvec3& a, const glm::dvec3& b, const gl
     return t > 0 && t < 1;
 }
 
+}  // namespace
+
 bool point_inside_closed(const glm::vec3& point, const TriangleMesh& mesh) {
     // Parity of crossings along a direction no axis-aligned scene is likely to graze.
     const glm::dvec3 direction = glm::normalize(glm::dvec3(0.5773, 0.6123, 0.5403));
@@ -208,6 +210,8 @@ bool point_inside_closed(const glm::vec3& point, const TriangleMesh& mesh) {
         crossings += segment_crosses_triangle(a, b, mesh.positions[tri.x], mesh.positions[tri.y], mesh.positions[tri.z]);
     return crossings % 2 == 1;
 }
+
+namespace {
 
 bool surfaces_cross(const TriangleMesh& a, const TriangleMesh& b) {
     for (const auto& ta : a.triangles) {

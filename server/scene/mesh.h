@@ -35,6 +35,8 @@ Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& 
 // Closed: after welding equal positions, every edge is shared by exactly two triangles that
 // traverse it in opposite directions.
 Expected<void> check_mesh_closed(const TriangleMesh& mesh, const std::string& where);
+// Whether a point lies inside a closed mesh (parity of crossings).
+bool point_inside_closed(const glm::vec3& point, const TriangleMesh& mesh);
 // Whether the interiors of two closed meshes overlap (surfaces cross, or one lies inside the other).
 bool closed_meshes_overlap(const TriangleMesh& a, const TriangleMesh& b);
 

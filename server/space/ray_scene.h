@@ -11,11 +11,15 @@
 
 namespace bolyai {
 
-// Ray masks: shadow rays see only solids; primary rays also see element surfaces.
+// Ray masks: shadow rays see only solids; rays of light also see portals and the boundaries of
+// regions that bend them; bodies see every surface.
 enum RayMask : unsigned {
     kSolidMask = 1u,
     kPortalMask = 2u,
-    kRegionMask = 4u,
+    kWarpedRegionMask = 4u,
+    kBodyRegionMask = 8u,  // scaling and rotating regions, which act on bodies only
+    kLightMask = kSolidMask | kPortalMask | kWarpedRegionMask,
+    kBodyMask = kSolidMask | kPortalMask | kWarpedRegionMask | kBodyRegionMask,
 };
 
 enum class SurfaceKind : std::uint8_t { Object, Portal, Region };
@@ -38,12 +42,14 @@ public:
 
     RTCScene handle() const { return scene_; }
     const Surface& surface(unsigned geometry_id) const { return surfaces_[geometry_id]; }
+    unsigned portal_geometry(int portal) const { return portal_geometry_[portal]; }
 
 private:
-    void add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsigned mask);
+    unsigned add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsigned mask);
 
     RTCScene scene_;
     std::vector<Surface> surfaces_;
+    std::vector<unsigned> portal_geometry_;  // Embree geometry of each portal
 };
 
 }  // namespace bolyai

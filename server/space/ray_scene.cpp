@@ -1,4 +1,4 @@
-#include "render/ray_scene.h"
+#include "space/ray_scene.h"
 
 #include <cstdio>
 #include <cstring>
@@ -32,15 +32,16 @@ RayScene::RayScene(const Scene& scene) : scene_(rtcNewScene(embree_device())) {
     for (std::size_t i = 0; i < scene.objects.size(); ++i)
         add(scene.objects[i].mesh, SurfaceKind::Object, int(i), kSolidMask);
     for (std::size_t i = 0; i < scene.portals.size(); ++i)
-        add(scene.portals[i].mesh, SurfaceKind::Portal, int(i), kPortalMask);
+        portal_geometry_.push_back(add(scene.portals[i].mesh, SurfaceKind::Portal, int(i), kPortalMask));
     for (std::size_t i = 0; i < scene.regions.size(); ++i)
-        add(scene.regions[i].mesh, SurfaceKind::Region, int(i), kRegionMask);
+        add(scene.regions[i].mesh, SurfaceKind::Region, int(i),
+            scene.regions[i].affects_rays() ? kWarpedRegionMask : kBodyRegionMask);
     rtcCommitScene(scene_);
 }
 
 RayScene::~RayScene() { rtcReleaseScene(scene_); }
 
-void RayScene::add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsigned mask) {
+unsigned RayScene::add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsigned mask) {
     RTCGeometry geometry = rtcNewGeometry(embree_device(), RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                  3 * sizeof(float), mesh.positions.size()));
@@ -60,6 +61,7 @@ void RayScene::add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsign
             glm::cross(mesh.positions[t.y] - mesh.positions[t.x], mesh.positions[t.z] - mesh.positions[t.x])));
     if (surfaces_.size() <= id) surfaces_.resize(id + 1);
     surfaces_[id] = std::move(surface);
+    return id;
 }
 
 }  // namespace bolyai

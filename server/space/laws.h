@@ -1,0 +1,55 @@
+// The four elements' laws, each written once (SPEC section 3). Rays, the reference path and
+// bodies all call these; T is float for interactive rays and double for bodies and references.
+#pragma once
+
+#include <cmath>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "scene/scene.h"
+
+namespace bolyai {
+
+template <typename T>
+using Vec3 = glm::vec<3, T>;
+template <typename T>
+using Quat = glm::qua<T>;
+
+// Portal (3.1): a state crossing the surface at H continues from M(H), its directions turned by
+// R and its length unit multiplied by k (so is any remaining distance measured in world units).
+template <typename T>
+Vec3<T> portal_point(const Similarity& m, const Vec3<T>& h) {
+    return Vec3<T>(m.apply_point(glm::dvec3(h)));
+}
+template <typename T>
+Vec3<T> portal_direction(const Similarity& m, const Vec3<T>& d) {
+    return Vec3<T>(m.rotation * glm::dvec3(d));
+}
+inline glm::dquat portal_orientation(const Similarity& m, const glm::dquat& q) { return glm::normalize(m.rotation * q); }
+inline double portal_scale(const Similarity& m, double s) { return m.scale * s; }
+
+// Warped region (3.2): inside, a state with intended direction r moves along W r per unit of
+// intended distance, W = I + sigma*i*a*a^T. Leaving, it resumes r.
+template <typename T>
+Vec3<T> warped_velocity(const WarpedRegion& w, const Vec3<T>& r) {
+    T sigma = w.compressed ? T(1) : T(-1);
+    Vec3<T> a(w.axis);
+    return r + (sigma * T(w.intensity) * glm::dot(a, r)) * a;
+}
+
+// Scaling region (3.3): moving by axial distance d = a.displacement multiplies the scale by
+// f^(d/L). Exponents add, so any sequence of passes composes exactly.
+inline double scaling_log_rate(const ScalingRegion& r) { return std::log(r.final_size) / r.length; }
+inline double scale_after(const ScalingRegion& r, double s, double axial_distance) {
+    return s * std::exp(scaling_log_rate(r) * axial_distance);
+}
+
+// Rotating region (3.4): moving by axial distance d turns the body by theta*d/L about its own
+// axis b (applied in the body frame, the frame without pitch).
+inline double rotation_rate(const RotatingRegion& r) { return glm::radians(r.angle_deg) / r.length; }
+inline glm::dquat turn_after(const RotatingRegion& r, const glm::dquat& body, double axial_distance) {
+    return glm::normalize(body * glm::angleAxis(rotation_rate(r) * axial_distance, r.body_axis));
+}
+
+}  // namespace bolyai

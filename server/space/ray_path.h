@@ -1,0 +1,43 @@
+// The path of a ray of light through the space: straight segments between surfaces, crossing
+// portals and the boundaries of warped regions by the laws of space/laws.h, until it meets a
+// solid, leaves the scene, or runs out of portal crossings.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include "scene/scene.h"
+#include "space/ray_scene.h"
+
+namespace bolyai {
+
+struct RayStart {
+    glm::vec3 origin;
+    glm::vec3 direction;      // unit: the intended direction (outside any warped region)
+    int warped_region = -1;   // the warped region the origin lies in, or -1
+    float scale = 1;
+};
+
+struct PathEnd {
+    enum class Kind { Solid, Sky, Exhausted } kind = Kind::Sky;
+    glm::vec3 position{0};    // Solid: the hit point, from the triangle's own coordinates
+    glm::vec3 direction{0};   // unit direction of travel at the end (sky lookup, shading)
+    unsigned geometry = RTC_INVALID_GEOMETRY_ID, primitive = 0;
+    float u = 0, v = 0;       // barycentrics of the hit
+    // Distance as it appears to the viewer: world length of each segment divided by the ray's
+    // scale on it, times the final scale, gives the world size of a pixel's footprint.
+    float apparent_distance = 0;
+    float scale = 1;
+    // Sum of the segments' lengths in intended units (inside a warped region a unit of intended
+    // distance moves the ray by W r): what a body walking the same path would have to cover.
+    float intended_distance = 0;
+    int portal_crossings = 0;
+};
+
+// The index of the warped region containing the point, or -1 (regions that bend rays do not
+// overlap, so there is at most one).
+int warped_region_at(const Scene& scene, const glm::vec3& point);
+
+PathEnd trace_light_path(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
+                         RTCIntersectContext& context);
+
+}  // namespace bolyai
