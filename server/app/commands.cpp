@@ -1,13 +1,17 @@
 #include "app/commands.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "image/compare.h"
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
+#include "sim/simulation.h"
 
 namespace bolyai {
 namespace {
@@ -26,14 +30,17 @@ bool parse_size(const std::string& text, int& width, int& height) {
            height <= 16384;
 }
 
-bool parse_pose(const std::string& text, Camera& camera) {
+bool parse_pose(const std::string& text, Camera& camera, double* yaw_out = nullptr, double* pitch_out = nullptr) {
     std::istringstream in(text);
     double x, y, z, yaw, pitch;
     if (!(in >> x >> y >> z >> yaw >> pitch)) return false;
     std::string rest;
     if (in >> rest) return false;
+    if (!std::isfinite(x + y + z + yaw + pitch)) return false;
     camera.position = {x, y, z};
     camera.orientation = orientation_from_yaw_pitch(yaw, pitch);
+    if (yaw_out) *yaw_out = yaw;
+    if (pitch_out) *pitch_out = pitch;
     return true;
 }
 
@@ -162,6 +169,82 @@ void add_import_thesis(CLI::App& app) {
     });
 }
 
+const char* crossing_kind(Crossing::Kind kind) {
+    switch (kind) {
+        case Crossing::Kind::Portal: return "portal";
+        case Crossing::Kind::EnterRegion: return "enter";
+        case Crossing::Kind::LeaveRegion: return "leave";
+    }
+    return "";
+}
+
+nlohmann::json body_json(const Scene& scene, const Simulation& simulation) {
+    const BodyState& body = simulation.body();
+    glm::dquat view = body.view();
+    nlohmann::json crossings = nlohmann::json::array();
+    for (const TimedCrossing& c : simulation.crossings()) {
+        bool portal = c.crossing.kind == Crossing::Kind::Portal;
+        crossings.push_back({{"time", c.time},
+                             {"kind", crossing_kind(c.crossing.kind)},
+                             {"element", portal ? scene.portals[c.crossing.index].name : scene.regions[c.crossing.index].name},
+                             {"index", c.crossing.index}});
+    }
+    return {{"time", simulation.time()},
+            {"position", {body.eye.x, body.eye.y, body.eye.z}},
+            {"orientation", {view.w, view.x, view.y, view.z}},
+            {"frame", {body.frame.w, body.frame.x, body.frame.y, body.frame.z}},
+            {"pitch_deg", body.pitch_deg},
+            {"scale", body.scale},
+            {"mode", body.mode == MoveMode::Fly ? "fly" : "walk"},
+            {"crossings", crossings}};
+}
+
+void add_simulate(CLI::App& app) {
+    struct Options {
+        std::string scene, inputs, start;
+        double tick_hz = 120, until = -1;
+    };
+    auto options = std::make_shared<Options>();
+    auto* cmd = app.add_subcommand("simulate", "Replay timed input events and print the final body state as JSON");
+    cmd->add_option("scene", options->scene, "Scene file (.json)")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--inputs", options->inputs, "Events, one JSON object per line (see README)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--tick", options->tick_hz, "Simulation ticks per second")->check(CLI::Range(1.0, 100000.0))->capture_default_str();
+    cmd->add_option("--until", options->until, "Seconds to simulate (default: the last event's time)");
+    cmd->add_option("--start", options->start, "\"x y z yaw pitch\" (degrees); default: the scene's start");
+    cmd->callback([options] {
+        auto scene = load_scene(options->scene);
+        if (!scene) {
+            std::fprintf(stderr, "%s\n", scene.error().c_str());
+            g_exit_code = 1;
+            return;
+        }
+        auto events = read_input_events(options->inputs);
+        if (!events) {
+            std::fprintf(stderr, "%s\n", events.error().c_str());
+            g_exit_code = 1;
+            return;
+        }
+        RayScene rays(scene.value());
+        BodySpace space(scene.value(), rays);
+        BodyState start = space.start();
+        if (!options->start.empty()) {
+            Camera pose;
+            double yaw = 0, pitch = 0;
+            if (!parse_pose(options->start, pose, &yaw, &pitch)) {
+                std::fprintf(stderr, "--start: expected \"x y z yaw pitch\" (five numbers, degrees), got '%s'\n",
+                             options->start.c_str());
+                g_exit_code = 2;
+                return;
+            }
+            start = space.at(pose.position, yaw, pitch);
+        }
+        Simulation simulation = replay(scene.value(), space, events.value(), options->tick_hz, options->until, &start);
+        std::printf("%s\n", body_json(scene.value(), simulation).dump(2).c_str());
+    });
+}
+
 }  // namespace
 
 void add_commands(CLI::App& app) {
@@ -169,6 +252,7 @@ void add_commands(CLI::App& app) {
     add_check(app);
     add_compare(app);
     add_import_thesis(app);
+    add_simulate(app);
 }
 
 int exit_code() { return g_exit_code; }

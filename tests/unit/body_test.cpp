@@ -1,0 +1,282 @@
+// Bodies through the elements, against closed forms; light and bodies agree; tick independence.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "scene/load.h"
+#include "scene/mesh.h"
+#include "sim/simulation.h"
+#include "space/laws.h"
+#include "space/ray_path.h"
+
+namespace bolyai {
+namespace {
+
+const std::filesystem::path kSource = BOLYAI_SOURCE_DIR;
+const glm::dvec3 kForward(0, 0, -1), kBackward(0, 0, 1);
+
+// A scene with its Embree scene and body space, loaded once per test.
+struct World {
+    Scene scene;
+    std::unique_ptr<RayScene> rays;
+    std::unique_ptr<BodySpace> space;
+
+    explicit World(Scene s) : scene(std::move(s)) {
+        rays = std::make_unique<RayScene>(scene);
+        space = std::make_unique<BodySpace>(scene, *rays);
+    }
+    static World thesis(const std::string& name) {
+        auto scene = load_scene(kSource / "scenes/thesis" / name);
+        EXPECT_TRUE(scene.ok()) << scene.error();
+        return World(std::move(scene.value()));
+    }
+};
+
+// In degrees; atan2 of the relative rotation's parts stays accurate near zero, where acos of
+// a dot product near 1 loses half the digits.
+double angle_between(const glm::dquat& a, const glm::dquat& b) {
+    glm::dquat r = glm::conjugate(a) * b;
+    return glm::degrees(2 * std::atan2(glm::length(glm::dvec3(r.x, r.y, r.z)), std::abs(r.w)));
+}
+
+TEST(Body, ThesisPortalMovesTheBodyByExitMinusCentre) {
+    World world = World::thesis("1-3d-portal.json");
+    BodyState body = world.space->at({-150, 0, 400}, 0, 0);
+    MoveResult moved = world.space->move(body, kForward, 600);
+    ASSERT_EQ(moved.crossings.size(), 1u);
+    EXPECT_EQ(moved.crossings[0].kind, Crossing::Kind::Portal);
+    EXPECT_NEAR(moved.crossings[0].fraction, 200.0 / 600, 1e-12);
+    // 600 units along -z, shifted by e - c = (0, 0, -550).
+    EXPECT_NEAR(glm::length(body.eye - glm::dvec3(-150, 0, 400 - 600 - 550)), 0, 1e-9);
+    EXPECT_NEAR(angle_between(body.frame, glm::dquat(1, 0, 0, 0)), 0, 1e-9);
+}
+
+// Two rooms joined by a two-way portal that turns 90 degrees about y and doubles sizes.
+Scene turning_portal_scene() {
+    Scene scene;
+    scene.materials.push_back({});
+    scene.objects.push_back({"floor", make_quad({-3000, -200, -3000}, {3000, -200, 3000}, 1, true, 0), 0});
+    Portal door;
+    door.name = "door";
+    door.mesh = make_quad({-60, -100, -300}, {60, 100, -300}, 2, true, 0);
+    door.transform.rotation = glm::angleAxis(glm::radians(90.0), glm::dvec3(0, 1, 0));
+    door.transform.scale = 2;
+    door.transform.translation = {1000, 0, 0};
+    door.twin = 1;
+    Portal back;
+    back.name = "back";
+    back.mesh = door.mesh;
+    for (auto& v : back.mesh.positions) v = glm::vec3(door.transform.apply_point(glm::dvec3(v)));
+    back.transform = door.transform.inverse();
+    back.twin = 0;
+    scene.portals = {door, back};
+    return scene;
+}
+
+TEST(Body, RotatedScalingPortalTurnsScalesAndReturns) {
+    World world(turning_portal_scene());
+    const Similarity& m = world.scene.portals[0].transform;
+    BodyState start = world.space->at({10, 0, 0}, 0, 0);
+    BodyState body = start;
+    MoveResult through = world.space->move(body, kForward, 500);
+    ASSERT_EQ(through.crossings.size(), 1u);
+    // 300 units to the door, then 200 own units at scale 2 = 400 world units along R(-z).
+    glm::dvec3 expected = m.apply_point({10, 0, -300}) + (m.rotation * kForward) * 400.0;
+    EXPECT_NEAR(glm::length(body.eye - expected), 0, 1e-9);
+    EXPECT_NEAR(body.scale, 2, 1e-12);
+    EXPECT_NEAR(angle_between(body.frame, m.rotation), 0, 1e-9);
+    // Turn round, walk back through the twin and turn round again: back at the start.
+    world.space->turn(body, 180, 0);
+    MoveResult back = world.space->move(body, kForward, 500);
+    ASSERT_EQ(back.crossings.size(), 1u);
+    EXPECT_EQ(back.crossings[0].index, 1);
+    world.space->turn(body, 180, 0);
+    EXPECT_NEAR(glm::length(body.eye - start.eye), 0, 1e-9);
+    EXPECT_NEAR(body.scale, 1, 1e-12);
+    EXPECT_NEAR(angle_between(body.frame, start.frame), 0, 1e-6);
+}
+
+TEST(Body, CompressedAndStretchedTunnelsAgreeWithLight) {
+    for (const char* name : {"4-compressed-tunnel.json", "5-expanded-tunnel.json"}) {
+        SCOPED_TRACE(name);
+        World world = World::thesis(name);
+        const Region& region = world.scene.regions[0];
+        double sigma = region.warped.compressed ? 1 : -1, i = region.warped.intensity;
+        const double length = 590, speed = world.scene.walk_speed;
+        BodyState start = world.space->at({650, 0, 100}, 0, 0);
+        std::vector<InputEvent> walk = {{InputEvent::Type::Key, 0, 'w', true}};
+        double expected_inside = length / ((1 + sigma * i) * speed);
+        Simulation simulation = replay(world.scene, *world.space, walk, 120, 105 / speed + expected_inside + 0.1, &start);
+        ASSERT_GE(simulation.crossings().size(), 2u);
+        double entered = simulation.crossings()[0].time, left = simulation.crossings()[1].time;
+        EXPECT_NEAR(entered, 105 / speed, 1e-9);
+        EXPECT_NEAR(left - entered, expected_inside, 1e-9);
+
+        // Light cast along the axis from just inside reaches the far end after the intended
+        // distance the body needs to get there: the same law.
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        glm::vec3 inside(650, 0, -6);
+        PathEnd ray = trace_light_path(world.scene, *world.rays, {inside, {0, 0, -1}, warped_region_at(world.scene, inside), 1},
+                                       16, context);
+        EXPECT_EQ(ray.kind, PathEnd::Kind::Sky);  // level with the eye, out of the far end
+        BodyState body = world.space->at(glm::dvec3(inside), 0, 0);
+        ASSERT_EQ(body.warped_region, 0);
+        const double needed = 589 / (1 + sigma * i);
+        MoveResult moved = world.space->move(body, kForward, needed + 10);
+        ASSERT_FALSE(moved.crossings.empty());
+        double body_distance = moved.crossings[0].fraction * (needed + 10);
+        EXPECT_NEAR(body_distance, needed, 1e-9);
+        EXPECT_NEAR(ray.intended_distance, body_distance, 1e-4 * needed);  // float rays
+    }
+}
+
+TEST(Body, ScalingRegionForwardBackAndTenThousandRoundTrips) {
+    World world = World::thesis("6-shrinking-tunnel.json");
+    const double f = 0.3;
+    BodyState body = world.space->at({650, 0, 100}, 0, 0);
+    // Shrinking on the way, the body needs (1 - 1/f) L / ln f = 755.9 own units for the 390
+    // world units inside; 2000 take it through and 341 world units beyond, and back again.
+    world.space->move(body, kForward, 2000);
+    EXPECT_NEAR(body.scale, f, 1e-12);
+    EXPECT_NEAR(body.eye.y, -200 + f * 200, 1e-9);
+    world.space->move(body, kBackward, 2000);
+    EXPECT_NEAR(body.scale, 1, 1e-12);
+    EXPECT_NEAR(body.eye.z, 100, 1e-9);
+    for (int trip = 0; trip < 10000; ++trip) {
+        world.space->move(body, kForward, 2000);
+        world.space->move(body, kBackward, 2000);
+    }
+    EXPECT_LT(std::abs(body.scale - 1), 1e-12);
+    EXPECT_NEAR(body.eye.y, 0, 1e-9);
+    EXPECT_NEAR(body.eye.z, 100, 1e-6);
+}
+
+TEST(Body, GrowingPastTheCeilingIsRefused) {
+    World world = World::thesis("6-shrinking-tunnel.json");
+    // Enter from the far end walking against the axis: the body grows.
+    BodyState body = world.space->at({650, 0, -500}, 180, 0);
+    MoveResult moved = world.space->move(body, kForward, 1000);
+    EXPECT_EQ(moved.stop, MoveStop::Ceiling);
+    EXPECT_GT(body.scale, 1.5);
+    EXPECT_LE(body.eye.y, 205);
+    EXPECT_FALSE(world.space->overlaps_solid(body.eye, world.space->radius(body)));
+}
+
+TEST(Body, RotatingTunnelRollsHalfATurn) {
+    World world = World::thesis("7-rotating-tunnel.json");
+    BodyState body = world.space->at({650, 0, 100}, 0, 0);
+    world.space->move(body, kForward, 800);
+    glm::dquat expected = glm::angleAxis(glm::radians(180.0), glm::dvec3(0, 0, 1));
+    EXPECT_NEAR(angle_between(body.frame, expected), 0, 1e-6);
+    EXPECT_NEAR(body.eye.z, 100 - 800, 1e-6);  // rolling about the heading keeps it
+}
+
+TEST(Body, RotatingTunnel2YawsThreeHundredDegreesPerRegion) {
+    World world = World::thesis("8-rotating-tunnel-2.json");
+    ASSERT_EQ(world.scene.regions.size(), 2u);
+    // Turning changes the heading, so the body curves and slides along the tunnel's walls; the
+    // law ties the turn to axial distance whatever the path: 300 degrees per 590 units along each
+    // region's axis, both about the body's own y axis, so the two add.
+    BodyState body = world.space->at({750, 0, -300}, 0, 0);
+    const glm::dvec3 start = body.eye;
+    const glm::dquat start_frame = body.frame;
+    for (int leg = 0; leg < 8; ++leg) {
+        world.space->move(body, leg % 2 ? glm::dvec3(1, 0, 0) : kForward, 60);
+        ASSERT_EQ(body.body_regions.size(), 2u) << "left the regions on leg " << leg;
+        glm::dvec3 d = body.eye - start;
+        double along_first = glm::dot(glm::dvec3(0, 0, -1), d), along_second = glm::dot(glm::dvec3(-1, 0, 0), d);
+        double expected_deg = 300 * along_first / 590 + 300 * along_second / 590;
+        glm::dquat expected = start_frame * glm::angleAxis(glm::radians(expected_deg), glm::dvec3(0, 1, 0));
+        EXPECT_NEAR(angle_between(body.frame, expected), 0, 1e-6) << "leg " << leg;
+    }
+    // A whole region length along one axis alone is exactly the stated turn.
+    const Region& first = world.scene.regions[0];
+    glm::dquat turned = turn_after(first.rotating, glm::dquat(1, 0, 0, 0), 590);
+    EXPECT_NEAR(angle_between(turned, glm::angleAxis(glm::radians(300.0), glm::dvec3(0, 1, 0))), 0, 1e-9);
+}
+
+}  // namespace
+}  // namespace bolyai
+
+namespace bolyai {
+namespace {
+
+struct ThesisPath {
+    const char* scene;
+    glm::dvec3 start;
+    double yaw_deg;
+    double seconds;
+};
+
+// Each path goes through its scene's element; the inputs turn and strafe on the way.
+const ThesisPath kThesisPaths[] = {
+    {"1-3d-portal.json", {-150, 0, 400}, 0, 3},
+    {"2-simple-portal.json", {0, 0, 0}, 0, 3},
+    {"3-infinite-tunnel.json", {0, 0, 0}, 0, 10},
+    {"4-compressed-tunnel.json", {650, 0, 300}, 0, 4},
+    {"5-expanded-tunnel.json", {650, 0, 300}, 0, 6},
+    {"6-shrinking-tunnel.json", {650, 0, 300}, 0, 6},
+    {"7-rotating-tunnel.json", {650, 0, 300}, 0, 6},
+    {"8-rotating-tunnel-2.json", {750, 0, 300}, 0, 6},
+};
+
+std::vector<InputEvent> path_inputs(double seconds) {
+    using T = InputEvent::Type;
+    return {
+        {T::Key, 0, 'w', true},
+        {T::Mouse, 0.37 * seconds, 0, false, 15, 5},
+        {T::Key, 0.5 * seconds, 'a', true},
+        {T::Key, 0.6 * seconds, 'a', false},
+        {T::Mouse, 0.71 * seconds, 0, false, -30, -5},
+        {T::Key, seconds, 'w', false},
+    };
+}
+
+TEST(Body, TickIndependenceOnPathsThroughEveryElement) {
+    for (const ThesisPath& path : kThesisPaths) {
+        SCOPED_TRACE(path.scene);
+        World world = World::thesis(path.scene);
+        BodyState start = world.space->at(path.start, path.yaw_deg, 0);
+        auto inputs = path_inputs(path.seconds);
+        Simulation reference = replay(world.scene, *world.space, inputs, 1000, -1, &start);
+        EXPECT_FALSE(reference.crossings().empty()) << "the path should cross the element";
+        const double scene_size = 2000;  // the thesis scenes' extent
+        for (double hz : {10.0, 30.0, 60.0, 144.0}) {
+            Simulation run = replay(world.scene, *world.space, inputs, hz, -1, &start);
+            EXPECT_LT(glm::length(run.body().eye - reference.body().eye), 1e-6 * scene_size) << hz << " Hz";
+            EXPECT_NEAR(run.body().scale, reference.body().scale, 1e-9) << hz << " Hz";
+            EXPECT_LT(angle_between(run.body().frame, reference.body().frame), glm::degrees(1e-6)) << hz << " Hz";  // 1e-6 rad
+            EXPECT_EQ(run.crossings().size(), reference.crossings().size()) << hz << " Hz";
+        }
+    }
+}
+
+class RandomSteps : public ::testing::TestWithParam<ThesisPath> {};
+
+TEST_P(RandomSteps, NeverEndInsideAWallOrNaN) {
+    const ThesisPath& path = GetParam();
+    std::mt19937 random(12345);
+    std::uniform_real_distribution<double> unit(-1, 1), tick(0.001, 0.5), chance(0, 1);
+    World world = World::thesis(path.scene);
+    BodyState body = world.space->at(path.start, path.yaw_deg, 0);
+    for (int step = 0; step < 100000; ++step) {
+        if (chance(random) < 0.2) world.space->turn(body, 90 * unit(random), 30 * unit(random));
+        if (chance(random) < 0.01) body.mode = body.mode == MoveMode::Walk ? MoveMode::Fly : MoveMode::Walk;
+        glm::dvec3 direction(unit(random), unit(random), unit(random));
+        if (glm::length(direction) == 0) continue;
+        world.space->move(body, glm::normalize(direction), world.scene.walk_speed * tick(random));
+        ASSERT_TRUE(std::isfinite(body.eye.x + body.eye.y + body.eye.z + body.scale)) << "step " << step;
+        ASSERT_NEAR(glm::length(body.frame), 1, 1e-12);
+        // A shade under the radius: contacts stop the sphere a hair (1e-9 r) short.
+        ASSERT_FALSE(world.space->overlaps_solid(body.eye, world.space->radius(body) * (1 - 1e-6))) << "step " << step;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisScenes, RandomSteps, ::testing::ValuesIn(kThesisPaths),
+                         [](const ::testing::TestParamInfo<ThesisPath>& info) {
+                             return "scene" + std::to_string(info.index + 1);
+                         });
+
+}  // namespace
+}  // namespace bolyai
