@@ -1,6 +1,7 @@
 // Bodies through the elements, against closed forms; light and bodies agree; tick independence.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "scene/load.h"
@@ -209,7 +210,7 @@ struct ThesisPath {
     double seconds;
 };
 
-// Each path goes through its scene's element; the inputs turn and strafe on the way.
+// Each path goes through its scene's elements; the inputs turn and strafe on the way.
 const ThesisPath kThesisPaths[] = {
     {"1-3d-portal.json", {-150, 0, 400}, 0, 3},
     {"2-simple-portal.json", {0, 0, 0}, 0, 3},
@@ -219,6 +220,9 @@ const ThesisPath kThesisPaths[] = {
     {"6-shrinking-tunnel.json", {650, 0, 300}, 0, 6},
     {"7-rotating-tunnel.json", {650, 0, 300}, 0, 6},
     {"8-rotating-tunnel-2.json", {750, 0, 300}, 0, 6},
+    {"../showcase/door-onto-ceiling.json", {0, 0, 300}, 0, 6},
+    {"../showcase/small-door-giant-room.json", {0, 0, 100}, 0, 6},
+    {"../showcase/bigger-inside.json", {0, 0, 400}, 0, 12},
 };
 
 std::vector<InputEvent> path_inputs(double seconds) {
@@ -275,7 +279,9 @@ TEST_P(RandomSteps, NeverEndInsideAWallOrNaN) {
 
 INSTANTIATE_TEST_SUITE_P(ThesisScenes, RandomSteps, ::testing::ValuesIn(kThesisPaths),
                          [](const ::testing::TestParamInfo<ThesisPath>& info) {
-                             return "scene" + std::to_string(info.index + 1);
+                             std::string stem = std::filesystem::path(info.param.scene).stem().string();
+                             std::replace(stem.begin(), stem.end(), '-', '_');
+                             return stem;
                          });
 
 }  // namespace
