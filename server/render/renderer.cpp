@@ -101,11 +101,12 @@ glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float foot
 }
 
 glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
-                          int warped_region) const {
+                          int warped_region, int max_portal_depth) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    PathEnd end = trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, scene_.max_portal_depth, context);
+    int depth = max_portal_depth < 0 ? scene_.max_portal_depth : max_portal_depth;
+    PathEnd end = trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, depth, context);
     if (end.kind == PathEnd::Kind::Sky) return sky_.lookup(end.direction);
     if (end.kind == PathEnd::Kind::Exhausted) return scene_.exhausted_colour;
 
@@ -154,7 +155,7 @@ Image8 Renderer::render(const Camera& camera, const RenderSettings& settings) co
                         jy = (float(s / strata % strata) + hash_to_unit(key * 2 + 1)) / strata;
                     }
                     glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + jx, y + jy, width, height, tan_half_fov));
-                    sum += trace(origin, d, footprint, settings.shading, eye_region);
+                    sum += trace(origin, d, footprint, settings.shading, eye_region, settings.max_portal_depth);
                 }
                 glm::vec3 colour = sum / float(spp);
                 std::uint8_t* out = image.at(x, y);

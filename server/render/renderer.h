@@ -21,6 +21,7 @@ struct RenderSettings {
     int width = 800, height = 600;
     Shading shading = Shading::Phong;
     int samples_per_pixel = 1;  // 1: the pixel centre; more: stratified jitter
+    int max_portal_depth = -1;  // portal crossings per ray; -1: the scene's own limit
 };
 
 class Renderer {
@@ -33,7 +34,7 @@ public:
     // through portals and warped regions; footprint is the world size of a pixel at unit
     // distance (drives texture filtering); warped_region is the one containing origin, or -1.
     glm::vec3 trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
-                    int warped_region = -1) const;
+                    int warped_region = -1, int max_portal_depth = -1) const;
 
 private:
     struct Hit {
