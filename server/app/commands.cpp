@@ -11,6 +11,7 @@
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
+#include "net/server.h"
 #include "sim/simulation.h"
 
 namespace bolyai {
@@ -248,6 +249,27 @@ void add_simulate(CLI::App& app) {
     });
 }
 
+void add_serve(CLI::App& app) {
+    auto config = std::make_shared<ServerConfig>();
+    auto* cmd = app.add_subcommand("serve", "Serve the browser client and stream the scenes over WebSocket");
+    cmd->add_option("--host", config->host, "Address to listen on")->capture_default_str();
+    cmd->add_option("--port", config->port, "Port for HTTP and WebSocket")->check(CLI::Range(1, 65535))->capture_default_str();
+    cmd->add_option("--scenes", config->scenes, "Folder of scene files (searched recursively)")->capture_default_str();
+    cmd->add_option("--web", config->web, "The built client (web/dist)")->capture_default_str();
+    cmd->add_option("--default-scene", config->default_scene, "Scene id new rooms start with")->capture_default_str();
+    cmd->add_option("--max-width", config->max_width, "Largest stream width")->check(CLI::Range(16, 8192))->capture_default_str();
+    cmd->add_option("--max-height", config->max_height, "Largest stream height")->check(CLI::Range(16, 8192))->capture_default_str();
+    cmd->add_option("--jpeg-quality", config->jpeg_quality, "1..100")->check(CLI::Range(1, 100))->capture_default_str();
+    cmd->add_option("--tick", config->tick_hz, "Simulation ticks per second")->check(CLI::Range(10, 1000))->capture_default_str();
+    cmd->add_option("--refine-samples", config->refine_samples, "Samples per pixel a still view is refined to")
+        ->check(CLI::Range(1, 1024))
+        ->capture_default_str();
+    cmd->add_option("--max-viewers-per-room", config->max_viewers_per_room)->check(CLI::Range(1, 1000))->capture_default_str();
+    cmd->add_option("--max-rooms", config->max_rooms)->check(CLI::Range(1, 10000))->capture_default_str();
+    cmd->add_option("--max-viewers", config->max_viewers)->check(CLI::Range(1, 100000))->capture_default_str();
+    cmd->callback([config] { g_exit_code = run_server(*config); });
+}
+
 }  // namespace
 
 void add_commands(CLI::App& app) {
@@ -256,6 +278,7 @@ void add_commands(CLI::App& app) {
     add_compare(app);
     add_import_thesis(app);
     add_simulate(app);
+    add_serve(app);
 }
 
 int exit_code() { return g_exit_code; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include "render/colour.h"
 #include "render/ray_offset.h"
@@ -31,6 +32,17 @@ float hash_to_unit(std::uint32_t x) {
     x *= 0x846ca68bU;
     x ^= x >> 16;
     return float(x >> 8) * (1.0f / 16777216.0f);
+}
+
+// Where in pixel (x, y) sample s looks: the centre first, then Roberts' R2 sequence shifted by a
+// per-pixel hash, which spreads any number of samples evenly, so progressive refinement can add
+// samples a few at a time.
+glm::vec2 sample_position(int x, int y, int s) {
+    if (s == 0) return {0.5f, 0.5f};
+    constexpr float kA1 = 0.7548776662466927f, kA2 = 0.5698402909980532f;  // 1/g, 1/g^2 for g^3 = g + 1
+    std::uint32_t key = std::uint32_t(y) * 65521u + std::uint32_t(x);
+    float u = 0.5f + kA1 * float(s) + hash_to_unit(key * 2u), v = 0.5f + kA2 * float(s) + hash_to_unit(key * 2u + 1u);
+    return {u - std::floor(u), v - std::floor(v)};
 }
 
 }  // namespace
@@ -101,14 +113,22 @@ glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float foot
 }
 
 glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
-                          int warped_region, int max_portal_depth) const {
+                          int warped_region, int max_portal_depth, std::span<const Avatar> avatars) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     int depth = max_portal_depth < 0 ? scene_.max_portal_depth : max_portal_depth;
-    PathEnd end = trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, depth, context);
+    PathEnd end = trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, depth, context, avatars);
     if (end.kind == PathEnd::Kind::Sky) return sky_.lookup(end.direction);
     if (end.kind == PathEnd::Kind::Exhausted) return scene_.exhausted_colour;
+    if (end.kind == PathEnd::Kind::Avatar) {
+        // A shaded sphere in the viewer's colour, lit by the lights where it stands.
+        static const Material kAvatarSkin{"avatar", glm::vec3(1), -1, 1, 0.9f, 0.4f, 30};
+        Material skin = kAvatarSkin;
+        skin.albedo = avatars[end.avatar].colour;
+        Hit hit{end.position, end.normal, glm::vec2(0), end.apparent_distance * end.scale, &skin, 0};
+        return shade(hit, end.direction, footprint, shading);
+    }
 
     const Surface& surface = rays_.surface(end.geometry);
     const SceneObject& object = scene_.objects[surface.index];
@@ -128,9 +148,9 @@ glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, f
     return shade(hit, end.direction, footprint, shading);
 }
 
-Image8 Renderer::render(const Camera& camera, const RenderSettings& settings) const {
+void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                          int first_sample, int samples, std::vector<glm::vec3>& sums) const {
     const int width = settings.width, height = settings.height;
-    const int spp = std::max(1, settings.samples_per_pixel);
     const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
     const float footprint = 2 * tan_half_fov / float(height);
     const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
@@ -138,31 +158,39 @@ Image8 Renderer::render(const Camera& camera, const RenderSettings& settings) co
     // A viewer whose eye is inside a warped region sends its primary rays already warped.
     const int eye_region = warped_region_at(scene_, origin);
     const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
-    // Stratified jitter on a sqrt(spp) grid (rounded up) keeps samples spread over the pixel.
-    const int strata = int(std::ceil(std::sqrt(float(spp))));
+    sums.resize(std::size_t(width) * height, glm::vec3(0));
 
-    Image8 image(width, height, 3);
     ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
         int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
         for (int y = y0; y < std::min(y0 + kTileSize, height); ++y)
             for (int x = x0; x < std::min(x0 + kTileSize, width); ++x) {
                 glm::vec3 sum(0);
-                for (int s = 0; s < spp; ++s) {
-                    float jx = 0.5f, jy = 0.5f;
-                    if (spp > 1) {
-                        std::uint32_t key = (std::uint32_t(y) * 65521u + std::uint32_t(x)) * 977u + std::uint32_t(s);
-                        jx = (float(s % strata) + hash_to_unit(key * 2)) / strata;
-                        jy = (float(s / strata % strata) + hash_to_unit(key * 2 + 1)) / strata;
-                    }
-                    glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + jx, y + jy, width, height, tan_half_fov));
-                    sum += trace(origin, d, footprint, settings.shading, eye_region, settings.max_portal_depth);
+                for (int s = first_sample; s < first_sample + samples; ++s) {
+                    glm::vec2 at = sample_position(x, y, s);
+                    glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + at.x, y + at.y, width, height, tan_half_fov));
+                    sum += trace(origin, d, footprint, settings.shading, eye_region, settings.max_portal_depth, avatars);
                 }
-                glm::vec3 colour = sum / float(spp);
-                std::uint8_t* out = image.at(x, y);
-                out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
+                sums[std::size_t(y) * width + x] += sum;
             }
     });
+}
+
+Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int height) {
+    Image8 image(width, height, 3);
+    const float scale = 1.0f / float(std::max(1, samples));
+    for (std::size_t p = 0; p < sums.size(); ++p) {
+        glm::vec3 colour = sums[p] * scale;
+        std::uint8_t* out = &image.pixels[p * 3];
+        out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
+    }
     return image;
+}
+
+Image8 Renderer::render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars) const {
+    std::vector<glm::vec3> sums;
+    int samples = std::max(1, settings.samples_per_pixel);
+    accumulate(camera, settings, avatars, 0, samples, sums);
+    return resolve(sums, samples, settings.width, settings.height);
 }
 
 }  // namespace bolyai

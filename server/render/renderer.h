@@ -4,10 +4,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "image/image.h"
 #include "render/camera.h"
+#include "space/ray_path.h"
 #include "space/ray_scene.h"
 #include "render/sky.h"
 #include "render/texture.h"
@@ -24,17 +26,24 @@ struct RenderSettings {
     int max_portal_depth = -1;  // portal crossings per ray; -1: the scene's own limit
 };
 
+// The average of accumulated sums as an sRGB image.
+Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int height);
+
 class Renderer {
 public:
     // The scene must outlive the renderer.
     explicit Renderer(const Scene& scene);
 
-    Image8 render(const Camera& camera, const RenderSettings& settings) const;
+    Image8 render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars = {}) const;
+    // Adds samples more samples per pixel (numbers first_sample on: sample 0 is the pixel
+    // centre) to sums, linear RGB, resized to width*height if empty. For progressive refinement.
+    void accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                    int first_sample, int samples, std::vector<glm::vec3>& sums) const;
     // Linear radiance of the light arriving at origin from the unit direction, along its path
     // through portals and warped regions; footprint is the world size of a pixel at unit
     // distance (drives texture filtering); warped_region is the one containing origin, or -1.
     glm::vec3 trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
-                    int warped_region = -1, int max_portal_depth = -1) const;
+                    int warped_region = -1, int max_portal_depth = -1, std::span<const Avatar> avatars = {}) const;
 
 private:
     struct Hit {

@@ -7,8 +7,10 @@ namespace bolyai {
 Simulation::Simulation(const Scene& scene, const BodySpace& space)
     : Simulation(scene, space, space.start()) {}
 
-Simulation::Simulation(const Scene& scene, const BodySpace& space, const BodyState& start)
-    : scene_(scene), space_(space), body_(start) {}
+Simulation::Simulation(const Scene& scene, const BodySpace& space, const BodyState& start, double start_time)
+    : scene_(scene), space_(space), body_(start), time_(start_time) {}
+
+bool Simulation::moving() const { return glm::length(held_direction()) > 0; }
 
 glm::dvec3 Simulation::held_direction() const {
     // Body frame: x right, -z forward.

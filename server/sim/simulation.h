@@ -22,10 +22,11 @@ struct TimedCrossing {
 class Simulation {
 public:
     Simulation(const Scene& scene, const BodySpace& space);
-    Simulation(const Scene& scene, const BodySpace& space, const BodyState& start);
+    Simulation(const Scene& scene, const BodySpace& space, const BodyState& start, double start_time = 0);
 
     void apply(const InputEvent& event);  // at the current time
     void advance_to(double time);         // moves with the keys held now
+    bool moving() const;                  // a movement key is held
 
     const BodyState& body() const { return body_; }
     double time() const { return time_; }

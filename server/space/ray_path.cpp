@@ -1,6 +1,7 @@
 #include "space/ray_path.h"
 
 #include <limits>
+#include <optional>
 
 #include "render/ray_offset.h"
 #include "scene/mesh.h"
@@ -53,6 +54,30 @@ glm::vec3 leave_surface(const glm::vec3& point, const glm::vec3& surface_normal,
     return offset_ray_origin(point, glm::dot(surface_normal, velocity) >= 0 ? surface_normal : -surface_normal);
 }
 
+struct AvatarHit {
+    int index;
+    float t;
+};
+
+// The nearest sphere the segment's ray enters before t_max (in the ray's own units).
+std::optional<AvatarHit> nearest_avatar(std::span<const Avatar> avatars, const Segment& segment, float t_max) {
+    std::optional<AvatarHit> nearest;
+    const glm::vec3& d = segment.velocity;
+    float a = glm::dot(d, d);
+    for (std::size_t i = 0; i < avatars.size(); ++i) {
+        glm::vec3 m = segment.origin - avatars[i].centre;
+        float b = glm::dot(m, d), c = glm::dot(m, m) - avatars[i].radius * avatars[i].radius;
+        if (c > 0 && b > 0) continue;  // outside and moving away
+        float discriminant = b * b - a * c;
+        if (discriminant < 0) continue;
+        float t = (-b - std::sqrt(discriminant)) / a;
+        if (t < 0) continue;  // starting inside one: seen from within, it is not drawn
+        float limit = nearest ? nearest->t : t_max;
+        if (t < limit) nearest = AvatarHit{int(i), t};
+    }
+    return nearest;
+}
+
 }  // namespace
 
 int warped_region_at(const Scene& scene, const glm::vec3& point) {
@@ -67,7 +92,7 @@ int warped_region_at(const Scene& scene, const glm::vec3& point) {
 }
 
 PathEnd trace_light_path(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
-                         RTCIntersectContext& context) {
+                         RTCIntersectContext& context, std::span<const Avatar> avatars) {
     PathEnd end;
     glm::vec3 intended = start.direction;
     int region = start.warped_region;
@@ -79,7 +104,21 @@ PathEnd trace_light_path(const Scene& scene, const RayScene& rays, const RayStar
     const int boundary_limit = boundary_crossing_limit(scene, max_portal_crossings);
     for (int boundary_crossings = 0;;) {
         RTCRayHit query;
-        if (!intersect(rays, segment, context, query)) {
+        bool hit_surface = intersect(rays, segment, context, query);
+        float surface_t = hit_surface ? query.ray.tfar : std::numeric_limits<float>::infinity();
+        if (auto avatar = nearest_avatar(avatars, segment, surface_t)) {
+            glm::vec3 point = segment.origin + segment.velocity * avatar->t;
+            float length = glm::length(point - segment.from);
+            apparent += length / scale;
+            end.intended_distance += length / glm::length(segment.velocity);
+            end.kind = PathEnd::Kind::Avatar;
+            end.avatar = avatar->index;
+            end.position = point;
+            end.normal = glm::normalize(point - avatars[avatar->index].centre);
+            end.direction = glm::normalize(segment.velocity);
+            break;
+        }
+        if (!hit_surface) {
             end.kind = PathEnd::Kind::Sky;
             end.direction = glm::normalize(segment.velocity);
             break;

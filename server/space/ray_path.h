@@ -3,6 +3,8 @@
 // solid, leaves the scene, or runs out of portal crossings.
 #pragma once
 
+#include <span>
+
 #include <embree3/rtcore.h>
 
 #include "scene/scene.h"
@@ -17,11 +19,20 @@ struct RayStart {
     float scale = 1;
 };
 
+// Another viewer's body as light sees it: a sphere, met wherever paths go, through portals too.
+struct Avatar {
+    glm::vec3 centre;
+    float radius;
+    glm::vec3 colour{0.8f};  // for shading; light paths only meet it
+};
+
 struct PathEnd {
-    enum class Kind { Solid, Sky, Exhausted } kind = Kind::Sky;
+    enum class Kind { Solid, Avatar, Sky, Exhausted } kind = Kind::Sky;
     glm::vec3 position{0};    // Solid: the hit point, from the triangle's own coordinates
     glm::vec3 direction{0};   // unit direction of travel at the end (sky lookup, shading)
     unsigned geometry = RTC_INVALID_GEOMETRY_ID, primitive = 0;
+    int avatar = -1;          // Avatar: which one
+    glm::vec3 normal{0};      // Avatar: the sphere's outward normal at the hit
     float u = 0, v = 0;       // barycentrics of the hit
     // Distance as it appears to the viewer: world length of each segment divided by the ray's
     // scale on it, times the final scale, gives the world size of a pixel's footprint.
@@ -38,6 +49,6 @@ struct PathEnd {
 int warped_region_at(const Scene& scene, const glm::vec3& point);
 
 PathEnd trace_light_path(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
-                         RTCIntersectContext& context);
+                         RTCIntersectContext& context, std::span<const Avatar> avatars = {});
 
 }  // namespace bolyai

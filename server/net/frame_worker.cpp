@@ -1,0 +1,73 @@
+#include "net/frame_worker.h"
+
+#include <chrono>
+
+namespace bolyai {
+
+FrameWorker::FrameWorker(std::function<void(FrameResult)> deliver)
+    : deliver_(std::move(deliver)), thread_([this] { run(); }) {}
+
+FrameWorker::~FrameWorker() {
+    {
+        std::lock_guard lock(mutex_);
+        stopping_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+}
+
+void FrameWorker::submit(FrameJob job) {
+    {
+        std::lock_guard lock(mutex_);
+        jobs_.push_back(std::move(job));
+    }
+    wake_.notify_one();
+}
+
+void FrameWorker::run() {
+    using clock = std::chrono::steady_clock;
+    for (;;) {
+        FrameJob job;
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
+            if (stopping_) return;
+            job = std::move(jobs_.front());
+            jobs_.pop_front();
+        }
+        auto start = clock::now();
+        if (job.first_sample == 0) job.sums->clear();
+        job.scene->renderer.accumulate(job.camera, job.settings, job.avatars, job.first_sample, job.samples, *job.sums);
+        int total = job.first_sample + job.samples;
+        Image8 image = resolve(*job.sums, total, job.settings.width, job.settings.height);
+        auto rendered = clock::now();
+
+        FrameResult result;
+        result.viewer = job.viewer;
+        result.version = job.version;
+        result.samples = total;
+        protocol::FrameHeader& header = job.header;
+        header.width = std::uint16_t(job.settings.width);
+        header.height = std::uint16_t(job.settings.height);
+        header.samples = std::uint32_t(total);
+        header.flags = std::uint16_t((job.first_sample > 0 ? protocol::kFlagRefined : 0) |
+                                     (total >= job.sample_limit ? protocol::kFlagFinal : 0));
+        result.message.resize(protocol::kFrameHeaderSize);
+        if (!encoder_.encode(image, job.jpeg_quality, result.message)) {
+            result.message.clear();  // delivered empty: the viewer is free for its next frame
+            deliver_(std::move(result));
+            continue;
+        }
+        auto encoded = clock::now();
+        using us = std::chrono::microseconds;
+        header.render_us = std::uint32_t(std::chrono::duration_cast<us>(rendered - start).count());
+        header.encode_us = std::uint32_t(std::chrono::duration_cast<us>(encoded - rendered).count());
+        auto bytes = protocol::encode_frame_header(header);
+        std::copy(bytes.begin(), bytes.end(), result.message.begin());
+        result.render_ms = header.render_us / 1000.0;
+        result.encode_ms = header.encode_us / 1000.0;
+        deliver_(std::move(result));
+    }
+}
+
+}  // namespace bolyai

@@ -1,0 +1,62 @@
+// Renders and encodes frames off the network thread: one job at a time, each spread over all
+// cores by the renderer, so viewers are served in the order their frames became due.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "encode/jpeg.h"
+#include "net/protocol.h"
+#include "scene/catalog.h"
+
+namespace bolyai {
+
+struct FrameJob {
+    int viewer = 0;
+    std::uint64_t version = 0;  // of the viewer's view this frame shows
+    std::shared_ptr<const LoadedScene> scene;
+    Camera camera;
+    RenderSettings settings;
+    std::vector<Avatar> avatars;
+    int first_sample = 0, samples = 1;  // first_sample 0: a fresh image; more: refinement
+    int sample_limit = 1;                // the refinement is final when it reaches this
+    std::shared_ptr<std::vector<glm::vec3>> sums;  // the viewer's accumulation, owned by its job
+    protocol::FrameHeader header;        // id and input seq filled in; the rest by the worker
+    int jpeg_quality = 80;
+};
+
+struct FrameResult {
+    int viewer = 0;
+    std::uint64_t version = 0;
+    int samples = 0;  // accumulated in this image
+    std::vector<std::uint8_t> message;  // header + JPEG, ready to send
+    double render_ms = 0, encode_ms = 0;
+};
+
+class FrameWorker {
+public:
+    // deliver is called on the worker thread with each finished frame.
+    explicit FrameWorker(std::function<void(FrameResult)> deliver);
+    ~FrameWorker();
+
+    void submit(FrameJob job);
+
+private:
+    void run();
+
+    std::function<void(FrameResult)> deliver_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    std::deque<FrameJob> jobs_;
+    bool stopping_ = false;
+    JpegEncoder encoder_;
+    std::thread thread_;
+};
+
+}  // namespace bolyai

@@ -1,0 +1,84 @@
+// The wire protocol (protocol/README.md): client messages parsed and validated into typed
+// values, server messages built, frame headers packed. No sockets here.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/input.h"
+
+namespace bolyai::protocol {
+
+constexpr int kVersion = 1;
+constexpr std::size_t kFrameHeaderSize = 32;
+constexpr std::size_t kMaxMessageBytes = 64 * 1024;
+constexpr int kMaxEventsPerInput = 64;
+constexpr double kMaxMouseCounts = 10000;
+constexpr int kMaxViewDimension = 16384;
+
+constexpr int kCloseTooLarge = 1009;  // the standard "message too big"
+// Close codes beyond the standard ones.
+constexpr int kCloseVersionMismatch = 4000;
+constexpr int kCloseTooManyBadMessages = 4001;
+constexpr int kCloseFlooding = 4002;
+constexpr int kCloseFull = 4003;
+
+struct Hello {
+    int protocol;
+};
+struct Join {
+    std::string room, scene;  // scene may be empty
+};
+struct View {
+    int width, height;
+    double dpr;
+};
+struct Input {
+    std::uint32_t seq;
+    std::vector<InputEvent> events;  // times are filled in by the receiver
+};
+struct SetShading {
+    bool phong;
+};
+struct Reset {};
+struct SelectScene {
+    std::string scene;
+};
+struct Ack {
+    std::uint32_t frame;
+};
+
+using ClientMessage = std::variant<Hello, Join, View, Input, SetShading, Reset, SelectScene, Ack>;
+
+struct ParseError {
+    std::string code;     // as in the protocol: not_json, bad_message, too_large
+    std::string message;  // for people
+};
+
+// Never throws; every rejection says which field and what was expected.
+std::variant<ClientMessage, ParseError> parse_client_message(std::string_view text);
+
+// Room names and scene ids: 1-64 characters of A-Z a-z 0-9 _ -, so they can never be paths.
+bool is_valid_name(std::string_view name);
+
+nlohmann::json error_message(const std::string& code, const std::string& message);
+
+struct FrameHeader {
+    std::uint16_t flags = 0;  // kFlagRefined, kFlagFinal
+    std::uint32_t frame_id = 0, last_input_seq = 0;
+    std::uint16_t width = 0, height = 0;
+    std::uint32_t render_us = 0, encode_us = 0, samples = 0;
+};
+constexpr std::uint16_t kFlagRefined = 1, kFlagFinal = 2;
+
+std::array<std::uint8_t, kFrameHeaderSize> encode_frame_header(const FrameHeader& header);
+// Rejects short input, a wrong magic and other versions.
+std::variant<FrameHeader, std::string> decode_frame_header(std::string_view bytes);
+
+}  // namespace bolyai::protocol

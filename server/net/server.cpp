@@ -1,0 +1,487 @@
+#include "net/server.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <map>
+#include <thread>
+
+#include <App.h>
+
+#include "net/frame_worker.h"
+#include "net/protocol.h"
+#include "net/static_files.h"
+#include "sim/room.h"
+
+namespace bolyai {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop_requested{false};
+
+void request_stop(int) { g_stop_requested = true; }
+
+struct SocketData {
+    int viewer = 0;
+};
+using Socket = uWS::WebSocket<false, true, SocketData>;
+
+// A viewer allowed this many unacknowledged frames: enough to keep the pipe full, few enough
+// that a slow viewer's queue cannot grow.
+constexpr int kMaxFramesInFlight = 2;
+// A socket holding more unsent bytes than this is not sent another frame yet.
+constexpr unsigned kMaxBufferedBytes = 1 << 20;
+// After this many bad messages a connection is closed.
+constexpr int kMaxBadMessages = 20;
+// Over the rate limit this long, a connection is closed as flooding.
+constexpr double kFloodSeconds = 2;
+
+struct Session {
+    Socket* socket = nullptr;
+    bool greeted = false;
+    std::string room;  // empty until joined
+    int width = 0, height = 0;
+    bool phong = true;
+    // Frames: the view's version counts changes; a frame shows one version.
+    std::uint64_t version = 1, shown_version = 0;
+    int samples_shown = 0;
+    bool job_pending = false;
+    std::uint32_t last_frame_id = 0, last_acked_id = 0;
+    std::shared_ptr<std::vector<glm::vec3>> sums = std::make_shared<std::vector<glm::vec3>>();
+    // Abuse control.
+    int bad_messages = 0;
+    double tokens = 0;
+    Clock::time_point last_refill = Clock::now(), flooding_since{}, last_rejected{};
+    bool flooding = false;
+    // Stats of the last second.
+    int frames_this_second = 0;
+    double render_ms = 0, encode_ms = 0;
+};
+
+class StreamServer {
+public:
+    StreamServer(const ServerConfig& config, SceneCatalog catalog)
+        : config_(config), catalog_(std::move(catalog)), files_(config.web), start_(Clock::now()),
+          worker_([this](FrameResult result) {
+              loop_->defer([this, result = std::move(result)]() mutable { deliver(std::move(result)); });
+          }) {}
+
+    int run() {
+        loop_ = uWS::Loop::get();
+        auto default_scene = catalog_.load(config_.default_scene);
+        if (!default_scene) {
+            std::fprintf(stderr, "default scene '%s': %s\n", config_.default_scene.c_str(), default_scene.error().c_str());
+            return 1;
+        }
+        uWS::App app;
+        app.get("/*", [this](auto* response, auto* request) { serve_file(response, request->getUrl()); });
+        app.ws<SocketData>("/ws", {
+                                      .compression = uWS::DISABLED,
+                                      // Above our own limit, so that an oversized message gets an error
+                                      // and close code 1009; beyond this, the layer just drops the connection.
+                                      .maxPayloadLength = unsigned(protocol::kMaxMessageBytes * 16),
+                                      .idleTimeout = 60,
+                                      .maxBackpressure = 64u << 20,  // we pace frames ourselves
+                                      .closeOnBackpressureLimit = false,
+                                      .resetIdleTimeoutOnSend = false,
+                                      .sendPingsAutomatically = true,
+                                      .maxLifetime = 0,
+                                      .upgrade = nullptr,
+                                      .open = [this](Socket* socket) { open(socket); },
+                                      .message = [this](Socket* socket, std::string_view text,
+                                                        uWS::OpCode opcode) { receive(socket, text, opcode); },
+                                      .dropped = nullptr,
+                                      .drain = [this](Socket* socket) { schedule(socket->getUserData()->viewer); },
+                                      .ping = nullptr,
+                                      .pong = nullptr,
+                                      .subscription = nullptr,
+                                      .close = [this](Socket* socket, int, std::string_view) { close(socket); },
+                                  });
+        bool listening = false;
+        app.listen(config_.host, config_.port, [&](us_listen_socket_t* socket) {
+            listen_socket_ = socket;
+            listening = socket != nullptr;
+        });
+        if (!listening) {
+            std::fprintf(stderr, "cannot listen on %s:%d (in use, or not allowed)\n", config_.host.c_str(), config_.port);
+            return 1;
+        }
+        std::printf("Bolyai is serving %s on http://%s:%d/\n", config_.web.c_str(), config_.host.c_str(), config_.port);
+        std::fflush(stdout);
+        start_timer();
+        app.run();
+        return 0;
+    }
+
+private:
+    // ---- HTTP ----
+    template <typename Response>
+    void serve_file(Response* response, std::string_view url) {
+        auto file = files_.get(url);
+        if (!file) {
+            response->writeStatus("404 Not Found")->writeHeader("Content-Type", "text/plain")->end("not found\n");
+            return;
+        }
+        response->writeHeader("Content-Type", file->content_type)
+            ->writeHeader("X-Content-Type-Options", "nosniff")
+            ->writeHeader("Cache-Control", "no-cache")
+            ->end(file->content);
+    }
+
+    // ---- connections ----
+    void open(Socket* socket) {
+        if (int(sessions_.size()) >= config_.max_viewers) {
+            send(socket, protocol::error_message("server_full", "the server has its maximum of viewers"));
+            socket->end(protocol::kCloseFull, "server full");
+            return;
+        }
+        int viewer = next_viewer_++;
+        socket->getUserData()->viewer = viewer;
+        Session& session = sessions_[viewer];
+        session.socket = socket;
+        session.tokens = config_.message_burst;
+    }
+
+    void close(Socket* socket) {
+        int viewer = socket->getUserData()->viewer;
+        auto found = sessions_.find(viewer);
+        if (found == sessions_.end()) return;
+        leave_room(viewer, found->second);
+        sessions_.erase(found);
+    }
+
+    void send(Socket* socket, const json& message) { socket->send(message.dump(), uWS::OpCode::TEXT); }
+
+    void reject(Session& session, const std::string& code, const std::string& message) {
+        send(session.socket, protocol::error_message(code, message));
+        if (++session.bad_messages > kMaxBadMessages) session.socket->end(protocol::kCloseTooManyBadMessages, "too many bad messages");
+    }
+
+    // Token bucket; false while over the limit. Persistent flooding closes the connection.
+    bool within_rate(Session& session) {
+        auto now = Clock::now();
+        double elapsed = std::chrono::duration<double>(now - session.last_refill).count();
+        session.last_refill = now;
+        session.tokens = std::min(config_.message_burst, session.tokens + elapsed * config_.messages_per_second);
+        auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
+        // A quiet second ends a flood; until then, refills between bursts do not.
+        if (session.flooding && seconds(now - session.last_rejected) > 1) session.flooding = false;
+        if (session.tokens >= 1) {
+            session.tokens -= 1;
+            return true;
+        }
+        session.last_rejected = now;
+        if (!session.flooding) {
+            session.flooding = true;
+            session.flooding_since = now;
+            send(session.socket, protocol::error_message("rate_limited", "too many messages; slow down"));
+        } else if (seconds(now - session.flooding_since) > kFloodSeconds) {
+            session.socket->end(protocol::kCloseFlooding, "flooding");
+        }
+        return false;
+    }
+
+    void receive(Socket* socket, std::string_view text, uWS::OpCode opcode) {
+        auto found = sessions_.find(socket->getUserData()->viewer);
+        if (found == sessions_.end()) return;
+        Session& session = found->second;
+        int viewer = found->first;
+        if (!within_rate(session)) return;
+        if (opcode != uWS::OpCode::TEXT) return reject(session, "bad_message", "expected text messages (JSON)");
+        if (text.size() > protocol::kMaxMessageBytes) {
+            send(session.socket, protocol::error_message("too_large", "messages may be 64 KiB at most"));
+            session.socket->end(protocol::kCloseTooLarge, "message too large");
+            return;
+        }
+        auto parsed = protocol::parse_client_message(text);
+        if (auto* error = std::get_if<protocol::ParseError>(&parsed)) return reject(session, error->code, error->message);
+        const auto& message = std::get<protocol::ClientMessage>(parsed);
+        if (!session.greeted && !std::holds_alternative<protocol::Hello>(message))
+            return reject(session, "not_ready", "send hello first");
+        std::visit([&](const auto& m) { handle(viewer, session, m); }, message);
+    }
+
+    void handle(int viewer, Session& session, const protocol::Hello& hello) {
+        if (hello.protocol != protocol::kVersion) {
+            send(session.socket, protocol::error_message("version_mismatch", "this server speaks protocol " +
+                                                                                  std::to_string(protocol::kVersion) +
+                                                                                  ", the client " + std::to_string(hello.protocol)));
+            session.socket->end(protocol::kCloseVersionMismatch, "protocol version mismatch");
+            return;
+        }
+        session.greeted = true;
+        send(session.socket, {{"type", "welcome"},
+                              {"protocol", protocol::kVersion},
+                              {"viewer", viewer},
+                              {"max_width", config_.max_width},
+                              {"max_height", config_.max_height},
+                              {"tick_hz", config_.tick_hz}});
+        json scenes = json::array();
+        for (const auto& entry : catalog_.entries()) scenes.push_back({{"id", entry.id}, {"name", entry.name}, {"key", entry.key}});
+        send(session.socket, {{"type", "scenes"}, {"scenes", scenes}});
+    }
+
+    void handle(int viewer, Session& session, const protocol::Join& join) {
+        if (!join.scene.empty() && !catalog_.find(join.scene))
+            return reject(session, "unknown_scene", "no scene '" + join.scene + "' in the catalog");
+        auto room = rooms_.find(join.room);
+        if (room == rooms_.end()) {
+            if (int(rooms_.size()) >= config_.max_rooms) {
+                send(session.socket, protocol::error_message("server_full", "the server has its maximum of rooms"));
+                return;
+            }
+        } else if (int(room->second.size()) >= config_.max_viewers_per_room && !room->second.contains(viewer)) {
+            send(session.socket, protocol::error_message("room_full", "room '" + join.room + "' is full"));
+            session.socket->end(protocol::kCloseFull, "room full");
+            return;
+        }
+        leave_room(viewer, session);
+        if (room == rooms_.end()) {
+            // A new room shows the default scene (always loaded) and switches once the asked one is ready.
+            room = rooms_.try_emplace(join.room, join.room, catalog_.load(config_.default_scene).value()).first;
+            room->second.set_scene_id(config_.default_scene);
+            room->second.tick(seconds_since_start());
+            if (!join.scene.empty() && join.scene != config_.default_scene) switch_scene(join.room, join.scene, viewer);
+        }
+        room->second.add(viewer);
+        session.room = join.room;
+        session.version++;
+        broadcast_room(room->second);
+    }
+
+    void handle(int, Session& session, const protocol::View& view) {
+        double width = view.width * view.dpr, height = view.height * view.dpr;
+        // Fit inside the limits keeping the aspect ratio; 16 pixels at the least.
+        double shrink = std::min({1.0, config_.max_width / width, config_.max_height / height});
+        session.width = std::max(16, int(width * shrink));
+        session.height = std::max(16, int(height * shrink));
+        session.version++;
+    }
+
+    void handle(int viewer, Session& session, const protocol::Input& input) {
+        if (session.room.empty()) return reject(session, "not_ready", "join a room first");
+        std::vector<InputEvent> events = input.events;
+        rooms_.at(session.room).queue_input(viewer, input.seq, std::move(events));
+    }
+
+    void handle(int, Session& session, const protocol::SetShading& shading) {
+        session.phong = shading.phong;
+        session.version++;
+    }
+
+    void handle(int viewer, Session& session, const protocol::Reset&) {
+        if (session.room.empty()) return reject(session, "not_ready", "join a room first");
+        rooms_.at(session.room).reset(viewer);
+    }
+
+    void handle(int viewer, Session& session, const protocol::SelectScene& select) {
+        if (session.room.empty()) return reject(session, "not_ready", "join a room first");
+        if (!catalog_.find(select.scene)) return reject(session, "unknown_scene", "no scene '" + select.scene + "' in the catalog");
+        switch_scene(session.room, select.scene, viewer);
+    }
+
+    void handle(int, Session& session, const protocol::Ack& ack) {
+        if (ack.frame <= session.last_frame_id) session.last_acked_id = std::max(session.last_acked_id, ack.frame);
+    }
+
+    // ---- rooms ----
+    void leave_room(int viewer, Session& session) {
+        if (session.room.empty()) return;
+        auto room = rooms_.find(session.room);
+        session.room.clear();
+        if (room == rooms_.end()) return;
+        room->second.remove(viewer);
+        if (room->second.size() == 0) {
+            rooms_.erase(room);
+        } else {
+            broadcast_room(room->second);
+        }
+    }
+
+    void broadcast_room(const Room& room) {
+        json viewers = json::array();
+        for (int id : room.viewer_ids()) viewers.push_back({{"id", id}, {"scale", room.body(id).scale}});
+        const CatalogEntry* entry = catalog_.find(room.scene_id());
+        json message = {{"type", "room"},
+                        {"room", room.name()},
+                        {"scene", room.scene_id()},
+                        {"scene_name", entry ? entry->name : room.scene_id()},
+                        {"viewers", viewers}};
+        for (int id : room.viewer_ids())
+            if (auto session = sessions_.find(id); session != sessions_.end()) send(session->second.socket, message);
+    }
+
+    // Loads off the network thread (a first load takes a while); a scene that fails to load
+    // leaves the room as it was and tells the viewer who asked.
+    void switch_scene(const std::string& room_name, const std::string& scene_id, int asked_by) {
+        std::thread([this, room_name, scene_id, asked_by] {
+            auto loaded = catalog_.load(scene_id);
+            loop_->defer([this, room_name, scene_id, asked_by, loaded = std::move(loaded)]() mutable {
+                auto room = rooms_.find(room_name);
+                if (!loaded) {
+                    if (auto session = sessions_.find(asked_by); session != sessions_.end())
+                        send(session->second.socket, protocol::error_message("scene_failed", loaded.error()));
+                    return;
+                }
+                if (room == rooms_.end()) return;
+                room->second.switch_scene(loaded.value(), scene_id);
+                broadcast_room(room->second);
+            });
+        }).detach();
+    }
+
+    // ---- ticks and frames ----
+    double seconds_since_start() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+    void start_timer() {
+        timer_ = us_create_timer(reinterpret_cast<us_loop_t*>(loop_), 0, sizeof(StreamServer*));
+        *static_cast<StreamServer**>(us_timer_ext(timer_)) = this;
+        int interval_ms = std::max(1, int(1000.0 / config_.tick_hz + 0.5));
+        us_timer_set(
+            timer_, [](us_timer_t* timer) { (*static_cast<StreamServer**>(us_timer_ext(timer)))->tick(); }, interval_ms,
+            interval_ms);
+    }
+
+    void tick() {
+        if (g_stop_requested) return shutdown();
+        double now = seconds_since_start();
+        for (auto& [name, room] : rooms_) room.tick(now);
+        for (auto& [viewer, session] : sessions_) {
+            if (session.room.empty()) continue;
+            Room& room = rooms_.at(session.room);
+            if (room.take_changed(viewer) || room.any_changed_last_tick()) session.version++;
+            schedule(viewer);
+        }
+        if (now - last_stats_ >= 1) {
+            last_stats_ = now;
+            send_stats();
+        }
+    }
+
+    void schedule(int viewer) {
+        auto found = sessions_.find(viewer);
+        if (found == sessions_.end()) return;
+        Session& session = found->second;
+        if (session.room.empty() || session.width == 0 || session.job_pending) return;
+        if (int(session.last_frame_id - session.last_acked_id) >= kMaxFramesInFlight) return;
+        if (session.socket->getBufferedAmount() > kMaxBufferedBytes) return;
+        bool fresh = session.version != session.shown_version;
+        if (!fresh && session.samples_shown >= config_.refine_samples) return;  // still and converged: send nothing
+
+        Room& room = rooms_.at(session.room);
+        const BodyState& body = room.body(viewer);
+        FrameJob job;
+        job.viewer = viewer;
+        job.version = session.version;
+        job.scene = room.scene();
+        job.camera.position = body.eye;
+        job.camera.orientation = body.view();
+        job.camera.fov_deg = job.scene->scene.fov_deg;
+        job.settings.width = session.width;
+        job.settings.height = session.height;
+        job.settings.shading = session.phong ? Shading::Phong : Shading::Lambert;
+        job.avatars = room.avatars_seen_by(viewer);
+        // Refinement doubles the samples each frame: 1, 2, 4, ... up to the limit.
+        job.first_sample = fresh ? 0 : session.samples_shown;
+        job.samples = fresh ? 1 : std::min(session.samples_shown, config_.refine_samples - session.samples_shown);
+        job.sample_limit = config_.refine_samples;
+        if (fresh) session.sums = std::make_shared<std::vector<glm::vec3>>();  // the old one may still be in use
+        job.sums = session.sums;
+        job.header.frame_id = ++session.last_frame_id;
+        job.header.last_input_seq = room.last_input_seq(viewer);
+        job.jpeg_quality = config_.jpeg_quality;
+        session.job_pending = true;
+        worker_.submit(std::move(job));
+    }
+
+    void deliver(FrameResult result) {
+        auto found = sessions_.find(result.viewer);
+        if (found == sessions_.end()) return;  // gone while its frame was rendered
+        Session& session = found->second;
+        session.job_pending = false;
+        if (!result.message.empty()) {
+            session.socket->send(std::string_view(reinterpret_cast<const char*>(result.message.data()), result.message.size()),
+                                 uWS::OpCode::BINARY);
+            session.shown_version = result.version;
+            session.samples_shown = result.samples;
+            session.frames_this_second++;
+            session.render_ms = result.render_ms;
+            session.encode_ms = result.encode_ms;
+        } else {
+            session.last_acked_id = std::max(session.last_acked_id, session.last_frame_id);  // nothing to wait for
+        }
+        schedule(result.viewer);
+    }
+
+    void send_stats() {
+        for (auto& [viewer, session] : sessions_) {
+            if (session.room.empty()) continue;
+            const Room& room = rooms_.at(session.room);
+            const BodyState& body = room.body(viewer);
+            send(session.socket, {{"type", "stats"},
+                                  {"position", {body.eye.x, body.eye.y, body.eye.z}},
+                                  {"scale", body.scale},
+                                  {"mode", body.mode == MoveMode::Fly ? "fly" : "walk"},
+                                  {"shading", session.phong ? "phong" : "lambert"},
+                                  {"render_ms", session.render_ms},
+                                  {"encode_ms", session.encode_ms},
+                                  {"frames", session.frames_this_second},
+                                  {"viewers", room.size()}});
+            session.frames_this_second = 0;
+        }
+    }
+
+    void shutdown() {
+        if (timer_) {
+            us_timer_close(timer_);
+            timer_ = nullptr;
+        }
+        if (listen_socket_) {
+            us_listen_socket_close(0, listen_socket_);
+            listen_socket_ = nullptr;
+        }
+        std::vector<Socket*> sockets;
+        for (auto& [viewer, session] : sessions_) sockets.push_back(session.socket);
+        for (Socket* socket : sockets) socket->end(1001, "server shutting down");
+    }
+
+    ServerConfig config_;
+    SceneCatalog catalog_;
+    StaticFiles files_;
+    Clock::time_point start_;
+    uWS::Loop* loop_ = nullptr;
+    us_listen_socket_t* listen_socket_ = nullptr;
+    us_timer_t* timer_ = nullptr;
+    std::map<int, Session> sessions_;
+    std::map<std::string, Room> rooms_;
+    int next_viewer_ = 1;
+    double last_stats_ = 0;
+    FrameWorker worker_;  // last: stopped first, before what its deliveries touch
+};
+
+}  // namespace
+
+int run_server(const ServerConfig& config) {
+    auto catalog = SceneCatalog::scan(config.scenes);
+    if (!catalog) {
+        std::fprintf(stderr, "%s\n", catalog.error().c_str());
+        return 1;
+    }
+    if (!catalog->find(config.default_scene)) {
+        std::fprintf(stderr, "default scene '%s' is not in %s\n", config.default_scene.c_str(), config.scenes.c_str());
+        return 1;
+    }
+    if (!std::filesystem::is_regular_file(config.web / "index.html"))
+        std::fprintf(stderr, "warning: %s has no index.html (build the client: make web)\n", config.web.c_str());
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+    std::signal(SIGPIPE, SIG_IGN);
+    StreamServer server(config, std::move(catalog.value()));
+    return server.run();
+}
+
+}  // namespace bolyai

@@ -1,0 +1,26 @@
+// `bolyai serve`: the built client and the WebSocket endpoint on one port (uWebSockets).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace bolyai {
+
+struct ServerConfig {
+    std::string host = "127.0.0.1";
+    int port = 8080;
+    std::filesystem::path scenes = "scenes";
+    std::filesystem::path web = "web/dist";
+    std::string default_scene = "1-3d-portal";
+    int max_width = 1920, max_height = 1080;  // stream size limits (device pixels)
+    int jpeg_quality = 80;
+    int tick_hz = 120;
+    int refine_samples = 16;  // a still view is refined up to this many samples per pixel
+    int max_viewers_per_room = 16, max_rooms = 64, max_viewers = 128;
+    double messages_per_second = 200, message_burst = 400;
+};
+
+// Runs until SIGINT or SIGTERM; returns the process exit code. Prints the URL once listening.
+int run_server(const ServerConfig& config);
+
+}  // namespace bolyai

@@ -1,0 +1,365 @@
+// `bolyai serve` as a separate process, driven over real sockets: static files, the protocol,
+// frames, rooms with avatars, bad input, slow viewers.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <turbojpeg.h>
+
+#include "net/protocol.h"
+#include "ws_client.h"
+
+namespace bolyai {
+namespace {
+
+using nlohmann::json;
+using testing::WsClient;
+using testing::WsMessage;
+
+int free_port() {
+    int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+    socklen_t length = sizeof address;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+    int port = ntohs(address.sin_port);
+    close(fd);
+    return port;
+}
+
+std::string http_get(int port, const std::string& path) {
+    int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(std::uint16_t(port));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+        close(fd);
+        return "";
+    }
+    std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+    (void)!write(fd, request.data(), request.size());
+    std::string response;
+    char buffer[4096];
+    pollfd p{fd, POLLIN, 0};
+    while (poll(&p, 1, 3000) > 0) {
+        ssize_t n = read(fd, buffer, sizeof buffer);
+        if (n <= 0) break;
+        response.append(buffer, std::size_t(n));
+    }
+    close(fd);
+    return response;
+}
+
+// The server in its own process on a free port, serving a small client folder of its own.
+class ServerProcess {
+public:
+    explicit ServerProcess(std::vector<std::string> extra = {}) : port_(free_port()) {
+        web_ = std::filesystem::temp_directory_path() / ("bolyai-web-" + std::to_string(port_));
+        std::filesystem::create_directories(web_ / "assets");
+        std::ofstream(web_ / "index.html") << "<!doctype html><title>Bolyai test client</title>";
+        std::ofstream(web_ / "assets" / "app.js") << "console.log('app');";
+        std::ofstream(web_.parent_path() / ("bolyai-secret-" + std::to_string(port_))) << "secret";
+        std::vector<std::string> args = {BOLYAI_BINARY, "serve", "--port", std::to_string(port_), "--scenes",
+                                         std::string(BOLYAI_SOURCE_DIR) + "/scenes", "--web", web_.string(),
+                                         "--max-width", "320", "--max-height", "240"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        pid_ = fork();
+        if (pid_ == 0) {
+            std::vector<char*> argv;
+            for (auto& a : args) argv.push_back(a.data());
+            argv.push_back(nullptr);
+            freopen("/dev/null", "w", stdout);
+            execv(argv[0], argv.data());
+            _exit(127);
+        }
+        for (int attempt = 0; attempt < 200 && http_get(port_, "/").empty(); ++attempt)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    ~ServerProcess() {
+        if (pid_ > 0) {
+            kill(pid_, SIGTERM);
+            int status = 0;
+            for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            kill(pid_, SIGKILL);
+            waitpid(pid_, &status, 0);
+        }
+        std::filesystem::remove_all(web_);
+        std::filesystem::remove(web_.parent_path() / ("bolyai-secret-" + std::to_string(port_)));
+    }
+    int port() const { return port_; }
+    pid_t pid() const { return pid_; }
+    bool alive() const { return kill(pid_, 0) == 0; }
+    long resident_kib() const {
+        std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
+        for (std::string line; std::getline(status, line);)
+            if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+        return -1;
+    }
+
+private:
+    int port_;
+    pid_t pid_ = -1;
+    std::filesystem::path web_;
+};
+
+
+struct Frame {
+    protocol::FrameHeader header;
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgb;
+    glm::vec3 mean(int x0, int y0, int x1, int y1) const {
+        glm::vec3 sum(0);
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x)
+                for (int c = 0; c < 3; ++c) sum[c] += rgb[(std::size_t(y) * width + x) * 3 + c];
+        return sum / float((x1 - x0) * (y1 - y0));
+    }
+};
+
+std::optional<Frame> decode_frame(const WsMessage& message) {
+    auto header = protocol::decode_frame_header(message.data);
+    if (!std::holds_alternative<protocol::FrameHeader>(header)) return std::nullopt;
+    Frame frame;
+    frame.header = std::get<protocol::FrameHeader>(header);
+    auto* jpeg = reinterpret_cast<const unsigned char*>(message.data.data()) + protocol::kFrameHeaderSize;
+    unsigned long size = message.data.size() - protocol::kFrameHeaderSize;
+    tjhandle decoder = tjInitDecompress();
+    int subsampling, colourspace;
+    bool ok = tjDecompressHeader3(decoder, jpeg, size, &frame.width, &frame.height, &subsampling, &colourspace) == 0;
+    frame.rgb.resize(std::size_t(frame.width) * frame.height * 3);
+    ok = ok && tjDecompress2(decoder, jpeg, size, frame.rgb.data(), frame.width, 0, frame.height, TJPF_RGB, 0) == 0;
+    tjDestroy(decoder);
+    if (!ok) return std::nullopt;
+    return frame;
+}
+
+// Waits for the next frame and acknowledges it, as the browser does once it is drawn.
+std::optional<Frame> next_frame(WsClient& client, int timeout_ms = 5000) {
+    auto message = client.receive_kind(2, timeout_ms);
+    if (!message || message->opcode != 2) return std::nullopt;
+    auto frame = decode_frame(*message);
+    if (frame) client.send_text(json{{"type", "ack"}, {"frame", frame->header.frame_id}}.dump());
+    return frame;
+}
+
+// The next text message of the given type; frames on the way are acknowledged, as the browser
+// acknowledges every frame it draws.
+json receive_json(WsClient& client, const std::string& type, int timeout_ms = 5000) {
+    auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (std::chrono::steady_clock::now() < deadline) {
+        auto message = client.receive(200);
+        if (!message) continue;
+        if (message->opcode == 8) return {{"type", "closed"}, {"code", message->close_code()}};
+        if (message->opcode == 2) {
+            if (auto frame = decode_frame(*message)) client.send_text(json{{"type", "ack"}, {"frame", frame->header.frame_id}}.dump());
+            continue;
+        }
+        json parsed = json::parse(message->data);
+        if (parsed["type"] == type) return parsed;
+    }
+    return {{"type", "timeout"}};
+}
+
+void greet(WsClient& client, const std::string& room, int width = 160, int height = 120) {
+    client.send_text(R"({"type": "hello", "protocol": 1, "client": "test"})");
+    client.send_text(json{{"type", "join"}, {"room", room}}.dump());
+    client.send_text(json{{"type", "view"}, {"width", width}, {"height", height}}.dump());
+}
+
+TEST(Server, ServesTheClientAndNothingElse) {
+    ServerProcess server;
+    std::string index = http_get(server.port(), "/");
+    EXPECT_NE(index.find("200 OK"), std::string::npos) << index;
+    EXPECT_NE(index.find("Bolyai test client"), std::string::npos);
+    EXPECT_NE(http_get(server.port(), "/assets/app.js").find("text/javascript"), std::string::npos);
+    std::string secret = "bolyai-secret-" + std::to_string(server.port());
+    for (const std::string& path : std::vector<std::string>{"/../" + secret, "/assets/../../" + secret, "/%2e%2e/" + secret, "/%252e%252e/" + secret,
+                             "/assets/%2e%2e%2f%2e%2e%2f" + secret, "/..%5c" + secret, "/nothing.html"}) {
+        std::string response = http_get(server.port(), path);
+        EXPECT_NE(response.find("404"), std::string::npos) << path << ": " << response.substr(0, 60);
+        EXPECT_EQ(response.find("secret"), std::string::npos) << path;
+    }
+}
+
+TEST(Server, HelloWelcomeScenesAndVersionMismatch) {
+    ServerProcess server;
+    WsClient client(server.port());
+    ASSERT_TRUE(client.connected());
+    client.send_text(R"({"type": "join", "room": "early"})");
+    EXPECT_EQ(receive_json(client, "error")["code"], "not_ready");
+    client.send_text(R"({"type": "hello", "protocol": 1})");
+    json welcome = receive_json(client, "welcome");
+    EXPECT_EQ(welcome["protocol"], 1);
+    json scenes = receive_json(client, "scenes");
+    ASSERT_GE(scenes["scenes"].size(), 11u);
+    EXPECT_EQ(scenes["scenes"][2]["id"], "3-infinite-tunnel");
+    EXPECT_EQ(scenes["scenes"][2]["key"], 3);
+
+    WsClient old(server.port());
+    old.send_text(R"({"type": "hello", "protocol": 99})");
+    EXPECT_EQ(receive_json(old, "error")["code"], "version_mismatch");
+    auto closed = old.receive_kind(8, 3000);
+    ASSERT_TRUE(closed);
+    EXPECT_EQ(closed->close_code(), protocol::kCloseVersionMismatch);
+}
+
+TEST(Server, StreamsFramesRefinesAStillViewThenStops) {
+    ServerProcess server({"--refine-samples", "8"});
+    WsClient client(server.port());
+    greet(client, "still");
+    auto first = next_frame(client);
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->width, 160);
+    EXPECT_EQ(first->height, 120);
+    EXPECT_EQ(first->header.samples, 1u);
+    // Still: refinements 2, 4, 8 samples, the last one final, then silence.
+    std::vector<std::uint32_t> samples;
+    for (int i = 0; i < 3; ++i) {
+        auto frame = next_frame(client);
+        ASSERT_TRUE(frame) << "refinement " << i;
+        EXPECT_TRUE(frame->header.flags & protocol::kFlagRefined);
+        samples.push_back(frame->header.samples);
+    }
+    EXPECT_EQ(samples, (std::vector<std::uint32_t>{2, 4, 8}));
+    EXPECT_FALSE(next_frame(client, 1500)) << "a converged still view must send nothing";
+}
+
+TEST(Server, HoldingWMovesTheBodyAndTheFramesSayWhichInputTheyShow) {
+    ServerProcess server;
+    WsClient client(server.port());
+    greet(client, "walk");
+    ASSERT_TRUE(next_frame(client));
+    json before = receive_json(client, "stats", 3000);
+    client.send_text(R"({"type": "input", "seq": 5, "events": [{"kind": "key", "key": "w", "down": true}]})");
+    std::optional<Frame> moving;
+    for (int i = 0; i < 50 && !(moving && moving->header.last_input_seq == 5); ++i) moving = next_frame(client, 1000);
+    ASSERT_TRUE(moving);
+    EXPECT_EQ(moving->header.last_input_seq, 5u);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    client.send_text(R"({"type": "input", "seq": 6, "events": [{"kind": "key", "key": "w", "down": false}]})");
+    json after;
+    for (int i = 0; i < 4; ++i) after = receive_json(client, "stats", 3000);
+    ASSERT_EQ(after["type"], "stats");
+    EXPECT_LT(after["position"][2].get<double>(), before["position"][2].get<double>() - 50) << after.dump();
+}
+
+TEST(Server, TwoViewersSeeEachOthersAvatar) {
+    ServerProcess server;
+    WsClient a(server.port()), b(server.port());
+    greet(a, "pair");
+    greet(b, "pair");
+    EXPECT_EQ(receive_json(b, "room")["viewers"].size(), 2u);
+    // B backs away 200 units; A turns round to face it (1800 counts of 0.1 degree).
+    b.send_text(R"({"type": "input", "seq": 1, "events": [{"kind": "key", "key": "s", "down": true}]})");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    b.send_text(R"({"type": "input", "seq": 2, "events": [{"kind": "key", "key": "s", "down": false}]})");
+    a.send_text(R"({"type": "input", "seq": 1, "events": [{"kind": "mouse", "dx": -1800, "dy": 0}]})");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // Drain to a frame that shows the settled state.
+    std::optional<Frame> with_b;
+    auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    while (std::chrono::steady_clock::now() < until)
+        if (auto frame = next_frame(a, 300)) with_b = frame;
+    ASSERT_TRUE(with_b);
+    b.send_text(R"({"type": "join", "room": "elsewhere"})");  // B leaves the room
+    std::optional<Frame> without_b;
+    until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    while (std::chrono::steady_clock::now() < until)
+        if (auto frame = next_frame(a, 300)) without_b = frame;
+    ASSERT_TRUE(without_b);
+    // The avatar is 200 units ahead, 20 in radius: a disc of some 8 pixels round the centre.
+    glm::vec3 centre_with = with_b->mean(76, 56, 84, 64), centre_without = without_b->mean(76, 56, 84, 64);
+    glm::vec3 corner_with = with_b->mean(0, 0, 20, 20), corner_without = without_b->mean(0, 0, 20, 20);
+    EXPECT_GT(glm::length(centre_with - centre_without), 40) << "no avatar where B stands";
+    EXPECT_LT(glm::length(corner_with - corner_without), 10) << "the rest of the picture should not change";
+}
+
+TEST(Server, BadInputGetsErrorsAndDoesNotDisturbOthers) {
+    ServerProcess server;
+    WsClient good(server.port());
+    greet(good, "shared");
+    ASSERT_TRUE(next_frame(good));
+    WsClient bad(server.port());
+    bad.send_text(R"({"type": "hello", "protocol": 1})");
+    bad.send_text(R"({"type": "join", "room": "shared"})");
+    const std::pair<std::string, std::string> cases[] = {
+        {"{not json", "not_json"},
+        {R"({"type": "teleport"})", "bad_message"},
+        {R"({"type": "view", "width": 99999999, "height": 1})", "bad_message"},
+        {R"({"type": "input", "seq": 1, "events": [{"kind": "key", "key": "w", "down": "yes"}]})", "bad_message"},
+        {R"({"type": "select_scene", "scene": "../../etc/passwd"})", "bad_message"},
+        {R"({"type": "select_scene", "scene": "no-such-scene"})", "unknown_scene"},
+    };
+    for (const auto& [text, code] : cases) {
+        bad.send_text(text);
+        EXPECT_EQ(receive_json(bad, "error")["code"], code) << text;
+    }
+    bad.send_binary("\x01\x02\x03");
+    EXPECT_EQ(receive_json(bad, "error")["code"], "bad_message");
+    // The good viewer is still served, its room still shows its scene.
+    good.send_text(R"({"type": "input", "seq": 1, "events": [{"kind": "mouse", "dx": 50, "dy": 0}]})");
+    EXPECT_TRUE(next_frame(good));
+    EXPECT_TRUE(server.alive());
+    // An oversized message closes only the sender (1009 from the WebSocket layer).
+    bad.send_text(std::string(100 * 1024, ' '));
+    auto closed = bad.receive_kind(8, 3000);
+    ASSERT_TRUE(closed);
+    EXPECT_EQ(closed->close_code(), 1009);
+    good.send_text(R"({"type": "input", "seq": 2, "events": [{"kind": "mouse", "dx": -50, "dy": 0}]})");
+    EXPECT_TRUE(next_frame(good));
+}
+
+TEST(Server, FloodingAndRepeatedBadMessagesClose) {
+    ServerProcess server;
+    WsClient flood(server.port());
+    flood.send_text(R"({"type": "hello", "protocol": 1})");
+    auto start = std::chrono::steady_clock::now();
+    std::optional<WsMessage> closed;
+    while (!closed && std::chrono::steady_clock::now() - start < std::chrono::seconds(6)) {
+        for (int i = 0; i < 200; ++i) flood.send_text(R"({"type": "shading", "shading": "phong"})");
+        while (auto message = flood.receive(1))
+            if (message->opcode == 8) closed = message;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_TRUE(closed);
+    EXPECT_EQ(closed->close_code(), protocol::kCloseFlooding);
+
+    WsClient noisy(server.port());
+    noisy.send_text(R"({"type": "hello", "protocol": 1})");
+    for (int i = 0; i < 25; ++i) noisy.send_text(R"({"type": "nonsense"})");
+    auto ended = noisy.receive_kind(8, 3000);
+    ASSERT_TRUE(ended);
+    EXPECT_EQ(ended->close_code(), protocol::kCloseTooManyBadMessages);
+}
+
+TEST(Server, AViewerThatStopsReadingDoesNotStopTheOthers) {
+    ServerProcess server;
+    WsClient stalled(server.port());
+    greet(stalled, "busy", 320, 240);  // never reads, never acknowledges
+    stalled.send_text(R"({"type": "input", "seq": 1, "events": [{"kind": "key", "key": "d", "down": true}]})");
+    WsClient good(server.port());
+    greet(good, "busy");
+    good.send_text(R"({"type": "input", "seq": 1, "events": [{"kind": "key", "key": "w", "down": true}]})");
+    long memory_start = 0;
+    int frames = 0;
+    auto start = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - start < std::chrono::seconds(3)) {
+        if (next_frame(good, 1000)) ++frames;
+        if (memory_start == 0 && frames == 5) memory_start = server.resident_kib();
+    }
+    EXPECT_GT(frames, 20) << "the good viewer should keep getting frames (moving, 160x120)";
+    long memory_end = server.resident_kib();
+    EXPECT_LT(memory_end - memory_start, 20 * 1024) << "server memory grew by " << (memory_end - memory_start) << " KiB";
+}
+
+}  // namespace
+}  // namespace bolyai

@@ -1,0 +1,159 @@
+// A small blocking WebSocket client (RFC 6455) for the server tests: real sockets, real framing,
+// masked client frames, nothing the server could tell from a browser.
+#pragma once
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace bolyai::testing {
+
+struct WsMessage {
+    int opcode;  // 1 text, 2 binary, 8 close
+    std::string data;
+    int close_code() const {
+        return opcode == 8 && data.size() >= 2 ? (std::uint8_t(data[0]) << 8) | std::uint8_t(data[1]) : 0;
+    }
+};
+
+class WsClient {
+public:
+    WsClient(int port, const std::string& path = "/ws") {
+        fd_ = socket(AF_INET, SOCK_STREAM, 0);
+        sockaddr_in address{};
+        address.sin_family = AF_INET;
+        address.sin_port = htons(std::uint16_t(port));
+        address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        if (connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+            close_socket();
+            return;
+        }
+        std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                              "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n";
+        write_all(request);
+        std::string response;
+        while (response.find("\r\n\r\n") == std::string::npos) {
+            char c;
+            if (!read_exact(&c, 1, 5000)) {
+                close_socket();
+                return;
+            }
+            response += c;
+        }
+        if (response.find(" 101 ") == std::string::npos) close_socket();
+    }
+    ~WsClient() { close_socket(); }
+    WsClient(const WsClient&) = delete;
+    WsClient& operator=(const WsClient&) = delete;
+
+    bool connected() const { return fd_ >= 0; }
+
+    void send_text(const std::string& text) { send_frame(1, text); }
+    void send_binary(const std::string& data) { send_frame(2, data); }
+
+    // The next message, or nothing after timeout_ms (or when the connection ended).
+    std::optional<WsMessage> receive(int timeout_ms = 5000) {
+        for (;;) {
+            unsigned char head[2];
+            if (!read_exact(head, 2, timeout_ms)) return std::nullopt;
+            int opcode = head[0] & 0x0f;
+            std::uint64_t length = head[1] & 0x7f;
+            if (length == 126) {
+                unsigned char ext[2];
+                if (!read_exact(ext, 2, timeout_ms)) return std::nullopt;
+                length = (std::uint64_t(ext[0]) << 8) | ext[1];
+            } else if (length == 127) {
+                unsigned char ext[8];
+                if (!read_exact(ext, 8, timeout_ms)) return std::nullopt;
+                length = 0;
+                for (int i = 0; i < 8; ++i) length = (length << 8) | ext[i];
+            }
+            std::string data(length, '\0');
+            if (length && !read_exact(data.data(), length, timeout_ms)) return std::nullopt;
+            if (opcode == 9) {  // ping: answer and keep waiting
+                send_frame(10, data);
+                continue;
+            }
+            if (opcode == 10) continue;
+            return WsMessage{opcode, std::move(data)};
+        }
+    }
+
+    // Waits for the next message of the given opcode, skipping others; nothing on timeout.
+    std::optional<WsMessage> receive_kind(int opcode, int timeout_ms = 5000) {
+        auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+        for (;;) {
+            int left = int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count());
+            if (left <= 0) return std::nullopt;
+            auto message = receive(left);
+            if (!message) return std::nullopt;
+            if (message->opcode == opcode || message->opcode == 8) return message;
+        }
+    }
+
+private:
+    void close_socket() {
+        if (fd_ >= 0) ::close(fd_);
+        fd_ = -1;
+    }
+
+    void write_all(const std::string& bytes) {
+        std::size_t sent = 0;
+        while (fd_ >= 0 && sent < bytes.size()) {
+            ssize_t n = ::send(fd_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+            if (n <= 0) return close_socket();
+            sent += std::size_t(n);
+        }
+    }
+
+    bool read_exact(void* out, std::size_t length, int timeout_ms) {
+        auto* bytes = static_cast<char*>(out);
+        std::size_t got = 0;
+        while (got < length) {
+            if (fd_ < 0) return false;
+            pollfd p{fd_, POLLIN, 0};
+            if (poll(&p, 1, timeout_ms) <= 0) return false;
+            ssize_t n = ::recv(fd_, bytes + got, length - got, 0);
+            if (n <= 0) {
+                close_socket();
+                return false;
+            }
+            got += std::size_t(n);
+        }
+        return true;
+    }
+
+    void send_frame(int opcode, const std::string& payload) {
+        std::string frame;
+        frame += char(0x80 | opcode);
+        if (payload.size() < 126) {
+            frame += char(0x80 | payload.size());
+        } else if (payload.size() < 65536) {
+            frame += char(0x80 | 126);
+            frame += char(payload.size() >> 8);
+            frame += char(payload.size() & 0xff);
+        } else {
+            frame += char(0x80 | 127);
+            for (int i = 7; i >= 0; --i) frame += char((std::uint64_t(payload.size()) >> (8 * i)) & 0xff);
+        }
+        unsigned char mask[4];
+        for (auto& m : mask) m = std::uint8_t(random_());
+        frame.append(reinterpret_cast<char*>(mask), 4);
+        for (std::size_t i = 0; i < payload.size(); ++i) frame += char(payload[i] ^ mask[i % 4]);
+        write_all(frame);
+    }
+
+    int fd_ = -1;
+    std::mt19937 random_{std::random_device{}()};
+};
+
+}  // namespace bolyai::testing
