@@ -1,29 +1,55 @@
 # The whole set-up is here: `make run` and `make test` install what is missing, build and go.
 BUILD ?= build
-DEFAULT_SCENE ?= scenes/thesis/1-3d-portal.json
+PORT ?= 8080
+HOST ?= 127.0.0.1
 JOBS ?= $(shell nproc)
+WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
-.PHONY: all deps build test run references clean
+.PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render references clean
 
 all: build
 
 deps:
 	@bash scripts/install-deps.sh
 
-$(BUILD)/build.ninja: CMakeLists.txt | deps
+test-deps:
+	@bash scripts/install-deps.sh --test
+
+$(BUILD)/build.ninja: CMakeLists.txt
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
 
-build: deps $(BUILD)/build.ninja
+# npm ci only when the lock file changed; the client rebuilds when its sources change.
+web/node_modules/.package-lock.json: web/package-lock.json
+	npm --prefix web ci --no-audit --no-fund
+	@touch $@
+
+web/dist/index.html: web/node_modules/.package-lock.json $(WEB_SOURCES)
+	npm --prefix web run build
+
+web: deps web/dist/index.html
+
+build: deps $(BUILD)/build.ninja web
 	cmake --build $(BUILD) -j $(JOBS)
 
-test: build
+unit-tests: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# Until the streaming server exists, "run" renders the default scene to an image.
+web-tests: build
+	npm --prefix web test
+
+e2e-tests: test-deps build
+	BOLYAI_BINARY=$(abspath $(BUILD)/bolyai) node tests/e2e/run.mjs
+
+test: test-deps unit-tests web-tests e2e-tests
+
 run: build
+	$(BUILD)/bolyai serve --host $(HOST) --port $(PORT) --scenes scenes --web web/dist
+
+# Renders the default scene to an image, no browser needed.
+render: build
 	@mkdir -p $(BUILD)/out
-	@$(BUILD)/bolyai render $(DEFAULT_SCENE) --out $(BUILD)/out/default.png --size 800x600
-	@echo "Rendered $(DEFAULT_SCENE): $(abspath $(BUILD)/out/default.png)"
+	@$(BUILD)/bolyai render scenes/thesis/1-3d-portal.json --out $(BUILD)/out/default.png --size 800x600
+	@echo "$(abspath $(BUILD)/out/default.png)"
 
 # Rewrites the stored reference images from the current renderer. Only after looking at the
 # new images and deciding the change is right; see tests/references/README.md.
@@ -31,4 +57,4 @@ references: build
 	BOLYAI_UPDATE_REFERENCES=1 $(BUILD)/tests/bolyai_unit_tests --gtest_filter='References*'
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) web/dist web/node_modules

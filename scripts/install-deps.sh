@@ -1,21 +1,29 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages the build and the tests need; quick and silent when all are there.
+# Installs the Debian 12 packages the build needs (with --test: and what the tests need, a
+# browser among them); quick and silent when all are there.
 set -euo pipefail
 
 packages=(
-  cmake ninja-build g++ pkg-config cargo
+  cmake ninja-build g++ pkg-config cargo nodejs npm
   libembree-dev libglm-dev nlohmann-json3-dev libturbojpeg0-dev
   libtinyobjloader-dev libstb-dev libcli11-dev libgtest-dev
 )
+if [ "${1:-}" = "--test" ]; then
+  packages+=(chromium)
+fi
 
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
 done
-# cargo may come from rustup rather than Debian; either is fine.
-if command -v cargo >/dev/null; then
-  missing=("${missing[@]/cargo}")
-fi
+# cargo may come from rustup, node and npm from NodeSource or nvm, rather than Debian; any is fine.
+for tool in cargo nodejs npm; do
+  command="$tool"
+  [ "$tool" = nodejs ] && command=node
+  if command -v "$command" >/dev/null; then
+    missing=("${missing[@]/#$tool/}")
+  fi
+done
 read -r -a missing <<<"${missing[*]}"
 [ ${#missing[@]} -eq 0 ] && exit 0
 

@@ -1,0 +1,60 @@
+// The page survives a server restart: it shows "Reconnecting…", reconnects with backoff when the
+// server is back on the same port, draws new frames and restores its shading.
+
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+import {
+  debugState,
+  freePort,
+  launchBrowser,
+  openViewer,
+  screenshot,
+  startServer,
+  waitForFrames,
+  waitForState,
+  waitForStillPicture,
+} from './harness.mjs';
+
+test('the page reconnects after a server restart', { timeout: 240_000 }, async () => {
+  const port = await freePort();
+  let server = await startServer({ port, logName: '06-server-restart' });
+  const browser = await launchBrowser();
+  try {
+    const page = await openViewer(browser, server.url, '?room=e2e-restart');
+    await waitForFrames(page, 1);
+    await waitForState(page, () => window.__bolyai.stats !== null, undefined, 10_000);
+    // Q toggles shading (phong by default); the client must restore it on the new connection.
+    const shadingBefore = (await debugState(page)).stats.shading;
+    await page.keyboard.press('q');
+    const wanted = shadingBefore === 'phong' ? 'lambert' : 'phong';
+    await waitForState(page, (shading) => window.__bolyai.stats.shading === shading, wanted, 10_000);
+    const before = await waitForStillPicture(page);
+
+    await server.stop();
+    const down = await waitForState(page, () => !window.__bolyai.connected, undefined, 10_000);
+    assert.ok(down.notices.some((text) => text.startsWith('Reconnecting')), `notices: ${down.notices}`);
+    assert.match(await page.textContent('#status'), /Reconnecting…/);
+    await screenshot(page, 'restart-reconnecting');
+
+    server = await startServer({ port, logName: '06-server-restart' });
+    const back = await waitForState(
+      page,
+      ({ frames, connections }) =>
+        window.__bolyai.connected &&
+        window.__bolyai.framesDrawn > frames &&
+        window.__bolyai.connections > connections,
+      { frames: before.framesDrawn, connections: before.connections },
+      60_000,
+    );
+    assert.equal(back.room.room, 'e2e-restart');
+    const restored = await waitForState(page, (shading) => window.__bolyai.stats?.shading === shading, wanted, 10_000);
+    assert.equal(restored.shading, wanted);
+    assert.equal(await page.isHidden('#status'), true, 'the reconnecting notice is gone');
+    await waitForStillPicture(page);
+    await screenshot(page, 'restart-reconnected');
+    assert.deepEqual(page.errors.filter((error) => !/WebSocket|ERR_CONNECTION_REFUSED/.test(error)), []);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});
