@@ -219,7 +219,7 @@ private:
                               {"viewer", viewer},
                               {"max_width", config_.max_width},
                               {"max_height", config_.max_height},
-                              {"tick_hz", config_.tick_hz}});
+                              {"tick_hz", 1000.0 / tick_interval_ms()}});
         json scenes = json::array();
         for (const auto& entry : catalog_.entries()) scenes.push_back({{"id", entry.id}, {"name", entry.name}, {"key", entry.key}});
         send(session.socket, {{"type", "scenes"}, {"scenes", scenes}});
@@ -340,11 +340,14 @@ private:
     void start_timer() {
         timer_ = us_create_timer(reinterpret_cast<us_loop_t*>(loop_), 0, sizeof(StreamServer*));
         *static_cast<StreamServer**>(us_timer_ext(timer_)) = this;
-        int interval_ms = std::max(1, int(1000.0 / config_.tick_hz + 0.5));
         us_timer_set(
-            timer_, [](us_timer_t* timer) { (*static_cast<StreamServer**>(us_timer_ext(timer)))->tick(); }, interval_ms,
-            interval_ms);
+            timer_, [](us_timer_t* timer) { (*static_cast<StreamServer**>(us_timer_ext(timer)))->tick(); },
+            tick_interval_ms(), tick_interval_ms());
     }
+
+    // Timers count whole milliseconds: 120 Hz runs as 125 Hz. Movement does not depend on it
+    // (each tick moves bodies by the time that really passed).
+    int tick_interval_ms() const { return std::max(1, int(1000.0 / config_.tick_hz + 0.5)); }
 
     void tick() {
         if (g_stop_requested) return shutdown();

@@ -318,6 +318,19 @@ TEST(Server, BadInputGetsErrorsAndDoesNotDisturbOthers) {
     EXPECT_TRUE(next_frame(good));
 }
 
+TEST(Server, AFullRoomTurnsNewcomersAway) {
+    ServerProcess server({"--max-viewers-per-room", "1"});
+    WsClient first(server.port()), second(server.port());
+    greet(first, "small");
+    ASSERT_EQ(receive_json(first, "room")["viewers"].size(), 1u);
+    greet(second, "small");
+    EXPECT_EQ(receive_json(second, "error")["code"], "room_full");
+    auto closed = second.receive_kind(8, 3000);
+    ASSERT_TRUE(closed);
+    EXPECT_EQ(closed->close_code(), protocol::kCloseFull);
+    EXPECT_TRUE(next_frame(first)) << "the viewer inside carries on";
+}
+
 TEST(Server, FloodingAndRepeatedBadMessagesClose) {
     ServerProcess server;
     WsClient flood(server.port());
