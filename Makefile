@@ -5,7 +5,7 @@ HOST ?= 127.0.0.1
 JOBS ?= $(shell nproc)
 WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
-.PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render references clean
+.PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render bench references clean
 
 all: build
 
@@ -50,6 +50,11 @@ render: build
 	@mkdir -p $(BUILD)/out
 	@$(BUILD)/bolyai render scenes/thesis/1-3d-portal.json --out $(BUILD)/out/default.png --size 800x600
 	@echo "$(abspath $(BUILD)/out/default.png)"
+
+# Timed numbers live here, never in tests: medians over a camera path per scene, side by side
+# with the bare Embree ray budget measured in the same run.
+bench: build
+	$(BUILD)/bolyai bench --scenes scenes --out bench/results.json
 
 # Rewrites the stored reference images from the current renderer. Only after looking at the
 # new images and deciding the change is right; see tests/references/README.md.

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/bench.h"
 #include "image/compare.h"
 #include "render/renderer.h"
 #include "scene/load.h"
@@ -270,6 +271,17 @@ void add_serve(CLI::App& app) {
     cmd->callback([config] { g_exit_code = run_server(*config); });
 }
 
+void add_bench(CLI::App& app) {
+    auto options = std::make_shared<BenchOptions>();
+    auto* cmd = app.add_subcommand("bench", "Frame rate of every scene along a camera path, against the bare ray budget");
+    cmd->add_option("--scenes", options->scenes, "Folder of scene files")->capture_default_str();
+    cmd->add_option("--out", options->out, "Results (JSON)")->capture_default_str();
+    cmd->add_option("--frames", options->frames, "Frames per path")->check(CLI::Range(1, 10000))->capture_default_str();
+    cmd->add_option("--size", options->sizes, "WIDTHxHEIGHT, repeatable")->capture_default_str();
+    cmd->add_option("--scene", options->only, "Run one scene only");
+    cmd->callback([options] { g_exit_code = run_bench(*options); });
+}
+
 }  // namespace
 
 void add_commands(CLI::App& app) {
@@ -279,6 +291,7 @@ void add_commands(CLI::App& app) {
     add_import_thesis(app);
     add_simulate(app);
     add_serve(app);
+    add_bench(app);
 }
 
 int exit_code() { return g_exit_code; }

@@ -13,7 +13,8 @@
 namespace bolyai {
 namespace {
 
-constexpr int kTileSize = 16;
+constexpr int kTileSize = 16;  // pixels; a task of 16 packets per grab of the shared counter
+constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const MipTexture& texture) {
     const auto& tri = mesh.triangles[t];
@@ -75,41 +76,62 @@ bool Renderer::light_visible(const glm::vec3& from, const glm::vec3& normal, con
     return ray.tfar >= 0;  // Embree sets tfar to -inf when occluded
 }
 
-glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const {
-    const Material& m = *hit.material;
-    glm::vec3 albedo = m.albedo;
-    if (m.texture >= 0) {
-        // Isotropic footprint: the pixel's width at this distance, widened by the geometric
-        // mean of the stretch a slanted view causes along one axis.
-        float cosine = std::max(std::abs(glm::dot(hit.normal, direction)), 1e-3f);
-        float texels = footprint * hit.distance * hit.texel_density / std::sqrt(cosine);
-        albedo = textures_[m.texture].sample(hit.uv, std::log2(std::max(texels, 1e-8f)));
+Renderer::LightSample Renderer::sample_light(const Light& light, const glm::vec3& position, const glm::vec3& normal) {
+    LightSample sample;
+    if (light.kind == Light::Kind::Distant) {
+        sample.to_light = -light.direction;
+        sample.distance = std::numeric_limits<float>::infinity();
+        sample.irradiance = light.intensity * light.colour;
+    } else {
+        glm::vec3 offset = light.position - position;
+        sample.distance = glm::length(offset);
+        sample.to_light = offset / sample.distance;
+        sample.irradiance = light.intensity * light.colour / (4 * std::numbers::pi_v<float> * sample.distance * sample.distance);
     }
+    sample.cosine = glm::dot(normal, sample.to_light);
+    return sample;
+}
+
+glm::vec3 Renderer::albedo_at(const Hit& hit, const glm::vec3& direction, float footprint) const {
+    const Material& m = *hit.material;
+    if (m.texture < 0) return m.albedo;
+    // Isotropic footprint: the pixel's width at this distance, widened by the geometric mean of
+    // the stretch a slanted view causes along one axis.
+    float cosine = std::max(std::abs(glm::dot(hit.normal, direction)), 1e-3f);
+    float texels = footprint * hit.distance * hit.texel_density / std::sqrt(cosine);
+    return textures_[m.texture].sample(hit.uv, std::log2(std::max(texels, 1e-8f)));
+}
+
+glm::vec3 Renderer::combine(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading,
+                            const LightSample* samples, const bool* visible) const {
+    const Material& m = *hit.material;
+    glm::vec3 albedo = albedo_at(hit, direction, footprint);
     glm::vec3 diffuse(0), specular(0);
-    glm::vec3 view = -direction;
-    for (const Light& light : scene_.lights) {
-        glm::vec3 to_light, irradiance;
-        float distance;
-        if (light.kind == Light::Kind::Distant) {
-            to_light = -light.direction;
-            distance = std::numeric_limits<float>::infinity();
-            irradiance = light.intensity * light.colour;
-        } else {
-            glm::vec3 offset = light.position - hit.position;
-            distance = glm::length(offset);
-            to_light = offset / distance;
-            irradiance = light.intensity * light.colour / (4 * std::numbers::pi_v<float> * distance * distance);
-        }
-        float cosine = glm::dot(hit.normal, to_light);
-        if (cosine <= 0 || !light_visible(hit.position, hit.normal, to_light, distance)) continue;
-        diffuse += irradiance * cosine;
+    const glm::vec3 view = -direction;
+    for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
+        if (!visible[l]) continue;
+        const LightSample& sample = samples[l];
+        diffuse += sample.irradiance * sample.cosine;
         if (shading == Shading::Phong && m.ks > 0) {
-            glm::vec3 reflected = 2 * cosine * hit.normal - to_light;
-            specular += irradiance * std::pow(std::max(0.0f, glm::dot(reflected, view)), m.ns);
+            glm::vec3 reflected = 2 * sample.cosine * hit.normal - sample.to_light;
+            specular += sample.irradiance * std::pow(std::max(0.0f, glm::dot(reflected, view)), m.ns);
         }
     }
     if (shading == Shading::Lambert) return albedo * diffuse;
     return m.kd * albedo * diffuse + m.ks * specular + m.ka * albedo * scene_.ambient;
+}
+
+glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const {
+    // Reused per thread: no allocation per shaded point.
+    thread_local std::vector<LightSample> samples;
+    thread_local std::vector<char> visible;
+    samples.resize(scene_.lights.size());
+    visible.resize(scene_.lights.size());
+    for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
+        samples[l] = sample_light(scene_.lights[l], hit.position, hit.normal);
+        visible[l] = samples[l].cosine > 0 && light_visible(hit.position, hit.normal, samples[l].to_light, samples[l].distance);
+    }
+    return combine(hit, direction, footprint, shading, samples.data(), reinterpret_cast<const bool*>(visible.data()));
 }
 
 glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
@@ -131,48 +153,165 @@ glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, f
     }
 
     const Surface& surface = rays_.surface(end.geometry);
-    const SceneObject& object = scene_.objects[surface.index];
-    Hit hit;
-    hit.distance = end.apparent_distance * end.scale;
-    hit.position = end.position;
-    hit.normal = surface.normals[end.primitive];
-    if (glm::dot(hit.normal, end.direction) > 0) hit.normal = -hit.normal;  // surfaces are two-sided
-    hit.material = &scene_.materials[object.material];
-    hit.uv = glm::vec2(0);
-    hit.texel_density = 0;
-    if (!object.mesh.uvs.empty()) {
-        const auto& tri = object.mesh.triangles[end.primitive];
-        hit.uv = (1 - end.u - end.v) * object.mesh.uvs[tri.x] + end.u * object.mesh.uvs[tri.y] + end.v * object.mesh.uvs[tri.z];
-        if (!texel_density_[surface.index].empty()) hit.texel_density = texel_density_[surface.index][end.primitive];
-    }
+    Hit hit = surface_hit(surface, end.primitive, end.u, end.v, end.direction, end.apparent_distance * end.scale);
     return shade(hit, end.direction, footprint, shading);
 }
 
 void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                           int first_sample, int samples, std::vector<glm::vec3>& sums) const {
     const int width = settings.width, height = settings.height;
-    const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
-    const float footprint = 2 * tan_half_fov / float(height);
-    const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
-    const glm::vec3 origin(camera.position);
+    Frame frame;
+    frame.width = width;
+    frame.height = height;
+    frame.tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
+    frame.footprint = 2 * frame.tan_half_fov / float(height);
+    frame.to_world = glm::mat3_cast(glm::quat(camera.orientation));
+    frame.origin = glm::vec3(camera.position);
     // A viewer whose eye is inside a warped region sends its primary rays already warped.
-    const int eye_region = warped_region_at(scene_, origin);
+    frame.eye_region = warped_region_at(scene_, frame.origin);
+    frame.settings = &settings;
+    frame.avatars = avatars;
     const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
     sums.resize(std::size_t(width) * height, glm::vec3(0));
 
     ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
         int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
-        for (int y = y0; y < std::min(y0 + kTileSize, height); ++y)
-            for (int x = x0; x < std::min(x0 + kTileSize, width); ++x) {
-                glm::vec3 sum(0);
-                for (int s = first_sample; s < first_sample + samples; ++s) {
-                    glm::vec2 at = sample_position(x, y, s);
-                    glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + at.x, y + at.y, width, height, tan_half_fov));
-                    sum += trace(origin, d, footprint, settings.shading, eye_region, settings.max_portal_depth, avatars);
-                }
-                sums[std::size_t(y) * width + x] += sum;
-            }
+        for (int by = y0; by < std::min(y0 + kTileSize, height); by += kPacketSide)
+            for (int bx = x0; bx < std::min(x0 + kTileSize, width); bx += kPacketSide)
+                for (int s = first_sample; s < first_sample + samples; ++s) trace_packet(frame, bx, by, s, sums);
     });
+}
+
+glm::vec3 Renderer::primary_direction(const Frame& frame, int x, int y, int sample) const {
+    glm::vec2 at = sample_position(x, y, sample);
+    return glm::normalize(frame.to_world * camera_ray_direction(x + at.x, y + at.y, frame.width, frame.height, frame.tan_half_fov));
+}
+
+void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const {
+    constexpr int kLanes = kPacketSide * kPacketSide;
+    const RenderSettings& settings = *frame.settings;
+    alignas(64) int valid[kLanes];
+    glm::vec3 directions[kLanes];
+    for (int i = 0; i < kLanes; ++i) {
+        int x = bx + i % kPacketSide, y = by + i / kPacketSide;
+        valid[i] = x < frame.width && y < frame.height ? -1 : 0;
+        if (valid[i]) directions[i] = primary_direction(frame, x, y, sample);
+    }
+    auto add = [&](int lane, const glm::vec3& colour) {
+        int x = bx + lane % kPacketSide, y = by + lane / kPacketSide;
+        sums[std::size_t(y) * frame.width + x] += colour;
+    };
+    // The single-ray path does what packets do not: an eye inside a warped region, more lights
+    // than a packet keeps samples for, rays that meet a portal, a region or an avatar.
+    auto single = [&](int lane) {
+        add(lane, trace(frame.origin, directions[lane], frame.footprint, settings.shading, frame.eye_region,
+                        settings.max_portal_depth, frame.avatars));
+    };
+    if (frame.eye_region >= 0 || scene_.lights.size() > kMaxPacketLights) {
+        for (int i = 0; i < kLanes; ++i)
+            if (valid[i]) single(i);
+        return;
+    }
+
+    RTCIntersectContext coherent;
+    rtcInitIntersectContext(&coherent);
+    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCRayHit16 packet;
+    for (int i = 0; i < kLanes; ++i) {
+        packet.ray.org_x[i] = frame.origin.x, packet.ray.org_y[i] = frame.origin.y, packet.ray.org_z[i] = frame.origin.z;
+        packet.ray.dir_x[i] = directions[i].x, packet.ray.dir_y[i] = directions[i].y, packet.ray.dir_z[i] = directions[i].z;
+        packet.ray.tnear[i] = 0;
+        packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
+        packet.ray.mask[i] = kLightMask;
+        packet.ray.time[i] = 0;
+        packet.ray.flags[i] = 0;
+        packet.ray.id[i] = unsigned(i);
+        packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
+
+    // Sort the lanes: sky, solid surfaces shaded here, and the rest for the single-ray path.
+    Hit hits[kLanes];
+    int shaded[kLanes], shaded_count = 0;
+    for (int i = 0; i < kLanes; ++i) {
+        if (!valid[i]) continue;
+        unsigned geometry = packet.hit.geomID[i];
+        float t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
+        if (!frame.avatars.empty() && avatar_before(frame.avatars, frame.origin, directions[i], t)) {
+            single(i);
+            continue;
+        }
+        if (geometry == RTC_INVALID_GEOMETRY_ID) {
+            add(i, sky_.lookup(directions[i]));
+            continue;
+        }
+        const Surface& surface = rays_.surface(geometry);
+        if (surface.kind != SurfaceKind::Object) {
+            single(i);
+            continue;
+        }
+        hits[i] = surface_hit(surface, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], directions[i], t);
+        shaded[shaded_count++] = i;
+    }
+    if (shaded_count == 0) return;
+
+    // Shadow rays, sixteen at a time per light.
+    LightSample light_samples[kLanes][kMaxPacketLights];
+    bool visible[kLanes][kMaxPacketLights];
+    RTCIntersectContext incoherent;
+    rtcInitIntersectContext(&incoherent);
+    for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
+        alignas(64) int shadow_valid[kLanes] = {};
+        RTCRay16 shadows;
+        for (int k = 0; k < shaded_count; ++k) {
+            int i = shaded[k];
+            LightSample& ls = light_samples[i][l];
+            ls = sample_light(scene_.lights[l], hits[i].position, hits[i].normal);
+            visible[i][l] = ls.cosine > 0;
+            if (!visible[i][l]) continue;
+            shadow_valid[i] = -1;
+            glm::vec3 o = offset_ray_origin(hits[i].position, hits[i].normal);
+            shadows.org_x[i] = o.x, shadows.org_y[i] = o.y, shadows.org_z[i] = o.z;
+            shadows.dir_x[i] = ls.to_light.x, shadows.dir_y[i] = ls.to_light.y, shadows.dir_z[i] = ls.to_light.z;
+            shadows.tnear[i] = 0;
+            shadows.tfar[i] = ls.distance;
+            shadows.mask[i] = kSolidMask;  // portal and region surfaces cast no shadows
+            shadows.time[i] = 0;
+            shadows.flags[i] = 0;
+            shadows.id[i] = unsigned(i);
+        }
+        rtcOccluded16(shadow_valid, rays_.handle(), &incoherent, &shadows);
+        for (int k = 0; k < shaded_count; ++k) {
+            int i = shaded[k];
+            if (shadow_valid[i]) visible[i][l] = shadows.tfar[i] >= 0;  // -inf when occluded
+        }
+    }
+    for (int k = 0; k < shaded_count; ++k) {
+        int i = shaded[k];
+        add(i, combine(hits[i], directions[i], frame.footprint, settings.shading, light_samples[i], visible[i]));
+    }
+}
+
+Renderer::Hit Renderer::surface_hit(const Surface& surface, unsigned primitive, float u, float v,
+                                    const glm::vec3& direction, float apparent_distance) const {
+    const SceneObject& object = scene_.objects[surface.index];
+    const auto& tri = object.mesh.triangles[primitive];
+    Hit hit;
+    hit.distance = apparent_distance;
+    // From the triangle, not origin + t*direction: the offset of secondary rays assumes a hit
+    // point accurate to the triangle's own coordinates, which t*direction is not far away.
+    hit.position = (1 - u - v) * object.mesh.positions[tri.x] + u * object.mesh.positions[tri.y] + v * object.mesh.positions[tri.z];
+    hit.normal = surface.normals[primitive];
+    if (glm::dot(hit.normal, direction) > 0) hit.normal = -hit.normal;  // surfaces are two-sided
+    hit.material = &scene_.materials[object.material];
+    hit.uv = glm::vec2(0);
+    hit.texel_density = 0;
+    if (!object.mesh.uvs.empty()) {
+        hit.uv = (1 - u - v) * object.mesh.uvs[tri.x] + u * object.mesh.uvs[tri.y] + v * object.mesh.uvs[tri.z];
+        if (!texel_density_[surface.index].empty()) hit.texel_density = texel_density_[surface.index][primitive];
+    }
+    return hit;
 }
 
 Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int height) {

@@ -53,8 +53,33 @@ private:
         const Material* material;
         float texel_density;  // texels per world unit on this triangle, for mip selection
     };
+    struct LightSample {
+        glm::vec3 to_light, irradiance;
+        float distance, cosine;  // cosine: N.L, at most 0 for a light behind the surface
+    };
+    static LightSample sample_light(const Light& light, const glm::vec3& position, const glm::vec3& normal);
+    glm::vec3 albedo_at(const Hit& hit, const glm::vec3& direction, float footprint) const;
+    // Lambert or Phong from the lights' samples and whether each is visible (one per light).
+    glm::vec3 combine(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading,
+                      const LightSample* samples, const bool* visible) const;
     glm::vec3 shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const;
     bool light_visible(const glm::vec3& from, const glm::vec3& normal, const glm::vec3& to_light, float distance) const;
+
+    // What every packet of one image shares.
+    struct Frame {
+        int width, height;
+        float tan_half_fov, footprint;
+        glm::mat3 to_world;
+        glm::vec3 origin;
+        int eye_region;
+        const RenderSettings* settings;
+        std::span<const Avatar> avatars;
+    };
+    static constexpr std::size_t kMaxPacketLights = 8;
+    glm::vec3 primary_direction(const Frame& frame, int x, int y, int sample) const;
+    void trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const;
+    Hit surface_hit(const Surface& surface, unsigned primitive, float u, float v, const glm::vec3& direction,
+                    float apparent_distance) const;
 
     const Scene& scene_;
     RayScene rays_;

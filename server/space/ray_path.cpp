@@ -80,6 +80,10 @@ std::optional<AvatarHit> nearest_avatar(std::span<const Avatar> avatars, const S
 
 }  // namespace
 
+bool avatar_before(std::span<const Avatar> avatars, const glm::vec3& origin, const glm::vec3& direction, float t_max) {
+    return nearest_avatar(avatars, Segment{origin, origin, direction}, t_max).has_value();
+}
+
 int warped_region_at(const Scene& scene, const glm::vec3& point) {
     for (std::size_t r = 0; r < scene.regions.size(); ++r) {
         const Region& region = scene.regions[r];

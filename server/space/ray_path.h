@@ -48,6 +48,9 @@ struct PathEnd {
 // overlap, so there is at most one).
 int warped_region_at(const Scene& scene, const glm::vec3& point);
 
+// Whether the ray origin + t*direction (t < t_max) meets one of the avatars.
+bool avatar_before(std::span<const Avatar> avatars, const glm::vec3& origin, const glm::vec3& direction, float t_max);
+
 PathEnd trace_light_path(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
                          RTCIntersectContext& context, std::span<const Avatar> avatars = {});
 

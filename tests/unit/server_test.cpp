@@ -257,7 +257,10 @@ TEST(Server, TwoViewersSeeEachOthersAvatar) {
     WsClient a(server.port()), b(server.port());
     greet(a, "pair");
     greet(b, "pair");
-    EXPECT_EQ(receive_json(b, "room")["viewers"].size(), 2u);
+    // The two connections race: wait for the room state that lists both.
+    json room = json::object();
+    for (int i = 0; i < 5 && room.value("viewers", json::array()).size() != 2; ++i) room = receive_json(b, "room");
+    EXPECT_EQ(room["viewers"].size(), 2u);
     // B backs away 200 units; A turns round to face it (1800 counts of 0.1 degree).
     b.send_text(R"({"type": "input", "seq": 1, "events": [{"kind": "key", "key": "s", "down": true}]})");
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));

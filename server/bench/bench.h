@@ -1,0 +1,22 @@
+// `bolyai bench`: frame rate of every scene along a scripted camera path, against a bare Embree
+// loop tracing the same primary and shadow rays (the ray budget), written as a table and JSON.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace bolyai {
+
+struct BenchOptions {
+    std::filesystem::path scenes = "scenes";
+    std::filesystem::path out = "bench/results.json";
+    std::vector<std::string> sizes = {"800x600", "1280x720"};
+    int frames = 60;        // per path
+    int jpeg_quality = 80;
+    std::string only;       // a scene id to run alone, or empty
+};
+
+int run_bench(const BenchOptions& options);
+
+}  // namespace bolyai
