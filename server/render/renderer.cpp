@@ -134,27 +134,38 @@ glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float foot
     return combine(hit, direction, footprint, shading, samples.data(), reinterpret_cast<const bool*>(visible.data()));
 }
 
-glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
-                          int warped_region, int max_portal_depth, std::span<const Avatar> avatars) const {
+PathEnd Renderer::light_path(const glm::vec3& origin, const glm::vec3& direction, int warped_region, int max_portal_depth,
+                             std::span<const Avatar> avatars) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     int depth = max_portal_depth < 0 ? scene_.max_portal_depth : max_portal_depth;
-    PathEnd end = trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, depth, context, avatars);
-    if (end.kind == PathEnd::Kind::Sky) return sky_.lookup(end.direction);
-    if (end.kind == PathEnd::Kind::Exhausted) return scene_.exhausted_colour;
-    if (end.kind == PathEnd::Kind::Avatar) {
-        // A shaded sphere in the viewer's colour, lit by the lights where it stands.
-        static const Material kAvatarSkin{"avatar", glm::vec3(1), -1, 1, 0.9f, 0.4f, 30};
-        Material skin = kAvatarSkin;
-        skin.albedo = avatars[end.avatar].colour;
-        Hit hit{end.position, end.normal, glm::vec2(0), end.apparent_distance * end.scale, &skin, 0};
-        return shade(hit, end.direction, footprint, shading);
-    }
+    return trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, depth, context, avatars);
+}
 
+glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const {
+    switch (end.kind) {
+        case PathEnd::Kind::Sky:
+            return sky_.lookup(end.direction);
+        case PathEnd::Kind::Exhausted:
+            return scene_.exhausted_colour;
+        case PathEnd::Kind::Avatar: {
+            // A shaded sphere in the viewer's colour, lit by the lights where it stands.
+            Material skin{"avatar", avatars[end.avatar].colour, -1, 1, 0.9f, 0.4f, 30};
+            Hit hit{end.position, end.normal, glm::vec2(0), end.apparent_distance * end.scale, &skin, 0};
+            return shade(hit, end.direction, footprint, shading);
+        }
+        case PathEnd::Kind::Solid:
+            break;
+    }
     const Surface& surface = rays_.surface(end.geometry);
     Hit hit = surface_hit(surface, end.primitive, end.u, end.v, end.direction, end.apparent_distance * end.scale);
     return shade(hit, end.direction, footprint, shading);
+}
+
+glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
+                          int warped_region, int max_portal_depth, std::span<const Avatar> avatars) const {
+    return shade_end(light_path(origin, direction, warped_region, max_portal_depth, avatars), footprint, shading, avatars);
 }
 
 void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
@@ -201,58 +212,68 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         int x = bx + lane % kPacketSide, y = by + lane / kPacketSide;
         sums[std::size_t(y) * frame.width + x] += colour;
     };
-    // The single-ray path does what packets do not: an eye inside a warped region, more lights
-    // than a packet keeps samples for, rays that meet a portal, a region or an avatar.
-    auto single = [&](int lane) {
-        add(lane, trace(frame.origin, directions[lane], frame.footprint, settings.shading, frame.eye_region,
-                        settings.max_portal_depth, frame.avatars));
+    // Lanes whose light path leaves the packet (an eye inside a warped region, rays that meet a
+    // portal, a region or an avatar) follow it ray by ray; where they end on a solid, they join
+    // the packet again for shading.
+    Hit hits[kLanes];
+    glm::vec3 shading_directions[kLanes];
+    int shaded[kLanes], shaded_count = 0;
+    auto finish = [&](int lane, const PathEnd& end) {
+        if (end.kind != PathEnd::Kind::Solid) {
+            add(lane, shade_end(end, frame.footprint, settings.shading, frame.avatars));
+            return;
+        }
+        hits[lane] = surface_hit(rays_.surface(end.geometry), end.primitive, end.u, end.v, end.direction,
+                                 end.apparent_distance * end.scale);
+        shading_directions[lane] = end.direction;
+        shaded[shaded_count++] = lane;
     };
-    if (frame.eye_region >= 0 || scene_.lights.size() > kMaxPacketLights) {
+    auto single = [&](int lane) {
+        finish(lane, light_path(frame.origin, directions[lane], frame.eye_region, settings.max_portal_depth, frame.avatars));
+    };
+    if (scene_.lights.size() > kMaxPacketLights) {
         for (int i = 0; i < kLanes; ++i)
-            if (valid[i]) single(i);
+            if (valid[i]) add(i, trace(frame.origin, directions[i], frame.footprint, settings.shading, frame.eye_region,
+                                       settings.max_portal_depth, frame.avatars));
         return;
     }
-
-    RTCIntersectContext coherent;
-    rtcInitIntersectContext(&coherent);
-    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    RTCRayHit16 packet;
-    for (int i = 0; i < kLanes; ++i) {
-        packet.ray.org_x[i] = frame.origin.x, packet.ray.org_y[i] = frame.origin.y, packet.ray.org_z[i] = frame.origin.z;
-        packet.ray.dir_x[i] = directions[i].x, packet.ray.dir_y[i] = directions[i].y, packet.ray.dir_z[i] = directions[i].z;
-        packet.ray.tnear[i] = 0;
-        packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
-        packet.ray.mask[i] = kLightMask;
-        packet.ray.time[i] = 0;
-        packet.ray.flags[i] = 0;
-        packet.ray.id[i] = unsigned(i);
-        packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-    }
-    rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
-
-    // Sort the lanes: sky, solid surfaces shaded here, and the rest for the single-ray path.
-    Hit hits[kLanes];
-    int shaded[kLanes], shaded_count = 0;
-    for (int i = 0; i < kLanes; ++i) {
-        if (!valid[i]) continue;
-        unsigned geometry = packet.hit.geomID[i];
-        float t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
-        if (!frame.avatars.empty() && avatar_before(frame.avatars, frame.origin, directions[i], t)) {
-            single(i);
-            continue;
+    if (frame.eye_region >= 0) {
+        for (int i = 0; i < kLanes; ++i)
+            if (valid[i]) single(i);
+    } else {
+        RTCIntersectContext coherent;
+        rtcInitIntersectContext(&coherent);
+        coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        RTCRayHit16 packet;
+        for (int i = 0; i < kLanes; ++i) {
+            packet.ray.org_x[i] = frame.origin.x, packet.ray.org_y[i] = frame.origin.y, packet.ray.org_z[i] = frame.origin.z;
+            packet.ray.dir_x[i] = directions[i].x, packet.ray.dir_y[i] = directions[i].y, packet.ray.dir_z[i] = directions[i].z;
+            packet.ray.tnear[i] = 0;
+            packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
+            packet.ray.mask[i] = kLightMask;
+            packet.ray.time[i] = 0;
+            packet.ray.flags[i] = 0;
+            packet.ray.id[i] = unsigned(i);
+            packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
         }
-        if (geometry == RTC_INVALID_GEOMETRY_ID) {
-            add(i, sky_.lookup(directions[i]));
-            continue;
+        rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
+        for (int i = 0; i < kLanes; ++i) {
+            if (!valid[i]) continue;
+            unsigned geometry = packet.hit.geomID[i];
+            float t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
+            if (!frame.avatars.empty() && avatar_before(frame.avatars, frame.origin, directions[i], t)) {
+                single(i);
+            } else if (geometry == RTC_INVALID_GEOMETRY_ID) {
+                add(i, sky_.lookup(directions[i]));
+            } else if (const Surface& surface = rays_.surface(geometry); surface.kind != SurfaceKind::Object) {
+                single(i);
+            } else {
+                hits[i] = surface_hit(surface, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], directions[i], t);
+                shading_directions[i] = directions[i];
+                shaded[shaded_count++] = i;
+            }
         }
-        const Surface& surface = rays_.surface(geometry);
-        if (surface.kind != SurfaceKind::Object) {
-            single(i);
-            continue;
-        }
-        hits[i] = surface_hit(surface, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], directions[i], t);
-        shaded[shaded_count++] = i;
     }
     if (shaded_count == 0) return;
 
@@ -289,7 +310,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     }
     for (int k = 0; k < shaded_count; ++k) {
         int i = shaded[k];
-        add(i, combine(hits[i], directions[i], frame.footprint, settings.shading, light_samples[i], visible[i]));
+        add(i, combine(hits[i], shading_directions[i], frame.footprint, settings.shading, light_samples[i], visible[i]));
     }
 }
 

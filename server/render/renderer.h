@@ -76,6 +76,9 @@ private:
         std::span<const Avatar> avatars;
     };
     static constexpr std::size_t kMaxPacketLights = 8;
+    PathEnd light_path(const glm::vec3& origin, const glm::vec3& direction, int warped_region, int max_portal_depth,
+                       std::span<const Avatar> avatars) const;
+    glm::vec3 shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const;
     glm::vec3 primary_direction(const Frame& frame, int x, int y, int sample) const;
     void trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const;
     Hit surface_hit(const Surface& surface, unsigned primitive, float u, float v, const glm::vec3& direction,

@@ -36,10 +36,12 @@ MipTexture::MipTexture(const Image8& srgb) {
 }
 
 glm::vec3 MipTexture::bilinear(const Level& level, glm::vec2 uv) const {
+    // uv is in [0, 1) (sample() wraps it), so the lower texel is at least -1 and the upper at
+    // most n: one compare each wraps them, no division.
     float fx = uv.x * level.width - 0.5f, fy = uv.y * level.height - 0.5f;
     float x0f = std::floor(fx), y0f = std::floor(fy);
     float tx = fx - x0f, ty = fy - y0f;
-    auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
+    auto wrap = [](int i, int n) { return i < 0 ? i + n : i >= n ? i - n : i; };
     int x0 = wrap(int(x0f), level.width), x1 = wrap(int(x0f) + 1, level.width);
     int y0 = wrap(int(y0f), level.height), y1 = wrap(int(y0f) + 1, level.height);
     auto texel = [&](int x, int y) { return level.texels[std::size_t(y) * level.width + x]; };
