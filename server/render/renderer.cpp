@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <span>
 
 #include "render/colour.h"
@@ -212,9 +213,9 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         int x = bx + lane % kPacketSide, y = by + lane / kPacketSide;
         sums[std::size_t(y) * frame.width + x] += colour;
     };
-    // Lanes whose light path leaves the packet (an eye inside a warped region, rays that meet a
-    // portal, a region or an avatar) follow it ray by ray; where they end on a solid, they join
-    // the packet again for shading.
+    // Lanes whose light path goes on (an eye inside a warped region, rays that meet a portal, a
+    // region or an avatar) follow it in packets of their own; where they end on a solid, they
+    // join the others for shading.
     Hit hits[kLanes];
     glm::vec3 shading_directions[kLanes];
     int shaded[kLanes], shaded_count = 0;
@@ -228,8 +229,12 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         shading_directions[lane] = end.direction;
         shaded[shaded_count++] = lane;
     };
-    auto single = [&](int lane) {
-        finish(lane, light_path(frame.origin, directions[lane], frame.eye_region, settings.max_portal_depth, frame.avatars));
+    // Constructed only for the lanes that need one: most packets need none.
+    std::optional<LightPath> paths[kLanes];
+    auto follow = [&](int lane) {
+        paths[lane].emplace(scene_, rays_, RayStart{frame.origin, directions[lane], frame.eye_region, 1.0f},
+                            settings.max_portal_depth < 0 ? scene_.max_portal_depth : settings.max_portal_depth,
+                            frame.avatars);
     };
     if (scene_.lights.size() > kMaxPacketLights) {
         for (int i = 0; i < kLanes; ++i)
@@ -237,17 +242,11 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                                        settings.max_portal_depth, frame.avatars));
         return;
     }
-    if (frame.eye_region >= 0) {
-        for (int i = 0; i < kLanes; ++i)
-            if (valid[i]) single(i);
-    } else {
-        RTCIntersectContext coherent;
-        rtcInitIntersectContext(&coherent);
-        coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        RTCRayHit16 packet;
+    auto fill_packet = [&](RTCRayHit16& packet, const int* active, auto origin_of, auto direction_of) {
         for (int i = 0; i < kLanes; ++i) {
-            packet.ray.org_x[i] = frame.origin.x, packet.ray.org_y[i] = frame.origin.y, packet.ray.org_z[i] = frame.origin.z;
-            packet.ray.dir_x[i] = directions[i].x, packet.ray.dir_y[i] = directions[i].y, packet.ray.dir_z[i] = directions[i].z;
+            glm::vec3 o = active[i] ? origin_of(i) : glm::vec3(0), d = active[i] ? direction_of(i) : glm::vec3(0, 0, -1);
+            packet.ray.org_x[i] = o.x, packet.ray.org_y[i] = o.y, packet.ray.org_z[i] = o.z;
+            packet.ray.dir_x[i] = d.x, packet.ray.dir_y[i] = d.y, packet.ray.dir_z[i] = d.z;
             packet.ray.tnear[i] = 0;
             packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
             packet.ray.mask[i] = kLightMask;
@@ -257,24 +256,59 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
             packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
         }
+    };
+    RTCIntersectContext coherent;
+    rtcInitIntersectContext(&coherent);
+    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCRayHit16 packet;
+    if (frame.eye_region >= 0) {
+        for (int i = 0; i < kLanes; ++i)
+            if (valid[i]) follow(i);
+    } else {
+        fill_packet(packet, valid, [&](int) { return frame.origin; }, [&](int i) { return directions[i]; });
         rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
         for (int i = 0; i < kLanes; ++i) {
             if (!valid[i]) continue;
             unsigned geometry = packet.hit.geomID[i];
             float t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
-            if (!frame.avatars.empty() && avatar_before(frame.avatars, frame.origin, directions[i], t)) {
-                single(i);
-            } else if (geometry == RTC_INVALID_GEOMETRY_ID) {
+            bool simple = frame.avatars.empty() || !avatar_before(frame.avatars, frame.origin, directions[i], t);
+            if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
                 add(i, sky_.lookup(directions[i]));
-            } else if (const Surface& surface = rays_.surface(geometry); surface.kind != SurfaceKind::Object) {
-                single(i);
-            } else {
-                hits[i] = surface_hit(surface, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], directions[i], t);
+            } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
+                hits[i] = surface_hit(rays_.surface(geometry), packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
+                                      directions[i], t);
                 shading_directions[i] = directions[i];
                 shaded[shaded_count++] = i;
+            } else {
+                follow(i);  // its first segment is the primary ray just traced
+                paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], t);
             }
         }
     }
+    // Paths that go on (through portals and warped regions) are advanced sixteen at a time;
+    // each one's crossings are bounded, so this ends.
+    for (;;) {
+        alignas(64) int active[kLanes];
+        bool any = false;
+        for (int i = 0; i < kLanes; ++i) {
+            active[i] = paths[i] && !paths[i]->done() ? -1 : 0;
+            any = any || active[i];
+        }
+        if (!any) break;
+        fill_packet(packet, active, [&](int i) { return paths[i]->origin(); }, [&](int i) { return paths[i]->velocity(); });
+        rtcIntersect16(active, rays_.handle(), &coherent, &packet);
+        for (int i = 0; i < kLanes; ++i) {
+            if (!active[i]) continue;
+            unsigned geometry = packet.hit.geomID[i];
+            if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i]->skips(geometry, packet.hit.primID[i])) {
+                paths[i]->advance_single(coherent);  // met the surface it left: look beyond it, alone
+            } else {
+                paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
+            }
+        }
+    }
+    for (int i = 0; i < kLanes; ++i)
+        if (paths[i]) finish(i, paths[i]->end());
     if (shaded_count == 0) return;
 
     // Shadow rays, sixteen at a time per light.

@@ -24,25 +24,6 @@ struct Segment {
     unsigned skip_geometry = RTC_INVALID_GEOMETRY_ID, skip_primitive = 0;
 };
 
-// Nearest surface along the segment, ignoring the one triangle the segment starts on: a straight
-// ray cannot meet the plane it leaves again, so any such hit is rounding.
-bool intersect(const RayScene& rays, const Segment& segment, RTCIntersectContext& context, RTCRayHit& query) {
-    float tnear = 0;
-    for (;;) {
-        query = {};
-        query.ray.org_x = segment.origin.x, query.ray.org_y = segment.origin.y, query.ray.org_z = segment.origin.z;
-        query.ray.dir_x = segment.velocity.x, query.ray.dir_y = segment.velocity.y, query.ray.dir_z = segment.velocity.z;
-        query.ray.tnear = tnear;
-        query.ray.tfar = std::numeric_limits<float>::infinity();
-        query.ray.mask = kLightMask;
-        query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(rays.handle(), &context, &query);
-        if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-        if (query.hit.geomID != segment.skip_geometry || query.hit.primID != segment.skip_primitive) return true;
-        tnear = std::nextafter(query.ray.tfar, std::numeric_limits<float>::infinity());
-    }
-}
-
 glm::vec3 hit_point(const Surface& surface, unsigned primitive, float u, float v) {
     const auto& tri = surface.mesh->triangles[primitive];
     const auto& p = surface.mesh->positions;
@@ -95,98 +76,115 @@ int warped_region_at(const Scene& scene, const glm::vec3& point) {
     return -1;
 }
 
+LightPath::LightPath(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
+                     std::span<const Avatar> avatars)
+    : scene_(&scene), rays_(&rays), avatars_(avatars), intended_(start.direction), region_(start.warped_region),
+      scale_(start.scale), max_portal_crossings_(max_portal_crossings),
+      boundary_limit_(boundary_crossing_limit(scene, max_portal_crossings)) {
+    from_ = origin_ = start.origin;
+    velocity_ = velocity_in(region_);
+}
+
+glm::vec3 LightPath::velocity_in(int region) const {
+    return region < 0 ? intended_ : warped_velocity(scene_->regions[region].warped, intended_);
+}
+
+void LightPath::finish(PathEnd::Kind kind) {
+    end_.kind = kind;
+    end_.direction = glm::normalize(velocity_);
+    end_.apparent_distance = apparent_;
+    end_.scale = scale_;
+    done_ = true;
+}
+
+void LightPath::advance(unsigned geometry, unsigned primitive, float u, float v, float t) {
+    float surface_t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : t;
+    if (auto avatar = nearest_avatar(avatars_, Segment{from_, origin_, velocity_}, surface_t)) {
+        glm::vec3 point = origin_ + velocity_ * avatar->t;
+        float length = glm::length(point - from_);
+        apparent_ += length / scale_;
+        end_.intended_distance += length / glm::length(velocity_);
+        end_.avatar = avatar->index;
+        end_.position = point;
+        end_.normal = glm::normalize(point - avatars_[avatar->index].centre);
+        return finish(PathEnd::Kind::Avatar);
+    }
+    if (geometry == RTC_INVALID_GEOMETRY_ID) return finish(PathEnd::Kind::Sky);
+
+    const Surface& surface = rays_->surface(geometry);
+    const glm::vec3 point = hit_point(surface, primitive, u, v);
+    // Measured from the surface left, not the offset origin, so offsets do not add up.
+    float length = glm::length(point - from_);
+    apparent_ += length / scale_;
+    end_.intended_distance += length / glm::length(velocity_);
+    const glm::vec3 normal = surface.normals[primitive];
+    if (surface.kind == SurfaceKind::Object) {
+        end_.position = point;
+        end_.geometry = geometry;
+        end_.primitive = primitive;
+        end_.u = u, end_.v = v;
+        return finish(PathEnd::Kind::Solid);
+    }
+    if (surface.kind == SurfaceKind::Portal) {
+        if (end_.portal_crossings == max_portal_crossings_) return finish(PathEnd::Kind::Exhausted);
+        ++end_.portal_crossings;
+        const Portal& portal = scene_->portals[surface.index];
+        glm::vec3 exit = portal_point(portal.transform, point);
+        intended_ = portal_direction(portal.transform, intended_);
+        scale_ = float(portal_scale(portal.transform, scale_));
+        // Where the exit lies decides the region the path continues in.
+        region_ = warped_region_at(*scene_, exit);
+        velocity_ = velocity_in(region_);
+        from_ = exit;
+        origin_ = leave_surface(exit, portal_direction(portal.transform, normal), velocity_);
+        // The twin's triangles mirror ours.
+        skip_geometry_ = portal.twin >= 0 ? rays_->portal_geometry(portal.twin) : RTC_INVALID_GEOMETRY_ID;
+        skip_primitive_ = primitive;
+        return;
+    }
+    // A warped region's boundary: entering when moving against its outward normal.
+    if (++boundary_crossings_ > boundary_limit_) return finish(PathEnd::Kind::Exhausted);
+    bool entering = glm::dot(normal, velocity_) < 0;
+    if (entering) {
+        region_ = surface.index;
+    } else if (region_ == surface.index) {
+        region_ = -1;
+    }
+    velocity_ = velocity_in(region_);
+    from_ = point;
+    origin_ = leave_surface(point, normal, velocity_);
+    skip_geometry_ = geometry;
+    skip_primitive_ = primitive;
+}
+
+bool LightPath::skips(unsigned geometry, unsigned primitive) const {
+    return geometry == skip_geometry_ && primitive == skip_primitive_;
+}
+
+void LightPath::advance_single(RTCIntersectContext& context) {
+    RTCRayHit query;
+    float tnear = 0;
+    // Ignore the one triangle the segment starts on: a straight ray cannot meet the plane it
+    // leaves again, so any such hit is rounding.
+    do {
+        query = {};
+        query.ray.org_x = origin_.x, query.ray.org_y = origin_.y, query.ray.org_z = origin_.z;
+        query.ray.dir_x = velocity_.x, query.ray.dir_y = velocity_.y, query.ray.dir_z = velocity_.z;
+        query.ray.tnear = tnear;
+        query.ray.tfar = std::numeric_limits<float>::infinity();
+        query.ray.mask = kLightMask;
+        query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(rays_->handle(), &context, &query);
+        tnear = std::nextafter(query.ray.tfar, std::numeric_limits<float>::infinity());
+    } while (query.hit.geomID != RTC_INVALID_GEOMETRY_ID && skips(query.hit.geomID, query.hit.primID));
+    advance(query.hit.geomID, query.hit.primID, query.hit.u, query.hit.v, query.ray.tfar);
+}
+
 PathEnd trace_light_path(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
                          RTCIntersectContext& context, std::span<const Avatar> avatars) {
-    PathEnd end;
-    glm::vec3 intended = start.direction;
-    int region = start.warped_region;
-    float scale = start.scale, apparent = 0;
-    auto velocity_in = [&](int r) {
-        return r < 0 ? intended : warped_velocity(scene.regions[r].warped, intended);
-    };
-    Segment segment{start.origin, start.origin, velocity_in(region)};
-    const int boundary_limit = boundary_crossing_limit(scene, max_portal_crossings);
-    for (int boundary_crossings = 0;;) {
-        RTCRayHit query;
-        bool hit_surface = intersect(rays, segment, context, query);
-        float surface_t = hit_surface ? query.ray.tfar : std::numeric_limits<float>::infinity();
-        if (auto avatar = nearest_avatar(avatars, segment, surface_t)) {
-            glm::vec3 point = segment.origin + segment.velocity * avatar->t;
-            float length = glm::length(point - segment.from);
-            apparent += length / scale;
-            end.intended_distance += length / glm::length(segment.velocity);
-            end.kind = PathEnd::Kind::Avatar;
-            end.avatar = avatar->index;
-            end.position = point;
-            end.normal = glm::normalize(point - avatars[avatar->index].centre);
-            end.direction = glm::normalize(segment.velocity);
-            break;
-        }
-        if (!hit_surface) {
-            end.kind = PathEnd::Kind::Sky;
-            end.direction = glm::normalize(segment.velocity);
-            break;
-        }
-        const Surface& surface = rays.surface(query.hit.geomID);
-        const glm::vec3 point = hit_point(surface, query.hit.primID, query.hit.u, query.hit.v);
-        // Measured from the surface left, not the offset origin, so offsets do not add up.
-        float length = glm::length(point - segment.from);
-        apparent += length / scale;
-        end.intended_distance += length / glm::length(segment.velocity);
-        const glm::vec3 normal = surface.normals[query.hit.primID];
-        if (surface.kind == SurfaceKind::Object) {
-            end.kind = PathEnd::Kind::Solid;
-            end.position = point;
-            end.direction = glm::normalize(segment.velocity);
-            end.geometry = query.hit.geomID;
-            end.primitive = query.hit.primID;
-            end.u = query.hit.u, end.v = query.hit.v;
-            break;
-        }
-        if (surface.kind == SurfaceKind::Portal) {
-            if (end.portal_crossings == max_portal_crossings) {
-                end.kind = PathEnd::Kind::Exhausted;
-                break;
-            }
-            ++end.portal_crossings;
-            const Portal& portal = scene.portals[surface.index];
-            glm::vec3 exit = portal_point(portal.transform, point);
-            intended = portal_direction(portal.transform, intended);
-            scale = float(portal_scale(portal.transform, scale));
-            // Where the exit lies decides the region the path continues in.
-            region = warped_region_at(scene, exit);
-            segment.velocity = velocity_in(region);
-            glm::vec3 exit_normal = portal_direction(portal.transform, normal);
-            segment.from = exit;
-            segment.origin = leave_surface(exit, exit_normal, segment.velocity);
-            if (portal.twin >= 0) {
-                segment.skip_geometry = rays.portal_geometry(portal.twin);
-                segment.skip_primitive = query.hit.primID;  // the twin's triangles mirror ours
-            } else {
-                segment.skip_geometry = RTC_INVALID_GEOMETRY_ID;
-            }
-            continue;
-        }
-        // A warped region's boundary: entering when moving against its outward normal.
-        if (++boundary_crossings > boundary_limit) {
-            end.kind = PathEnd::Kind::Exhausted;
-            break;
-        }
-        bool entering = glm::dot(normal, segment.velocity) < 0;
-        if (entering) {
-            region = surface.index;
-        } else if (region == surface.index) {
-            region = -1;
-        }
-        segment.velocity = velocity_in(region);
-        segment.from = point;
-        segment.origin = leave_surface(point, normal, segment.velocity);
-        segment.skip_geometry = query.hit.geomID;
-        segment.skip_primitive = query.hit.primID;
-    }
-    end.apparent_distance = apparent;
-    end.scale = scale;
-    return end;
+    LightPath path(scene, rays, start, max_portal_crossings, avatars);
+    while (!path.done()) path.advance_single(context);
+    return path.end();
 }
 
 }  // namespace bolyai

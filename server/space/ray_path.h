@@ -51,6 +51,46 @@ int warped_region_at(const Scene& scene, const glm::vec3& point);
 // Whether the ray origin + t*direction (t < t_max) meets one of the avatars.
 bool avatar_before(std::span<const Avatar> avatars, const glm::vec3& origin, const glm::vec3& direction, float t_max);
 
+// One ray's path, step by step, so that many can be advanced together: ask it for its current
+// segment, find the segment's nearest hit (in 16-wide packets or one by one), hand the hit back.
+class LightPath {
+public:
+    LightPath() = default;
+    LightPath(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
+              std::span<const Avatar> avatars);
+
+    bool done() const { return done_; }
+    const PathEnd& end() const { return end_; }
+    // The current segment's ray: origin + t * velocity (t in intended units).
+    const glm::vec3& origin() const { return origin_; }
+    const glm::vec3& velocity() const { return velocity_; }
+    // The triangle the segment starts on, which its hit must not be (retrace beyond it).
+    bool skips(unsigned geometry, unsigned primitive) const;
+    // The segment's nearest hit (geometry RTC_INVALID_GEOMETRY_ID: none): crosses a portal or a
+    // region boundary by the element laws, or ends the path.
+    void advance(unsigned geometry, unsigned primitive, float u, float v, float t);
+    // Finds the nearest hit itself, with one rtcIntersect1.
+    void advance_single(RTCIntersectContext& context);
+
+private:
+    glm::vec3 velocity_in(int region) const;
+    void finish(PathEnd::Kind kind);
+
+    const Scene* scene_ = nullptr;
+    const RayScene* rays_ = nullptr;
+    std::span<const Avatar> avatars_;
+    glm::vec3 from_{0};      // where the segment starts, on the surface it leaves
+    glm::vec3 origin_{0};    // where its ray starts: just off that surface
+    glm::vec3 velocity_{0};  // world displacement per unit of intended distance
+    glm::vec3 intended_{0};  // the direction outside any warped region
+    int region_ = -1;
+    float scale_ = 1, apparent_ = 0;
+    int max_portal_crossings_ = 0, boundary_limit_ = 0, boundary_crossings_ = 0;
+    unsigned skip_geometry_ = RTC_INVALID_GEOMETRY_ID, skip_primitive_ = 0;
+    PathEnd end_;
+    bool done_ = false;
+};
+
 PathEnd trace_light_path(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
                          RTCIntersectContext& context, std::span<const Avatar> avatars = {});
 
