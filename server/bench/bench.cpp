@@ -12,7 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "encode/jpeg.h"
-#include "render/ray_offset.h"
+#include "space/ray_offset.h"
+#include "space/ray_packet.h"
 #include "scene/catalog.h"
 #include "util/thread_pool.h"
 
@@ -80,14 +81,7 @@ double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, 
                 int x = bx + i % 4, y = by + i / 4;
                 valid[i] = x < width && y < height ? -1 : 0;
                 glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, width, height, tan_half_fov));
-                packet.ray.org_x[i] = origin.x, packet.ray.org_y[i] = origin.y, packet.ray.org_z[i] = origin.z;
-                packet.ray.dir_x[i] = d.x, packet.ray.dir_y[i] = d.y, packet.ray.dir_z[i] = d.z;
-                packet.ray.tnear[i] = 0;
-                packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
-                packet.ray.mask[i] = kLightMask;
-                packet.ray.time[i] = 0;
-                packet.ray.flags[i] = 0;
-                packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                set_packet_query(packet, i, origin, d, kLightMask);
             }
             rtcIntersect16(valid, loaded.rays.handle(), &coherent, &packet);
             for (const Light& light : scene.lights) {
@@ -101,14 +95,8 @@ double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, 
                     glm::vec3 to_light = light.kind == Light::Kind::Distant ? -light.direction : glm::normalize(light.position - p);
                     float distance = light.kind == Light::Kind::Distant ? std::numeric_limits<float>::infinity()
                                                                         : glm::length(light.position - p);
-                    glm::vec3 o = offset_ray_origin(p, glm::dot(n, to_light) > 0 ? n : -n);
-                    shadows.org_x[i] = o.x, shadows.org_y[i] = o.y, shadows.org_z[i] = o.z;
-                    shadows.dir_x[i] = to_light.x, shadows.dir_y[i] = to_light.y, shadows.dir_z[i] = to_light.z;
-                    shadows.tnear[i] = 0;
-                    shadows.tfar[i] = distance;
-                    shadows.mask[i] = kSolidMask;
-                    shadows.time[i] = 0;
-                    shadows.flags[i] = 0;
+                    set_packet_ray(shadows, i, offset_ray_origin(p, glm::dot(n, to_light) > 0 ? n : -n), to_light, distance,
+                                   kSolidMask);
                 }
                 rtcOccluded16(shadow_valid, loaded.rays.handle(), &incoherent, &shadows);
             }

@@ -7,7 +7,8 @@
 #include <span>
 
 #include "render/colour.h"
-#include "render/ray_offset.h"
+#include "space/ray_offset.h"
+#include "space/ray_packet.h"
 #include "space/ray_path.h"
 #include "util/thread_pool.h"
 
@@ -243,19 +244,8 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         return;
     }
     auto fill_packet = [&](RTCRayHit16& packet, const int* active, auto origin_of, auto direction_of) {
-        for (int i = 0; i < kLanes; ++i) {
-            glm::vec3 o = active[i] ? origin_of(i) : glm::vec3(0), d = active[i] ? direction_of(i) : glm::vec3(0, 0, -1);
-            packet.ray.org_x[i] = o.x, packet.ray.org_y[i] = o.y, packet.ray.org_z[i] = o.z;
-            packet.ray.dir_x[i] = d.x, packet.ray.dir_y[i] = d.y, packet.ray.dir_z[i] = d.z;
-            packet.ray.tnear[i] = 0;
-            packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
-            packet.ray.mask[i] = kLightMask;
-            packet.ray.time[i] = 0;
-            packet.ray.flags[i] = 0;
-            packet.ray.id[i] = unsigned(i);
-            packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-            packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-        }
+        for (int i = 0; i < kLanes; ++i)
+            if (active[i]) set_packet_query(packet, i, origin_of(i), direction_of(i), kLightMask);
     };
     RTCIntersectContext coherent;
     rtcInitIntersectContext(&coherent);
@@ -326,15 +316,8 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             visible[i][l] = ls.cosine > 0;
             if (!visible[i][l]) continue;
             shadow_valid[i] = -1;
-            glm::vec3 o = offset_ray_origin(hits[i].position, hits[i].normal);
-            shadows.org_x[i] = o.x, shadows.org_y[i] = o.y, shadows.org_z[i] = o.z;
-            shadows.dir_x[i] = ls.to_light.x, shadows.dir_y[i] = ls.to_light.y, shadows.dir_z[i] = ls.to_light.z;
-            shadows.tnear[i] = 0;
-            shadows.tfar[i] = ls.distance;
-            shadows.mask[i] = kSolidMask;  // portal and region surfaces cast no shadows
-            shadows.time[i] = 0;
-            shadows.flags[i] = 0;
-            shadows.id[i] = unsigned(i);
+            // Portal and region surfaces cast no shadows.
+            set_packet_ray(shadows, i, offset_ray_origin(hits[i].position, hits[i].normal), ls.to_light, ls.distance, kSolidMask);
         }
         rtcOccluded16(shadow_valid, rays_.handle(), &incoherent, &shadows);
         for (int k = 0; k < shaded_count; ++k) {

@@ -3,7 +3,7 @@
 #include <limits>
 #include <optional>
 
-#include "render/ray_offset.h"
+#include "space/ray_offset.h"
 #include "scene/mesh.h"
 #include "space/laws.h"
 

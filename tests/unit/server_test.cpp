@@ -12,12 +12,14 @@
 #include <turbojpeg.h>
 
 #include "net/protocol.h"
+#include "http_client.h"
 #include "ws_client.h"
 
 namespace bolyai {
 namespace {
 
 using nlohmann::json;
+using testing::http_get;
 using testing::WsClient;
 using testing::WsMessage;
 
@@ -32,30 +34,6 @@ int free_port() {
     int port = ntohs(address.sin_port);
     close(fd);
     return port;
-}
-
-std::string http_get(int port, const std::string& path) {
-    int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(std::uint16_t(port));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-        close(fd);
-        return "";
-    }
-    std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
-    (void)!write(fd, request.data(), request.size());
-    std::string response;
-    char buffer[4096];
-    pollfd p{fd, POLLIN, 0};
-    while (poll(&p, 1, 3000) > 0) {
-        ssize_t n = read(fd, buffer, sizeof buffer);
-        if (n <= 0) break;
-        response.append(buffer, std::size_t(n));
-    }
-    close(fd);
-    return response;
 }
 
 // The server in its own process on a free port, serving a small client folder of its own.

@@ -11,26 +11,11 @@
 
 #include <App.h>
 
+#include "http_client.h"
+
 namespace {
 
-std::string http_get(int port, const std::string& path) {
-    int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(std::uint16_t(port));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-        close(fd);
-        return "connect failed";
-    }
-    std::string request = "GET " + path + " HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n";
-    (void)!write(fd, request.data(), request.size());
-    std::string response;
-    char buffer[4096];
-    for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;) response.append(buffer, std::size_t(n));
-    close(fd);
-    return response;
-}
+using bolyai::testing::http_get;
 
 TEST(UWebSockets, ServesHttpOnLoopback) {
     std::atomic<int> port{0};
