@@ -278,7 +278,12 @@ void add_bench(CLI::App& app) {
     cmd->add_option("--out", options->out, "Results (JSON)")->capture_default_str();
     cmd->add_option("--frames", options->frames, "Frames per path")->check(CLI::Range(1, 10000))->capture_default_str();
     cmd->add_option("--size", options->sizes, "WIDTHxHEIGHT, repeatable")->capture_default_str();
-    cmd->add_option("--scene", options->only, "Run one scene only");
+    cmd->add_option("--scene", options->only, "Run one scene only (no streaming part)");
+    cmd->add_option("--web", options->web, "The built client, for the server the streaming part starts")->capture_default_str();
+    cmd->add_option("--soak", options->soak_seconds, "Seconds four viewers walk for the memory measurement")
+        ->check(CLI::Range(10.0, 3600.0))
+        ->capture_default_str();
+    cmd->add_flag("!--no-streaming", options->streaming, "Skip the server benchmarks");
     cmd->callback([options] { g_exit_code = run_bench(*options); });
 }
 

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/stream_bench.h"
 #include "encode/jpeg.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
@@ -175,6 +176,14 @@ int run_bench(const BenchOptions& options) {
                                {"jpeg_kb_median", median(kilobytes)}});
         }
     }
+    nlohmann::json streaming;
+    if (options.streaming && options.only.empty()) {
+        StreamBenchOptions stream_options;
+        stream_options.scenes = options.scenes;
+        stream_options.web = options.web;
+        stream_options.soak_seconds = options.soak_seconds;
+        streaming = run_stream_bench(stream_options);
+    }
     std::time_t now = std::time(nullptr);
     char date[32];
     std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
@@ -182,7 +191,8 @@ int run_bench(const BenchOptions& options) {
                              {"machine", machine_description()},
                              {"command", "make bench"},
                              {"jpeg_quality", options.jpeg_quality},
-                             {"results", results}};
+                             {"results", results},
+                             {"streaming", streaming}};
     std::filesystem::create_directories(options.out.parent_path());
     std::ofstream(options.out) << report.dump(2) << "\n";
     std::printf("wrote %s\n", options.out.c_str());

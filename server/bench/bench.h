@@ -15,6 +15,9 @@ struct BenchOptions {
     int frames = 60;        // per path
     int jpeg_quality = 80;
     std::string only;       // a scene id to run alone, or empty
+    bool streaming = true;  // also the server benchmarks (latency, several viewers, idle, memory)
+    std::filesystem::path web = "web/dist";
+    double soak_seconds = 120;
 };
 
 int run_bench(const BenchOptions& options);

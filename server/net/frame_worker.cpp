@@ -52,6 +52,10 @@ void FrameWorker::run() {
         header.samples = std::uint32_t(total);
         header.flags = std::uint16_t((job.first_sample > 0 ? protocol::kFlagRefined : 0) |
                                      (total >= job.sample_limit ? protocol::kFlagFinal : 0));
+        if (!job.encode) {
+            deliver_(std::move(result));
+            continue;
+        }
         result.message.resize(protocol::kFrameHeaderSize);
         if (!encoder_.encode(image, job.jpeg_quality, result.message)) {
             result.message.clear();  // delivered empty: the viewer is free for its next frame

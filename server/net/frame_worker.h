@@ -27,15 +27,17 @@ struct FrameJob {
     int first_sample = 0, samples = 1;  // first_sample 0: a fresh image; more: refinement
     int sample_limit = 1;                // the refinement is final when it reaches this
     std::shared_ptr<std::vector<glm::vec3>> sums;  // the viewer's accumulation, owned by its job
-    protocol::FrameHeader header;        // id and input seq filled in; the rest by the worker
+    protocol::FrameHeader header;        // input seq filled in; size, times, samples by the worker;
+                                         // the id when the frame is sent
     int jpeg_quality = 80;
+    bool encode = true;                  // false: only accumulate (a refinement step not sent)
 };
 
 struct FrameResult {
     int viewer = 0;
     std::uint64_t version = 0;
     int samples = 0;  // accumulated in this image
-    std::vector<std::uint8_t> message;  // header + JPEG, ready to send
+    std::vector<std::uint8_t> message;  // header + JPEG, ready to send but for the frame id; empty if not encoded
     double render_ms = 0, encode_ms = 0;
 };
 

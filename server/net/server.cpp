@@ -47,8 +47,8 @@ struct Session {
     int width = 0, height = 0;
     bool phong = true;
     // Frames: the view's version counts changes; a frame shows one version.
-    std::uint64_t version = 1, shown_version = 0;
-    int samples_shown = 0;
+    std::uint64_t version = 1, shown_version = 0;  // shown: of the last image rendered
+    int samples_accumulated = 0;                    // in that image
     bool job_pending = false;
     std::uint32_t last_frame_id = 0, last_acked_id = 0;
     std::shared_ptr<std::vector<glm::vec3>> sums = std::make_shared<std::vector<glm::vec3>>();
@@ -373,7 +373,7 @@ private:
         if (int(session.last_frame_id - session.last_acked_id) >= kMaxFramesInFlight) return;
         if (session.socket->getBufferedAmount() > kMaxBufferedBytes) return;
         bool fresh = session.version != session.shown_version;
-        if (!fresh && session.samples_shown >= config_.refine_samples) return;  // still and converged: send nothing
+        if (!fresh && session.samples_accumulated >= config_.refine_samples) return;  // still and converged: send nothing
 
         Room& room = rooms_.at(session.room);
         const BodyState& body = room.body(viewer);
@@ -388,13 +388,15 @@ private:
         job.settings.height = session.height;
         job.settings.shading = session.phong ? Shading::Phong : Shading::Lambert;
         job.avatars = room.avatars_seen_by(viewer);
-        // Refinement doubles the samples each frame: 1, 2, 4, ... up to the limit.
-        job.first_sample = fresh ? 0 : session.samples_shown;
-        job.samples = fresh ? 1 : std::min(session.samples_shown, config_.refine_samples - session.samples_shown);
+        // Refinement adds one sample per pixel per job, so new input never waits behind more than
+        // one image's work; it is sent at 2, 4, 8, ... samples and at the limit.
+        job.first_sample = fresh ? 0 : session.samples_accumulated;
+        job.samples = 1;
         job.sample_limit = config_.refine_samples;
+        int total = job.first_sample + 1;
+        job.encode = fresh || (total & (total - 1)) == 0 || total >= config_.refine_samples;
         if (fresh) session.sums = std::make_shared<std::vector<glm::vec3>>();  // the old one may still be in use
         job.sums = session.sums;
-        job.header.frame_id = ++session.last_frame_id;
         job.header.last_input_seq = room.last_input_seq(viewer);
         job.jpeg_quality = config_.jpeg_quality;
         session.job_pending = true;
@@ -406,16 +408,17 @@ private:
         if (found == sessions_.end()) return;  // gone while its frame was rendered
         Session& session = found->second;
         session.job_pending = false;
+        session.shown_version = result.version;
+        session.samples_accumulated = result.samples;
         if (!result.message.empty()) {
+            // Numbered when sent, so that steps not sent leave no gaps to wait for.
+            std::uint32_t id = ++session.last_frame_id;
+            for (int i = 0; i < 4; ++i) result.message[8 + i] = std::uint8_t(id >> (8 * i));
             session.socket->send(std::string_view(reinterpret_cast<const char*>(result.message.data()), result.message.size()),
                                  uWS::OpCode::BINARY);
-            session.shown_version = result.version;
-            session.samples_shown = result.samples;
             session.frames_this_second++;
             session.render_ms = result.render_ms;
             session.encode_ms = result.encode_ms;
-        } else {
-            session.last_acked_id = std::max(session.last_acked_id, session.last_frame_id);  // nothing to wait for
         }
         schedule(result.viewer);
     }

@@ -12,16 +12,16 @@
 #include <turbojpeg.h>
 
 #include "net/protocol.h"
-#include "http_client.h"
-#include "ws_client.h"
+#include "bench/http_client.h"
+#include "bench/ws_client.h"
 
 namespace bolyai {
 namespace {
 
 using nlohmann::json;
-using testing::http_get;
-using testing::WsClient;
-using testing::WsMessage;
+using bolyai::http_get;
+using bolyai::WsClient;
+using bolyai::WsMessage;
 
 int free_port() {
     int fd = socket(AF_INET, SOCK_STREAM, 0);

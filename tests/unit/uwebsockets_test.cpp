@@ -11,11 +11,11 @@
 
 #include <App.h>
 
-#include "http_client.h"
+#include "bench/http_client.h"
 
 namespace {
 
-using bolyai::testing::http_get;
+using bolyai::http_get;
 
 TEST(UWebSockets, ServesHttpOnLoopback) {
     std::atomic<int> port{0};

@@ -1,4 +1,4 @@
-// A small blocking WebSocket client (RFC 6455) for the server tests: real sockets, real framing,
+// A small blocking WebSocket client (RFC 6455) for the server tests and benchmarks: real sockets, real framing,
 // masked client frames, nothing the server could tell from a browser.
 #pragma once
 
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace bolyai::testing {
+namespace bolyai {
 
 struct WsMessage {
     int opcode;  // 1 text, 2 binary, 8 close
@@ -156,4 +156,4 @@ private:
     std::mt19937 random_{std::random_device{}()};
 };
 
-}  // namespace bolyai::testing
+}  // namespace bolyai

@@ -1,4 +1,4 @@
-// A plain HTTP GET over loopback for the server tests: the whole response, headers included.
+// A plain HTTP GET over loopback for the server tests and benchmarks: the whole response, headers included.
 #pragma once
 
 #include <arpa/inet.h>
@@ -9,7 +9,7 @@
 
 #include <string>
 
-namespace bolyai::testing {
+namespace bolyai {
 
 // Empty if nothing listens on the port.
 inline std::string http_get(int port, const std::string& path) {
@@ -36,4 +36,4 @@ inline std::string http_get(int port, const std::string& path) {
     return response;
 }
 
-}  // namespace bolyai::testing
+}  // namespace bolyai

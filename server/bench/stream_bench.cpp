@@ -1,0 +1,245 @@
+#include "bench/stream_bench.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "bench/http_client.h"
+#include "bench/ws_client.h"
+#include "net/protocol.h"
+
+namespace bolyai {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+int free_port() {
+    int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+    socklen_t length = sizeof address;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+    int port = ntohs(address.sin_port);
+    close(fd);
+    return port;
+}
+
+// This very executable as a server on loopback, stopped when the bench is done.
+class Server {
+public:
+    explicit Server(const StreamBenchOptions& options) : port_(free_port()) {
+        std::vector<std::string> args = {"/proc/self/exe", "serve", "--port", std::to_string(port_), "--scenes",
+                                         options.scenes.string(), "--web", options.web.string(), "--max-width", "800",
+                                         "--max-height", "600"};
+        pid_ = fork();
+        if (pid_ == 0) {
+            std::vector<char*> argv;
+            for (auto& a : args) argv.push_back(a.data());
+            argv.push_back(nullptr);
+            std::freopen("/dev/null", "w", stdout);
+            std::freopen("/dev/null", "w", stderr);
+            execv(argv[0], argv.data());
+            _exit(127);
+        }
+        for (int attempt = 0; attempt < 400 && http_get(port_, "/").empty(); ++attempt)
+            std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    ~Server() {
+        kill(pid_, SIGTERM);
+        int status = 0;
+        waitpid(pid_, &status, 0);
+    }
+    int port() const { return port_; }
+    // CPU seconds the server has used so far (user + system).
+    double cpu_seconds() const {
+        std::ifstream stat("/proc/" + std::to_string(pid_) + "/stat");
+        std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+        auto fields = text.substr(text.rfind(')') + 2);
+        std::istringstream in(fields);
+        std::string skip;
+        for (int i = 0; i < 11; ++i) in >> skip;  // fields 3..13
+        long user = 0, system = 0;
+        in >> user >> system;
+        return double(user + system) / double(sysconf(_SC_CLK_TCK));
+    }
+    long resident_kib() const {
+        std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
+        for (std::string line; std::getline(status, line);)
+            if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+        return -1;
+    }
+
+private:
+    int port_;
+    pid_t pid_ = -1;
+};
+
+// A headless viewer speaking the real protocol: it acknowledges every frame, as the page does.
+class Viewer {
+public:
+    Viewer(int port, const std::string& room, int width, int height) : client_(port) {
+        client_.send_text(R"({"type": "hello", "protocol": 1, "client": "bolyai-bench"})");
+        client_.send_text(json{{"type", "join"}, {"room", room}}.dump());
+        client_.send_text(json{{"type", "view"}, {"width", width}, {"height", height}}.dump());
+    }
+    void input(const json& events) { client_.send_text(json{{"type", "input"}, {"seq", ++seq_}, {"events", events}}.dump()); }
+    std::uint32_t seq() const { return seq_; }
+    // The next frame's header (acknowledged), or nothing after timeout_ms.
+    std::optional<protocol::FrameHeader> frame(int timeout_ms) {
+        auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+        for (;;) {
+            int left = int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count());
+            if (left <= 0) return std::nullopt;
+            auto message = client_.receive(left);
+            if (!message || message->opcode == 8) return std::nullopt;
+            if (message->opcode != 2) continue;
+            auto header = protocol::decode_frame_header(message->data);
+            if (!std::holds_alternative<protocol::FrameHeader>(header)) continue;
+            auto h = std::get<protocol::FrameHeader>(header);
+            client_.send_text(json{{"type", "ack"}, {"frame", h.frame_id}}.dump());
+            bytes_ += message->data.size();
+            return h;
+        }
+    }
+    std::size_t bytes() const { return bytes_; }
+
+private:
+    WsClient client_;
+    std::uint32_t seq_ = 0;
+    std::size_t bytes_ = 0;
+};
+
+double percentile(std::vector<double> values, double p) {
+    if (values.empty()) return 0;
+    std::sort(values.begin(), values.end());
+    return values[std::min(values.size() - 1, std::size_t(p * double(values.size())))];
+}
+
+json measure_latency(const Server& server, int samples) {
+    Viewer viewer(server.port(), "bench-latency", 800, 600);
+    while (viewer.frame(3000)) {  // the first frame and its refinements, until it falls silent
+    }
+    std::vector<double> latencies;
+    for (int i = 0; i < samples; ++i) {
+        viewer.input(json::array({{{"kind", "mouse"}, {"dx", i % 2 ? 3 : -3}, {"dy", 0}}}));
+        auto sent = Clock::now();
+        std::uint32_t seq = viewer.seq();
+        while (auto header = viewer.frame(2000))
+            if (header->last_input_seq >= seq) {
+                latencies.push_back(seconds_since(sent) * 1000);
+                break;
+            }
+        while (viewer.frame(60)) {  // let refinement of that view drain before the next input
+        }
+    }
+    return {{"samples", latencies.size()}, {"p50_ms", percentile(latencies, 0.5)}, {"p99_ms", percentile(latencies, 0.99)}};
+}
+
+// Viewers in one room walking in circles (W held, turning), for the given time.
+json walk(const Server& server, int viewers, double seconds, const char* room, bool track_memory) {
+    std::vector<std::unique_ptr<Viewer>> clients;
+    for (int v = 0; v < viewers; ++v) clients.push_back(std::make_unique<Viewer>(server.port(), room, 800, 600));
+    std::vector<int> frames(viewers, 0);
+    std::atomic<bool> stop{false};
+    std::vector<std::thread> threads;
+    auto start = Clock::now();
+    for (int v = 0; v < viewers; ++v)
+        threads.emplace_back([&, v] {
+            Viewer& viewer = *clients[v];
+            viewer.input(json::array({{{"kind", "key"}, {"key", "w"}, {"down", true}}}));
+            auto last_turn = Clock::now();
+            while (!stop) {
+                if (viewer.frame(500)) ++frames[v];
+                if (seconds_since(last_turn) > 0.05) {
+                    viewer.input(json::array({{{"kind", "mouse"}, {"dx", 20}, {"dy", 0}}}));
+                    last_turn = Clock::now();
+                }
+            }
+        });
+    long memory_after_first_minute = -1;
+    while (seconds_since(start) < seconds) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        if (track_memory && memory_after_first_minute < 0 && seconds_since(start) >= std::min(60.0, seconds / 2))
+            memory_after_first_minute = server.resident_kib();
+    }
+    long memory_end = server.resident_kib();
+    stop = true;
+    for (auto& t : threads) t.join();
+    double elapsed = seconds_since(start);
+    json fps = json::array();
+    double lowest = 1e9, highest = 0;
+    for (int f : frames) {
+        fps.push_back(f / elapsed);
+        lowest = std::min(lowest, f / elapsed);
+        highest = std::max(highest, f / elapsed);
+    }
+    json result = {{"viewers", viewers}, {"seconds", elapsed}, {"fps", fps}, {"max_over_min", lowest > 0 ? highest / lowest : 0}};
+    if (track_memory) {
+        result["rss_kib_after_first_minute"] = memory_after_first_minute;
+        result["rss_kib_end"] = memory_end;
+        result["rss_growth_percent"] = 100.0 * double(memory_end - memory_after_first_minute) / double(memory_after_first_minute);
+    }
+    return result;
+}
+
+json idle(const Server& server, int viewers, double settle_seconds, double measure_seconds) {
+    std::vector<std::unique_ptr<Viewer>> clients;
+    for (int v = 0; v < viewers; ++v) clients.push_back(std::make_unique<Viewer>(server.port(), "bench-idle", 800, 600));
+    auto drain = [&](double seconds) {
+        int frames = 0;
+        auto start = Clock::now();
+        while (seconds_since(start) < seconds)
+            for (auto& viewer : clients)
+                while (viewer->frame(5)) ++frames;
+        return frames;
+    };
+    drain(settle_seconds);  // first frames and their refinement
+    double cpu_before = server.cpu_seconds();
+    auto start = Clock::now();
+    int frames = drain(measure_seconds);
+    double cpu = (server.cpu_seconds() - cpu_before) / seconds_since(start) * 100;
+    return {{"viewers", viewers}, {"frames_while_still", frames}, {"server_cpu_percent", cpu}};
+}
+
+}  // namespace
+
+nlohmann::json run_stream_bench(const StreamBenchOptions& options) {
+    Server server(options);
+    json result;
+    std::printf("streaming: latency ...\n");
+    std::fflush(stdout);
+    result["latency_one_viewer_800x600"] = measure_latency(server, options.latency_samples);
+    std::printf("  p50 %.1f ms, p99 %.1f ms\n", result["latency_one_viewer_800x600"]["p50_ms"].get<double>(),
+                result["latency_one_viewer_800x600"]["p99_ms"].get<double>());
+    std::printf("streaming: four viewers walking ...\n");
+    std::fflush(stdout);
+    result["four_viewers_800x600"] = walk(server, 4, options.walk_seconds, "bench-four", false);
+    std::printf("  fps %s, max/min %.2f\n", result["four_viewers_800x600"]["fps"].dump().c_str(),
+                result["four_viewers_800x600"]["max_over_min"].get<double>());
+    std::printf("streaming: eight idle viewers ...\n");
+    std::fflush(stdout);
+    result["eight_idle_viewers"] = idle(server, 8, 6, 5);
+    std::printf("  %d frames while still, server CPU %.2f%%\n", result["eight_idle_viewers"]["frames_while_still"].get<int>(),
+                result["eight_idle_viewers"]["server_cpu_percent"].get<double>());
+    std::printf("streaming: memory, four viewers walking for %.0f s ...\n", options.soak_seconds);
+    std::fflush(stdout);
+    result["memory_four_viewers"] = walk(server, 4, options.soak_seconds, "bench-soak", true);
+    std::printf("  RSS %ld KiB -> %ld KiB (%.2f%%)\n", result["memory_four_viewers"]["rss_kib_after_first_minute"].get<long>(),
+                result["memory_four_viewers"]["rss_kib_end"].get<long>(),
+                result["memory_four_viewers"]["rss_growth_percent"].get<double>());
+    return result;
+}
+
+}  // namespace bolyai
