@@ -265,7 +265,11 @@ private:
     void handle(int viewer, Session& session, const protocol::Input& input) {
         if (session.room.empty()) return reject(session, "not_ready", "join a room first");
         std::vector<InputEvent> events = input.events;
-        rooms_.at(session.room).queue_input(viewer, input.seq, std::move(events));
+        Room& room = rooms_.at(session.room);
+        room.queue_input(viewer, input.seq, std::move(events));
+        // Applied now rather than at the next tick: a tick boundary anywhere gives the same motion,
+        // and the frame showing it can start at once.
+        advance_room(room, seconds_since_start());
     }
 
     void handle(int, Session& session, const protocol::SetShading& shading) {
@@ -349,16 +353,21 @@ private:
     // (each tick moves bodies by the time that really passed).
     int tick_interval_ms() const { return std::max(1, int(1000.0 / config_.tick_hz + 0.5)); }
 
+    // Moves the room's bodies on to the given time; views that changed get frames.
+    void advance_room(Room& room, double now) {
+        room.tick(now);
+        for (int viewer : room.viewer_ids()) {
+            auto session = sessions_.find(viewer);
+            if (session == sessions_.end()) continue;
+            if (room.take_changed(viewer) || room.any_changed_last_tick()) session->second.version++;
+            schedule(viewer);
+        }
+    }
+
     void tick() {
         if (g_stop_requested) return shutdown();
         double now = seconds_since_start();
-        for (auto& [name, room] : rooms_) room.tick(now);
-        for (auto& [viewer, session] : sessions_) {
-            if (session.room.empty()) continue;
-            Room& room = rooms_.at(session.room);
-            if (room.take_changed(viewer) || room.any_changed_last_tick()) session.version++;
-            schedule(viewer);
-        }
+        for (auto& [name, room] : rooms_) advance_room(room, now);
         if (now - last_stats_ >= 1) {
             last_stats_ = now;
             send_stats();
