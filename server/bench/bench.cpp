@@ -15,7 +15,7 @@
 #include "encode/jpeg.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
-#include "scene/catalog.h"
+#include "net/scene_catalog.h"
 #include "util/thread_pool.h"
 
 namespace bolyai {
@@ -61,7 +61,7 @@ Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int fram
 // The bare loop: the same primary rays (4x4 packets, coherent) and one shadow ray per light per
 // hit (16 at a time), no shading, no textures, nothing written. What rendering costs at the least.
 double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, int height) {
-    const Scene& scene = loaded.scene;
+    const Scene& scene = loaded.world.scene;
     const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
     const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
     const glm::vec3 origin(camera.position);
@@ -84,7 +84,7 @@ double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, 
                 glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, width, height, tan_half_fov));
                 set_packet_query(packet, i, origin, d, kLightMask);
             }
-            rtcIntersect16(valid, loaded.rays.handle(), &coherent, &packet);
+            rtcIntersect16(valid, loaded.world.rays.handle(), &coherent, &packet);
             for (const Light& light : scene.lights) {
                 alignas(64) int shadow_valid[16];
                 RTCRay16 shadows;
@@ -99,7 +99,7 @@ double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, 
                     set_packet_ray(shadows, i, offset_ray_origin(p, glm::dot(n, to_light) > 0 ? n : -n), to_light, distance,
                                    kSolidMask);
                 }
-                rtcOccluded16(shadow_valid, loaded.rays.handle(), &incoherent, &shadows);
+                rtcOccluded16(shadow_valid, loaded.world.rays.handle(), &incoherent, &shadows);
             }
         }
     });
@@ -147,7 +147,7 @@ int run_bench(const BenchOptions& options) {
             settings.height = height;
             std::vector<double> render_ms, encode_ms, bare_ms, kilobytes;
             for (int frame = 0; frame < options.frames; ++frame) {
-                Camera camera = camera_on(path, scene.scene, frame, options.frames);
+                Camera camera = camera_on(path, scene.world.scene, frame, options.frames);
                 auto start = Clock::now();
                 Image8 image = scene.renderer.render(camera, settings);
                 auto rendered = Clock::now();

@@ -13,7 +13,7 @@
 
 #include "encode/jpeg.h"
 #include "net/protocol.h"
-#include "scene/catalog.h"
+#include "net/scene_catalog.h"
 
 namespace bolyai {
 

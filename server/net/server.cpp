@@ -242,7 +242,9 @@ private:
         leave_room(viewer, session);
         if (room == rooms_.end()) {
             // A new room shows the default scene (always loaded) and switches once the asked one is ready.
-            room = rooms_.try_emplace(join.room, join.room, catalog_.load(config_.default_scene).value()).first;
+            auto loaded = catalog_.load(config_.default_scene).value();
+            room = rooms_.try_emplace(join.room, join.room, world_of(loaded)).first;
+            room_scenes_[join.room] = loaded;
             room->second.set_scene_id(config_.default_scene);
             room->second.tick(seconds_since_start());
             if (!join.scene.empty() && join.scene != config_.default_scene) switch_scene(join.room, join.scene, viewer);
@@ -300,6 +302,7 @@ private:
         if (room == rooms_.end()) return;
         room->second.remove(viewer);
         if (room->second.size() == 0) {
+            room_scenes_.erase(room->first);
             rooms_.erase(room);
         } else {
             broadcast_room(room->second);
@@ -332,7 +335,8 @@ private:
                     return;
                 }
                 if (room == rooms_.end()) return;
-                room->second.switch_scene(loaded.value(), scene_id);
+                room->second.switch_scene(world_of(loaded.value()), scene_id);
+                room_scenes_[room_name] = loaded.value();
                 broadcast_room(room->second);
             });
         }).detach();
@@ -389,10 +393,10 @@ private:
         FrameJob job;
         job.viewer = viewer;
         job.version = session.version;
-        job.scene = room.scene();
+        job.scene = room_scenes_.at(session.room);
         job.camera.position = body.eye;
         job.camera.orientation = body.view();
-        job.camera.fov_deg = job.scene->scene.fov_deg;
+        job.camera.fov_deg = room.world().scene.fov_deg;
         job.settings.width = session.width;
         job.settings.height = session.height;
         job.settings.shading = session.phong ? Shading::Phong : Shading::Lambert;
@@ -473,6 +477,7 @@ private:
     us_timer_t* timer_ = nullptr;
     std::map<int, Session> sessions_;
     std::map<std::string, Room> rooms_;
+    std::map<std::string, std::shared_ptr<const LoadedScene>> room_scenes_;  // what each room's frames render
     int next_viewer_ = 1;
     double last_stats_ = 0;
     FrameWorker worker_;  // last: stopped first, before what its deliveries touch

@@ -20,10 +20,10 @@ glm::vec3 viewer_colour(int viewer) {
 
 }  // namespace
 
-Room::Room(std::string name, std::shared_ptr<const LoadedScene> scene) : name_(std::move(name)), scene_(std::move(scene)) {}
+Room::Room(std::string name, std::shared_ptr<const World> world) : name_(std::move(name)), world_(std::move(world)) {}
 
 std::unique_ptr<Simulation> Room::start_simulation() const {
-    return std::make_unique<Simulation>(scene_->scene, scene_->bodies, scene_->bodies.start(), time_);
+    return std::make_unique<Simulation>(world_->scene, world_->bodies, world_->bodies.start(), time_);
 }
 
 void Room::add(int viewer) {
@@ -59,8 +59,8 @@ void Room::reset(int viewer) {
     member.changed = true;
 }
 
-void Room::switch_scene(std::shared_ptr<const LoadedScene> scene, std::string id) {
-    scene_ = std::move(scene);
+void Room::switch_scene(std::shared_ptr<const World> world, std::string id) {
+    world_ = std::move(world);
     scene_id_ = std::move(id);
     for (auto& [viewer, member] : viewers_) {
         member.simulation = start_simulation();
@@ -99,7 +99,7 @@ std::vector<Avatar> Room::avatars_seen_by(int viewer) const {
     for (const auto& [id, member] : viewers_) {
         if (id == viewer) continue;
         const BodyState& body = member.simulation->body();
-        avatars.push_back({glm::vec3(body.eye), float(scene_->scene.body_radius * body.scale), viewer_colour(id)});
+        avatars.push_back({glm::vec3(body.eye), float(world_->scene.body_radius * body.scale), viewer_colour(id)});
     }
     return avatars;
 }

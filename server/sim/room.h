@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "scene/catalog.h"
+#include "space/world.h"
 #include "sim/simulation.h"
 #include "space/ray_path.h"
 
@@ -16,10 +16,10 @@ namespace bolyai {
 
 class Room {
 public:
-    Room(std::string name, std::shared_ptr<const LoadedScene> scene);
+    Room(std::string name, std::shared_ptr<const World> world);
 
     const std::string& name() const { return name_; }
-    const std::shared_ptr<const LoadedScene>& scene() const { return scene_; }
+    const World& world() const { return *world_; }
     const std::string& scene_id() const { return scene_id_; }
     void set_scene_id(std::string id) { scene_id_ = std::move(id); }
     double time() const { return time_; }
@@ -33,7 +33,7 @@ public:
     void queue_input(int viewer, std::uint32_t seq, std::vector<InputEvent> events);
     void reset(int viewer);
     // Every body starts again at the new scene's start pose.
-    void switch_scene(std::shared_ptr<const LoadedScene> scene, std::string id);
+    void switch_scene(std::shared_ptr<const World> world, std::string id);
 
     // Applies queued input and moves every body on to the given time.
     void tick(double time);
@@ -58,7 +58,7 @@ private:
     std::unique_ptr<Simulation> start_simulation() const;
 
     std::string name_, scene_id_;
-    std::shared_ptr<const LoadedScene> scene_;
+    std::shared_ptr<const World> world_;
     std::map<int, Member> viewers_;
     double time_ = 0;
     bool any_changed_ = false;

@@ -1,4 +1,4 @@
-#include "scene/catalog.h"
+#include "net/scene_catalog.h"
 
 #include <algorithm>
 #include <fstream>

@@ -10,21 +10,23 @@
 #include <vector>
 
 #include "render/renderer.h"
-#include "scene/scene.h"
-#include "space/body.h"
-#include "space/ray_scene.h"
+#include "space/world.h"
 #include "util/expected.h"
 
 namespace bolyai {
 
-// A scene ready for rooms: immutable once built, so render and simulation threads share it.
+// A scene ready for rooms and their frames: its world and a renderer of it. Immutable once
+// built, so simulation and render threads share it.
 struct LoadedScene {
-    explicit LoadedScene(Scene loaded) : scene(std::move(loaded)), rays(scene), bodies(scene, rays), renderer(scene) {}
-    Scene scene;
-    RayScene rays;
-    BodySpace bodies;
+    explicit LoadedScene(Scene loaded) : world(std::move(loaded)), renderer(world.scene) {}
+    World world;
     Renderer renderer;
 };
+
+// The world of a loaded scene, sharing its ownership: what rooms need, without the renderer.
+inline std::shared_ptr<const World> world_of(const std::shared_ptr<const LoadedScene>& loaded) {
+    return std::shared_ptr<const World>(loaded, &loaded->world);
+}
 
 struct CatalogEntry {
     std::string id, name;
