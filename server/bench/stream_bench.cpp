@@ -1,9 +1,5 @@
 #include "bench/stream_bench.h"
 
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -11,7 +7,7 @@
 #include <fstream>
 #include <thread>
 
-#include "bench/http_client.h"
+#include "bench/server_process.h"
 #include "bench/ws_client.h"
 #include "net/protocol.h"
 
@@ -22,69 +18,6 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-int free_port() {
-    int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-    socklen_t length = sizeof address;
-    getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-    int port = ntohs(address.sin_port);
-    close(fd);
-    return port;
-}
-
-// This very executable as a server on loopback, stopped when the bench is done.
-class Server {
-public:
-    explicit Server(const StreamBenchOptions& options) : port_(free_port()) {
-        std::vector<std::string> args = {"/proc/self/exe", "serve", "--port", std::to_string(port_), "--scenes",
-                                         options.scenes.string(), "--web", options.web.string(), "--max-width", "800",
-                                         "--max-height", "600"};
-        pid_ = fork();
-        if (pid_ == 0) {
-            std::vector<char*> argv;
-            for (auto& a : args) argv.push_back(a.data());
-            argv.push_back(nullptr);
-            std::freopen("/dev/null", "w", stdout);
-            std::freopen("/dev/null", "w", stderr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-        for (int attempt = 0; attempt < 400 && http_get(port_, "/").empty(); ++attempt)
-            std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
-    ~Server() {
-        kill(pid_, SIGTERM);
-        int status = 0;
-        waitpid(pid_, &status, 0);
-    }
-    int port() const { return port_; }
-    // CPU seconds the server has used so far (user + system).
-    double cpu_seconds() const {
-        std::ifstream stat("/proc/" + std::to_string(pid_) + "/stat");
-        std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-        auto fields = text.substr(text.rfind(')') + 2);
-        std::istringstream in(fields);
-        std::string skip;
-        for (int i = 0; i < 11; ++i) in >> skip;  // fields 3..13
-        long user = 0, system = 0;
-        in >> user >> system;
-        return double(user + system) / double(sysconf(_SC_CLK_TCK));
-    }
-    long resident_kib() const {
-        std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
-        for (std::string line; std::getline(status, line);)
-            if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-        return -1;
-    }
-
-private:
-    int port_;
-    pid_t pid_ = -1;
-};
 
 // A headless viewer speaking the real protocol: it acknowledges every frame, as the page does.
 class Viewer {
@@ -127,7 +60,7 @@ double percentile(std::vector<double> values, double p) {
     return values[std::min(values.size() - 1, std::size_t(p * double(values.size())))];
 }
 
-json measure_latency(const Server& server, int samples) {
+json measure_latency(const ServerProcess& server, int samples) {
     Viewer viewer(server.port(), "bench-latency", 800, 600);
     while (viewer.frame(3000)) {  // the first frame and its refinements, until it falls silent
     }
@@ -148,7 +81,7 @@ json measure_latency(const Server& server, int samples) {
 }
 
 // Viewers in one room walking in circles (W held, turning), for the given time.
-json walk(const Server& server, int viewers, double seconds, const char* room, bool track_memory) {
+json walk(const ServerProcess& server, int viewers, double seconds, const char* room, bool track_memory) {
     std::vector<std::unique_ptr<Viewer>> clients;
     for (int v = 0; v < viewers; ++v) clients.push_back(std::make_unique<Viewer>(server.port(), room, 800, 600));
     std::vector<int> frames(viewers, 0);
@@ -194,7 +127,7 @@ json walk(const Server& server, int viewers, double seconds, const char* room, b
     return result;
 }
 
-json idle(const Server& server, int viewers, double settle_seconds, double measure_seconds) {
+json idle(const ServerProcess& server, int viewers, double settle_seconds, double measure_seconds) {
     std::vector<std::unique_ptr<Viewer>> clients;
     for (int v = 0; v < viewers; ++v) clients.push_back(std::make_unique<Viewer>(server.port(), "bench-idle", 800, 600));
     auto drain = [&](double seconds) {
@@ -216,7 +149,9 @@ json idle(const Server& server, int viewers, double settle_seconds, double measu
 }  // namespace
 
 nlohmann::json run_stream_bench(const StreamBenchOptions& options) {
-    Server server(options);
+    ServerProcess server("/proc/self/exe", free_loopback_port(),
+                         {"--scenes", options.scenes.string(), "--web", options.web.string(), "--max-width", "800",
+                          "--max-height", "600"});
     json result;
     std::printf("streaming: latency ...\n");
     std::fflush(stdout);

@@ -2,9 +2,6 @@
 // frames, rooms with avatars, bad input, slow viewers.
 #include <gtest/gtest.h>
 
-#include <signal.h>
-#include <sys/wait.h>
-
 #include <fstream>
 #include <thread>
 
@@ -12,7 +9,7 @@
 #include <turbojpeg.h>
 
 #include "net/protocol.h"
-#include "bench/http_client.h"
+#include "bench/server_process.h"
 #include "bench/ws_client.h"
 
 namespace bolyai {
@@ -23,72 +20,38 @@ using bolyai::http_get;
 using bolyai::WsClient;
 using bolyai::WsMessage;
 
-int free_port() {
-    int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-    socklen_t length = sizeof address;
-    getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-    int port = ntohs(address.sin_port);
-    close(fd);
-    return port;
-}
-
-// The server in its own process on a free port, serving a small client folder of its own.
-class ServerProcess {
+// The server on a free port, serving a small client folder of its own (and, beside it, a file
+// no request may reach).
+class TestServer {
 public:
-    explicit ServerProcess(std::vector<std::string> extra = {}) : port_(free_port()) {
-        web_ = std::filesystem::temp_directory_path() / ("bolyai-web-" + std::to_string(port_));
+    explicit TestServer(std::vector<std::string> extra = {})
+        : port_(free_loopback_port()),
+          web_(std::filesystem::temp_directory_path() / ("bolyai-web-" + std::to_string(port_))),
+          secret_(web_.parent_path() / ("bolyai-secret-" + std::to_string(port_))),
+          process_(BOLYAI_BINARY, port_, arguments(extra)) {}
+    ~TestServer() {
+        std::filesystem::remove_all(web_);
+        std::filesystem::remove(secret_);
+    }
+    int port() const { return port_; }
+    bool alive() const { return process_.alive(); }
+    long resident_kib() const { return process_.resident_kib(); }
+
+private:
+    std::vector<std::string> arguments(std::vector<std::string> extra) const {
         std::filesystem::create_directories(web_ / "assets");
         std::ofstream(web_ / "index.html") << "<!doctype html><title>Bolyai test client</title>";
         std::ofstream(web_ / "assets" / "app.js") << "console.log('app');";
-        std::ofstream(web_.parent_path() / ("bolyai-secret-" + std::to_string(port_))) << "secret";
-        std::vector<std::string> args = {BOLYAI_BINARY, "serve", "--port", std::to_string(port_), "--scenes",
-                                         std::string(BOLYAI_SOURCE_DIR) + "/scenes", "--web", web_.string(),
+        std::ofstream(secret_) << "secret";
+        std::vector<std::string> args = {"--scenes", std::string(BOLYAI_SOURCE_DIR) + "/scenes", "--web", web_.string(),
                                          "--max-width", "320", "--max-height", "240"};
         args.insert(args.end(), extra.begin(), extra.end());
-        pid_ = fork();
-        if (pid_ == 0) {
-            std::vector<char*> argv;
-            for (auto& a : args) argv.push_back(a.data());
-            argv.push_back(nullptr);
-            freopen("/dev/null", "w", stdout);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-        for (int attempt = 0; attempt < 200 && http_get(port_, "/").empty(); ++attempt)
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        return args;
     }
-    ~ServerProcess() {
-        if (pid_ > 0) {
-            kill(pid_, SIGTERM);
-            int status = 0;
-            for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
-                std::this_thread::sleep_for(std::chrono::milliseconds(20));
-            kill(pid_, SIGKILL);
-            waitpid(pid_, &status, 0);
-        }
-        std::filesystem::remove_all(web_);
-        std::filesystem::remove(web_.parent_path() / ("bolyai-secret-" + std::to_string(port_)));
-    }
-    int port() const { return port_; }
-    pid_t pid() const { return pid_; }
-    bool alive() const { return kill(pid_, 0) == 0; }
-    long resident_kib() const {
-        std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
-        for (std::string line; std::getline(status, line);)
-            if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-        return -1;
-    }
-
-private:
     int port_;
-    pid_t pid_ = -1;
-    std::filesystem::path web_;
+    std::filesystem::path web_, secret_;
+    ServerProcess process_;
 };
-
 
 struct Frame {
     protocol::FrameHeader header;
@@ -154,7 +117,7 @@ void greet(WsClient& client, const std::string& room, int width = 160, int heigh
 }
 
 TEST(Server, ServesTheClientAndNothingElse) {
-    ServerProcess server;
+    TestServer server;
     std::string index = http_get(server.port(), "/");
     EXPECT_NE(index.find("200 OK"), std::string::npos) << index;
     EXPECT_NE(index.find("Bolyai test client"), std::string::npos);
@@ -169,7 +132,7 @@ TEST(Server, ServesTheClientAndNothingElse) {
 }
 
 TEST(Server, HelloWelcomeScenesAndVersionMismatch) {
-    ServerProcess server;
+    TestServer server;
     WsClient client(server.port());
     ASSERT_TRUE(client.connected());
     client.send_text(R"({"type": "join", "room": "early"})");
@@ -191,7 +154,7 @@ TEST(Server, HelloWelcomeScenesAndVersionMismatch) {
 }
 
 TEST(Server, StreamsFramesRefinesAStillViewThenStops) {
-    ServerProcess server({"--refine-samples", "8"});
+    TestServer server({"--refine-samples", "8"});
     WsClient client(server.port());
     greet(client, "still");
     auto first = next_frame(client);
@@ -212,7 +175,7 @@ TEST(Server, StreamsFramesRefinesAStillViewThenStops) {
 }
 
 TEST(Server, HoldingWMovesTheBodyAndTheFramesSayWhichInputTheyShow) {
-    ServerProcess server;
+    TestServer server;
     WsClient client(server.port());
     greet(client, "walk");
     ASSERT_TRUE(next_frame(client));
@@ -231,7 +194,7 @@ TEST(Server, HoldingWMovesTheBodyAndTheFramesSayWhichInputTheyShow) {
 }
 
 TEST(Server, TwoViewersSeeEachOthersAvatar) {
-    ServerProcess server;
+    TestServer server;
     WsClient a(server.port()), b(server.port());
     greet(a, "pair");
     greet(b, "pair");
@@ -265,7 +228,7 @@ TEST(Server, TwoViewersSeeEachOthersAvatar) {
 }
 
 TEST(Server, BadInputGetsErrorsAndDoesNotDisturbOthers) {
-    ServerProcess server;
+    TestServer server;
     WsClient good(server.port());
     greet(good, "shared");
     ASSERT_TRUE(next_frame(good));
@@ -300,7 +263,7 @@ TEST(Server, BadInputGetsErrorsAndDoesNotDisturbOthers) {
 }
 
 TEST(Server, AFullRoomTurnsNewcomersAway) {
-    ServerProcess server({"--max-viewers-per-room", "1"});
+    TestServer server({"--max-viewers-per-room", "1"});
     WsClient first(server.port()), second(server.port());
     greet(first, "small");
     ASSERT_EQ(receive_json(first, "room")["viewers"].size(), 1u);
@@ -313,7 +276,7 @@ TEST(Server, AFullRoomTurnsNewcomersAway) {
 }
 
 TEST(Server, FloodingAndRepeatedBadMessagesClose) {
-    ServerProcess server;
+    TestServer server;
     WsClient flood(server.port());
     flood.send_text(R"({"type": "hello", "protocol": 1})");
     auto start = std::chrono::steady_clock::now();
@@ -336,7 +299,7 @@ TEST(Server, FloodingAndRepeatedBadMessagesClose) {
 }
 
 TEST(Server, AViewerThatStopsReadingDoesNotStopTheOthers) {
-    ServerProcess server;
+    TestServer server;
     WsClient stalled(server.port());
     greet(stalled, "busy", 320, 240);  // never reads, never acknowledges
     stalled.send_text(R"({"type": "input", "seq": 1, "events": [{"kind": "key", "key": "d", "down": true}]})");
