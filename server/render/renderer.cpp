@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -126,14 +127,18 @@ glm::vec3 Renderer::combine(const Hit& hit, const glm::vec3& direction, float fo
 glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const {
     // Reused per thread: no allocation per shaded point.
     thread_local std::vector<LightSample> samples;
-    thread_local std::vector<char> visible;
+    thread_local std::unique_ptr<bool[]> visible;
+    thread_local std::size_t visible_capacity = 0;
     samples.resize(scene_.lights.size());
-    visible.resize(scene_.lights.size());
+    if (visible_capacity < scene_.lights.size()) {
+        visible_capacity = scene_.lights.size();
+        visible.reset(new bool[visible_capacity]);
+    }
     for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
         samples[l] = sample_light(scene_.lights[l], hit.position, hit.normal);
         visible[l] = samples[l].cosine > 0 && light_visible(hit.position, hit.normal, samples[l].to_light, samples[l].distance);
     }
-    return combine(hit, direction, footprint, shading, samples.data(), reinterpret_cast<const bool*>(visible.data()));
+    return combine(hit, direction, footprint, shading, samples.data(), visible.get());
 }
 
 PathEnd Renderer::light_path(const glm::vec3& origin, const glm::vec3& direction, int warped_region, int max_portal_depth,

@@ -75,7 +75,6 @@ void Room::tick(double time) {
     members_changed_ = false;
     for (auto& [viewer, member] : viewers_) {
         BodyState before = member.simulation->body();
-        member.simulation->advance_to(time_);  // catches up to the previous tick
         while (!member.pending.empty()) {
             member.simulation->apply(member.pending.front());
             member.pending.pop_front();
