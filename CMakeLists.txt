@@ -10,10 +10,11 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # The renderer's inner loops rely on auto-vectorisation; -fno-math-errno lets GCC vectorise sqrt.
-option(BOLYAI_NATIVE "Tune for this machine's CPU (-march=native)" ON)
+# BOLYAI_MARCH=x86-64-v3 (AVX2) for a build callgrind can run: valgrind has no AVX-512.
+set(BOLYAI_MARCH "native" CACHE STRING "Target CPU for -march= (empty: the compiler's default)")
 add_compile_options(-fno-math-errno)
-if(BOLYAI_NATIVE)
-  add_compile_options(-march=native)
+if(BOLYAI_MARCH)
+  add_compile_options(-march=${BOLYAI_MARCH})
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")

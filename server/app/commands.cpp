@@ -23,6 +23,7 @@ int g_exit_code = 0;
 struct RenderOptions {
     std::string scene, out, size = "800x600", pose, shading = "phong";
     int spp = 1, jpeg_quality = 90, max_portal_depth = -1;
+    bool exact_shadows = false;
 };
 
 bool parse_size(const std::string& text, int& width, int& height) {
@@ -68,6 +69,7 @@ int run_render(const RenderOptions& options) {
     settings.shading = options.shading == "lambert" ? Shading::Lambert : Shading::Phong;
     settings.samples_per_pixel = options.spp;
     settings.max_portal_depth = options.max_portal_depth;
+    settings.cached_shadows = !options.exact_shadows;
 
     auto start = std::chrono::steady_clock::now();
     Renderer renderer(scene.value());
@@ -97,6 +99,8 @@ void add_render(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--spp", options->spp, "Samples per pixel")->check(CLI::Range(1, 4096))->capture_default_str();
     cmd->add_option("--jpeg-quality", options->jpeg_quality, "1..100")->check(CLI::Range(1, 100))->capture_default_str();
+    cmd->add_flag("--exact-shadows", options->exact_shadows,
+                  "A shadow ray for every lit point instead of the light visibility cache");
     cmd->add_option("--max-portal-depth", options->max_portal_depth, "Portal crossings per ray (default: the scene's)")
         ->check(CLI::Range(0, 4096));
     cmd->callback([options] { g_exit_code = run_render(*options); });

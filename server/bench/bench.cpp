@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <time.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -44,6 +45,29 @@ const CameraPath kPaths[] = {
     {"bigger-inside", {0, 0, 400}, {0, 0, -500}, 0},
 };
 
+// The thesis' renderer, 200-290 ms per 800x600 frame on this machine: the middle of that range.
+constexpr double kSeedFrameMs = 245;
+
+// Wall time, and the process's CPU time across all threads: on a shared machine the second
+// shows the work done whatever else the cores were busy with.
+struct Timing {
+    double wall_ms, cpu_ms;
+};
+
+double process_cpu_ms() {
+    timespec now;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+    return double(now.tv_sec) * 1e3 + double(now.tv_nsec) * 1e-6;
+}
+
+template <class Work>
+Timing timed(Work&& work) {
+    auto start = Clock::now();
+    double cpu_start = process_cpu_ms();
+    work();
+    return {std::chrono::duration<double, std::milli>(Clock::now() - start).count(), process_cpu_ms() - cpu_start};
+}
+
 double median(std::vector<double> values) {
     std::sort(values.begin(), values.end());
     return values.empty() ? 0 : values[values.size() / 2];
@@ -60,7 +84,7 @@ Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int fram
 
 // The bare loop: the same primary rays (4x4 packets, coherent) and one shadow ray per light per
 // hit (16 at a time), no shading, no textures, nothing written. What rendering costs at the least.
-double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, int height) {
+void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width, int height) {
     const Scene& scene = loaded.world.scene;
     const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
     const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
@@ -68,7 +92,6 @@ double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, 
     const int blocks_x = (width + 3) / 4, blocks_y = (height + 3) / 4;
     constexpr int kBlocksPerTask = 16;  // several 4x4 blocks per grab of the shared counter
     const std::size_t tasks = (std::size_t(blocks_x) * blocks_y + kBlocksPerTask - 1) / kBlocksPerTask;
-    auto start = Clock::now();
     ThreadPool::shared().parallel_for(tasks, [&](std::size_t task, unsigned) {
         RTCIntersectContext coherent, incoherent;
         rtcInitIntersectContext(&coherent);
@@ -103,7 +126,6 @@ double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, 
             }
         }
     });
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
 std::string machine_description() {
@@ -128,8 +150,8 @@ int run_bench(const BenchOptions& options) {
     nlohmann::json results = nlohmann::json::array();
     JpegEncoder encoder;
     std::vector<std::uint8_t> jpeg;
-    std::printf("%-24s %-9s %8s %8s %8s %8s %8s %7s\n", "scene", "size", "render", "encode", "fps", "bare", "budget",
-                "kB");
+    std::printf("%-22s %-8s %7s %7s %6s %7s %7s %7s %6s %7s %6s %6s\n", "scene", "size", "render", "encode", "fps",
+                "general", "exact", "bare", "budget", "cpu", "seed", "kB");
     for (const CameraPath& path : kPaths) {
         if (!options.only.empty() && options.only != path.scene) continue;
         auto loaded = catalog->load(path.scene);
@@ -138,6 +160,7 @@ int run_bench(const BenchOptions& options) {
             return 1;
         }
         const LoadedScene& scene = *loaded.value();
+        const Renderer::KernelFeatures features = scene.renderer.scene_features();
         for (const std::string& size : options.sizes) {
             int width = 0, height = 0;
             char x;
@@ -145,34 +168,55 @@ int run_bench(const BenchOptions& options) {
             RenderSettings settings;
             settings.width = width;
             settings.height = height;
-            std::vector<double> render_ms, encode_ms, bare_ms, kilobytes;
+            RenderSettings general = settings, exact = settings;
+            general.specialised_kernel = false;
+            exact.cached_shadows = false;
+            std::vector<double> render_ms, render_cpu_ms, encode_ms, general_ms, exact_ms, bare_ms, bare_cpu_ms, kilobytes;
             for (int frame = 0; frame < options.frames; ++frame) {
                 Camera camera = camera_on(path, scene.world.scene, frame, options.frames);
-                auto start = Clock::now();
-                Image8 image = scene.renderer.render(camera, settings);
-                auto rendered = Clock::now();
-                jpeg.clear();
-                encoder.encode(image, options.jpeg_quality, jpeg);
-                auto encoded = Clock::now();
-                render_ms.push_back(std::chrono::duration<double, std::milli>(rendered - start).count());
-                encode_ms.push_back(std::chrono::duration<double, std::milli>(encoded - rendered).count());
-                kilobytes.push_back(jpeg.size() / 1024.0);
-                // Side by side in the same run: the machine's noise hits both alike.
-                bare_ms.push_back(bare_rays_ms(scene, camera, width, height));
+                // Side by side, frame by frame: the machine's noise hits every variant alike.
+                Image8 image;
+                Timing render = timed([&] { image = scene.renderer.render(camera, settings); });
+                Timing encode = timed([&] {
+                    jpeg.clear();
+                    encoder.encode(image, options.jpeg_quality, jpeg);
+                });
+                Timing general_render = timed([&] { scene.renderer.render(camera, general); });
+                Timing exact_render = timed([&] { scene.renderer.render(camera, exact); });
+                Timing bare = timed([&] { trace_bare_rays(scene, camera, width, height); });
+                render_ms.push_back(render.wall_ms);
+                render_cpu_ms.push_back(render.cpu_ms);
+                encode_ms.push_back(encode.wall_ms);
+                general_ms.push_back(general_render.wall_ms);
+                exact_ms.push_back(exact_render.wall_ms);
+                bare_ms.push_back(bare.wall_ms);
+                bare_cpu_ms.push_back(bare.cpu_ms);
+                kilobytes.push_back(double(jpeg.size()) / 1024.0);
             }
             double render = median(render_ms), encode = median(encode_ms), bare = median(bare_ms);
             double fps = 1000 / (render + encode);
-            std::printf("%-24s %-9s %6.1fms %6.1fms %8.1f %6.1fms %8.2f %7.1f\n", path.scene, size.c_str(), render, encode,
-                        fps, bare, render / bare, median(kilobytes));
+            double cpu_ratio = median(render_cpu_ms) / median(bare_cpu_ms);
+            // The thesis' own renderer took 200-290 ms a frame at 800x600 on this machine (issue #5).
+            double seed_speedup = kSeedFrameMs / (render + encode);
+            std::printf("%-22s %-8s %5.1fms %5.1fms %6.1f %5.1fms %5.1fms %5.1fms %6.2f %7.2f %5.0fx %6.1f\n", path.scene,
+                        size.c_str(), render, encode, fps, median(general_ms), median(exact_ms), bare, render / bare, cpu_ratio,
+                        seed_speedup, median(kilobytes));
             std::fflush(stdout);
             results.push_back({{"scene", path.scene},
                                {"size", size},
                                {"frames", options.frames},
+                               {"kernel", {{"textures", features.textures}, {"specular", features.specular}, {"elements", features.elements}}},
                                {"render_ms_median", render},
+                               {"render_cpu_ms_median", median(render_cpu_ms)},
                                {"encode_ms_median", encode},
                                {"fps", fps},
+                               {"general_kernel_ms_median", median(general_ms)},
+                               {"exact_shadows_ms_median", median(exact_ms)},
                                {"bare_rays_ms_median", bare},
+                               {"bare_rays_cpu_ms_median", median(bare_cpu_ms)},
                                {"ray_budget_ratio", render / bare},
+                               {"ray_budget_cpu_ratio", cpu_ratio},
+                               {"seed_speedup", seed_speedup},
                                {"jpeg_kb_median", median(kilobytes)}});
         }
     }

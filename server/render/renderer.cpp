@@ -4,10 +4,10 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
-#include <optional>
 #include <span>
 
 #include "render/colour.h"
+#include "render/light_sample.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
 #include "space/ray_path.h"
@@ -18,6 +18,7 @@ namespace {
 
 constexpr int kTileSize = 16;  // pixels; a task of 16 packets per grab of the shared counter
 constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
+constexpr int kLanes = kPacketSide * kPacketSide;
 
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const MipTexture& texture) {
     const auto& tri = mesh.triangles[t];
@@ -51,7 +52,8 @@ glm::vec2 sample_position(int x, int y, int s) {
 
 }  // namespace
 
-Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), sky_(scene.sky) {
+
+Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cache_(scene, rays_), sky_(scene.sky) {
     textures_.reserve(scene.textures.size());
     for (const auto& texture : scene.textures) textures_.emplace_back(texture.image);
     texel_density_.resize(scene.objects.size());
@@ -62,117 +64,209 @@ Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), sky_(scene
         for (std::size_t t = 0; t < object.mesh.triangles.size(); ++t)
             texel_density_[o].push_back(triangle_texel_density(object.mesh, t, textures_[texture]));
     }
-}
-
-bool Renderer::light_visible(const glm::vec3& from, const glm::vec3& normal, const glm::vec3& to_light,
-                             float distance) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    RTCRay ray{};
-    glm::vec3 origin = offset_ray_origin(from, normal);
-    ray.org_x = origin.x, ray.org_y = origin.y, ray.org_z = origin.z;
-    ray.dir_x = to_light.x, ray.dir_y = to_light.y, ray.dir_z = to_light.z;
-    ray.tnear = 0;
-    ray.tfar = distance;
-    ray.mask = kSolidMask;  // portal and region surfaces cast no shadows
-    rtcOccluded1(rays_.handle(), &context, &ray);
-    return ray.tfar >= 0;  // Embree sets tfar to -inf when occluded
-}
-
-Renderer::LightSample Renderer::sample_light(const Light& light, const glm::vec3& position, const glm::vec3& normal) {
-    LightSample sample;
-    if (light.kind == Light::Kind::Distant) {
-        sample.to_light = -light.direction;
-        sample.distance = std::numeric_limits<float>::infinity();
-        sample.irradiance = light.intensity * light.colour;
-    } else {
-        glm::vec3 offset = light.position - position;
-        sample.distance = glm::length(offset);
-        sample.to_light = offset / sample.distance;
-        sample.irradiance = light.intensity * light.colour / (4 * std::numbers::pi_v<float> * sample.distance * sample.distance);
+    features_.textures = false;
+    features_.specular = false;
+    for (const SceneObject& object : scene.objects) {
+        const Material& material = scene.materials[object.material];
+        features_.textures = features_.textures || (material.texture >= 0 && !object.mesh.uvs.empty());
+        features_.specular = features_.specular || material.ks > 0;
     }
-    sample.cosine = glm::dot(normal, sample.to_light);
-    return sample;
+    features_.elements = !scene.portals.empty() ||
+                         std::any_of(scene.regions.begin(), scene.regions.end(),
+                                     [](const Region& region) { return region.kind == Region::Kind::Warped; });
 }
 
-glm::vec3 Renderer::albedo_at(const Hit& hit, const glm::vec3& direction, float footprint) const {
-    const Material& m = *hit.material;
-    if (m.texture < 0) return m.albedo;
-    // Isotropic footprint: the pixel's width at this distance, widened by the geometric mean of
-    // the stretch a slanted view causes along one axis.
-    float cosine = std::max(std::abs(glm::dot(hit.normal, direction)), 1e-3f);
-    float texels = footprint * hit.distance * hit.texel_density / std::sqrt(cosine);
-    return textures_[m.texture].sample(hit.uv, std::log2(std::max(texels, 1e-8f)));
-}
+// Up to sixteen surface points waiting to be shaded, one array per quantity, so that the loops
+// over them vectorise.
+struct Renderer::ShadingPoints {
+    int count = 0;
+    int lane[kLanes];  // the packet lane each point came from
+    float px[kLanes], py[kLanes], pz[kLanes];  // position, from the triangle's own coordinates
+    float nx[kLanes], ny[kLanes], nz[kLanes];  // unit normal on the side the viewer sees
+    float vx[kLanes], vy[kLanes], vz[kLanes];  // unit direction back towards the viewer
+    float albedo_r[kLanes], albedo_g[kLanes], albedo_b[kLanes];
+    float ka[kLanes], kd[kLanes], ks[kLanes], ns[kLanes];
+    // Lights below LightVisibilityCache::kMaxLights, one bit each: seen for certain, or to be
+    // traced. Lights beyond are always traced.
+    std::uint8_t visible[kLanes], uncertain[kLanes];
+};
 
-glm::vec3 Renderer::combine(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading,
-                            const LightSample* samples, const bool* visible) const {
-    const Material& m = *hit.material;
-    glm::vec3 albedo = albedo_at(hit, direction, footprint);
-    glm::vec3 diffuse(0), specular(0);
-    const glm::vec3 view = -direction;
-    for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
-        if (!visible[l]) continue;
-        const LightSample& sample = samples[l];
-        diffuse += sample.irradiance * sample.cosine;
-        if (shading == Shading::Phong && m.ks > 0) {
-            glm::vec3 reflected = 2 * sample.cosine * hit.normal - sample.to_light;
-            specular += sample.irradiance * std::pow(std::max(0.0f, glm::dot(reflected, view)), m.ns);
+template <bool kTextures>
+void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry, unsigned primitive, float u, float v,
+                             const glm::vec3& direction, float apparent_distance, float footprint,
+                             bool cached_shadows) const {
+    const Surface& surface = rays_.surface(geometry);
+    const SceneObject& object = scene_.objects[surface.index];
+    const Material& material = scene_.materials[object.material];
+    const glm::uvec3& tri = object.mesh.triangles[primitive];
+    const int k = points.count++;
+    points.lane[k] = lane;
+    // From the triangle, not origin + t*direction: the offset of shadow rays assumes a hit point
+    // accurate to the triangle's own coordinates, which t*direction is not far away.
+    const auto& p = object.mesh.positions;
+    glm::vec3 position = (1 - u - v) * p[tri.x] + u * p[tri.y] + v * p[tri.z];
+    glm::vec3 normal = surface.normals[primitive];
+    const bool back = glm::dot(normal, direction) > 0;
+    if (back) normal = -normal;  // surfaces are two-sided
+    points.px[k] = position.x, points.py[k] = position.y, points.pz[k] = position.z;
+    points.nx[k] = normal.x, points.ny[k] = normal.y, points.nz[k] = normal.z;
+    points.vx[k] = -direction.x, points.vy[k] = -direction.y, points.vz[k] = -direction.z;
+    points.ka[k] = material.ka, points.kd[k] = material.kd, points.ks[k] = material.ks, points.ns[k] = material.ns;
+    LightVisibilityCache::Visibility cached{0, 0xff};
+    if (cached_shadows) cached = light_cache_.at(geometry, primitive, u, v, back);
+    points.visible[k] = cached.visible, points.uncertain[k] = cached.uncertain;
+
+    glm::vec3 albedo = material.albedo;
+    if constexpr (kTextures) {
+        if (material.texture >= 0 && !object.mesh.uvs.empty()) {
+            const auto& uvs = object.mesh.uvs;
+            glm::vec2 uv = (1 - u - v) * uvs[tri.x] + u * uvs[tri.y] + v * uvs[tri.z];
+            // Isotropic footprint: the pixel's width at this distance, widened by the geometric
+            // mean of the stretch a slanted view causes along one axis.
+            float cosine = std::max(std::abs(glm::dot(normal, direction)), 1e-3f);
+            float texels = footprint * apparent_distance * texel_density_[surface.index][primitive] / std::sqrt(cosine);
+            albedo = textures_[material.texture].sample(uv, std::log2(std::max(texels, 1e-8f)));
         }
     }
-    if (shading == Shading::Lambert) return albedo * diffuse;
-    return m.kd * albedo * diffuse + m.ks * specular + m.ka * albedo * scene_.ambient;
+    points.albedo_r[k] = albedo.x, points.albedo_g[k] = albedo.y, points.albedo_b[k] = albedo.z;
 }
 
-glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const {
-    // Reused per thread: no allocation per shaded point.
-    thread_local std::vector<LightSample> samples;
-    thread_local std::unique_ptr<bool[]> visible;
-    thread_local std::size_t visible_capacity = 0;
-    samples.resize(scene_.lights.size());
-    if (visible_capacity < scene_.lights.size()) {
-        visible_capacity = scene_.lights.size();
-        visible.reset(new bool[visible_capacity]);
-    }
+void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const {
+    // A sphere in the viewer's colour, lit by the lights where it stands.
+    const int k = points.count++;
+    points.lane[k] = lane;
+    points.px[k] = end.position.x, points.py[k] = end.position.y, points.pz[k] = end.position.z;
+    points.nx[k] = end.normal.x, points.ny[k] = end.normal.y, points.nz[k] = end.normal.z;
+    points.vx[k] = -end.direction.x, points.vy[k] = -end.direction.y, points.vz[k] = -end.direction.z;
+    points.albedo_r[k] = avatar.colour.x, points.albedo_g[k] = avatar.colour.y, points.albedo_b[k] = avatar.colour.z;
+    points.ka[k] = 1, points.kd[k] = 0.9f, points.ks[k] = 0.4f, points.ns[k] = 30;
+    points.visible[k] = 0, points.uncertain[k] = 0xff;  // avatars move: not in the cache
+}
+
+template <bool kTextures, bool kSpecular>
+void Renderer::shade_points(ShadingPoints& points, float footprint, Shading shading, glm::vec3* colours) const {
+    (void)footprint;
+    const int n = points.count;
+    const bool phong = shading == Shading::Phong;
+    float diffuse_r[kLanes] = {}, diffuse_g[kLanes] = {}, diffuse_b[kLanes] = {};
+    float specular_r[kLanes] = {}, specular_g[kLanes] = {}, specular_b[kLanes] = {};
+    float n_dot_v[kLanes];
+    for (int k = 0; k < n; ++k) n_dot_v[k] = points.nx[k] * points.vx[k] + points.ny[k] * points.vy[k] + points.nz[k] * points.vz[k];
+    RTCIntersectContext incoherent;
+    rtcInitIntersectContext(&incoherent);
+
     for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
-        samples[l] = sample_light(scene_.lights[l], hit.position, hit.normal);
-        visible[l] = samples[l].cosine > 0 && light_visible(hit.position, hit.normal, samples[l].to_light, samples[l].distance);
-    }
-    return combine(hit, direction, footprint, shading, samples.data(), visible.get());
-}
+        const Light& light = scene_.lights[l];
+        // Where the light is, and how much of it arrives: LightSample's law, sixteen at a time.
+        float tx[kLanes], ty[kLanes], tz[kLanes], distance[kLanes], falloff[kLanes], cosine[kLanes];
+        if (light.kind == Light::Kind::Distant) {
+            for (int k = 0; k < n; ++k) {
+                tx[k] = -light.direction.x, ty[k] = -light.direction.y, tz[k] = -light.direction.z;
+                distance[k] = std::numeric_limits<float>::infinity();
+                falloff[k] = 1;
+            }
+        } else {
+            for (int k = 0; k < n; ++k) {
+                float ox = light.position.x - points.px[k], oy = light.position.y - points.py[k], oz = light.position.z - points.pz[k];
+                float squared = ox * ox + oy * oy + oz * oz, length = std::sqrt(squared);
+                tx[k] = ox / length, ty[k] = oy / length, tz[k] = oz / length;
+                distance[k] = length;
+                falloff[k] = 1 / (4 * std::numbers::pi_v<float> * squared);
+            }
+        }
+        for (int k = 0; k < n; ++k) cosine[k] = points.nx[k] * tx[k] + points.ny[k] * ty[k] + points.nz[k] * tz[k];
 
-PathEnd Renderer::light_path(const glm::vec3& origin, const glm::vec3& direction, int warped_region, int max_portal_depth,
-                             std::span<const Avatar> avatars) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    int depth = max_portal_depth < 0 ? scene_.max_portal_depth : max_portal_depth;
-    return trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, depth, context, avatars);
+        // Shadow rays only where the cache is not sure, sixteen at a time.
+        bool lit[kLanes];
+        alignas(64) int traced[kLanes] = {};
+        RTCRay16 shadows;
+        bool any_traced = false;
+        const bool cached_light = l < LightVisibilityCache::kMaxLights;
+        for (int k = 0; k < n; ++k) {
+            bool certain = cached_light && !(points.uncertain[k] >> l & 1u);
+            lit[k] = cosine[k] > 0 && certain && (points.visible[k] >> l & 1u);
+            if (cosine[k] <= 0 || certain) continue;
+            traced[k] = -1;
+            any_traced = true;
+            // Portal and region surfaces cast no shadows.
+            glm::vec3 from = offset_ray_origin({points.px[k], points.py[k], points.pz[k]}, {points.nx[k], points.ny[k], points.nz[k]});
+            set_packet_ray(shadows, k, from, {tx[k], ty[k], tz[k]}, distance[k], kSolidMask);
+        }
+        if (any_traced) {
+            rtcOccluded16(traced, rays_.handle(), &incoherent, &shadows);
+            for (int k = 0; k < n; ++k)
+                if (traced[k]) lit[k] = shadows.tfar[k] >= 0;  // -inf when occluded
+        }
+
+        const glm::vec3 power = light.intensity * light.colour;
+        for (int k = 0; k < n; ++k) {
+            float weight = lit[k] ? cosine[k] * falloff[k] : 0.0f;
+            diffuse_r[k] += weight * power.x, diffuse_g[k] += weight * power.y, diffuse_b[k] += weight * power.z;
+        }
+        if constexpr (kSpecular) {
+            if (!phong) continue;
+            for (int k = 0; k < n; ++k) {
+                if (!lit[k] || points.ks[k] <= 0) continue;
+                // R.V for the mirror direction R = 2 (N.L) N - L of the light about the normal.
+                float t_dot_v = tx[k] * points.vx[k] + ty[k] * points.vy[k] + tz[k] * points.vz[k];
+                float r_dot_v = 2 * cosine[k] * n_dot_v[k] - t_dot_v;
+                if (r_dot_v <= 0) continue;
+                float highlight = std::pow(r_dot_v, points.ns[k]) * falloff[k];
+                specular_r[k] += highlight * power.x, specular_g[k] += highlight * power.y, specular_b[k] += highlight * power.z;
+            }
+        }
+    }
+    const glm::vec3 ambient = scene_.ambient;
+    for (int k = 0; k < n; ++k) {
+        glm::vec3 albedo(points.albedo_r[k], points.albedo_g[k], points.albedo_b[k]);
+        glm::vec3 diffuse(diffuse_r[k], diffuse_g[k], diffuse_b[k]);
+        if (!phong) {
+            colours[k] = albedo * diffuse;
+            continue;
+        }
+        colours[k] = points.kd[k] * albedo * diffuse + points.ka[k] * albedo * ambient;
+        if constexpr (kSpecular) colours[k] += points.ks[k] * glm::vec3(specular_r[k], specular_g[k], specular_b[k]);
+    }
 }
 
 glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const {
+    ShadingPoints point;
     switch (end.kind) {
         case PathEnd::Kind::Sky:
             return sky_.lookup(end.direction);
         case PathEnd::Kind::Exhausted:
             return scene_.exhausted_colour;
-        case PathEnd::Kind::Avatar: {
-            // A shaded sphere in the viewer's colour, lit by the lights where it stands.
-            Material skin{"avatar", avatars[end.avatar].colour, -1, 1, 0.9f, 0.4f, 30};
-            Hit hit{end.position, end.normal, glm::vec2(0), end.apparent_distance * end.scale, &skin, 0};
-            return shade(hit, end.direction, footprint, shading);
-        }
+        case PathEnd::Kind::Avatar:
+            add_avatar_hit(point, 0, end, avatars[end.avatar]);
+            break;
         case PathEnd::Kind::Solid:
+            add_solid_hit<true>(point, 0, end.geometry, end.primitive, end.u, end.v, end.direction,
+                                end.apparent_distance * end.scale, footprint, true);
             break;
     }
-    const Surface& surface = rays_.surface(end.geometry);
-    Hit hit = surface_hit(surface, end.primitive, end.u, end.v, end.direction, end.apparent_distance * end.scale);
-    return shade(hit, end.direction, footprint, shading);
+    glm::vec3 colour;
+    shade_points<true, true>(point, footprint, shading, &colour);
+    return colour;
 }
 
 glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
                           int warped_region, int max_portal_depth, std::span<const Avatar> avatars) const {
-    return shade_end(light_path(origin, direction, warped_region, max_portal_depth, avatars), footprint, shading, avatars);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    int depth = max_portal_depth < 0 ? scene_.max_portal_depth : max_portal_depth;
+    PathEnd end = trace_light_path(scene_, rays_, {origin, direction, warped_region, 1.0f}, depth, context, avatars);
+    return shade_end(end, footprint, shading, avatars);
+}
+
+Renderer::PacketKernel Renderer::kernel_for(const KernelFeatures& f) const {
+    // Every combination, so that each scene gets exactly what it needs.
+    static constexpr PacketKernel kKernels[2][2][2] = {
+        {{&Renderer::trace_packet<false, false, false>, &Renderer::trace_packet<false, false, true>},
+         {&Renderer::trace_packet<false, true, false>, &Renderer::trace_packet<false, true, true>}},
+        {{&Renderer::trace_packet<true, false, false>, &Renderer::trace_packet<true, false, true>},
+         {&Renderer::trace_packet<true, true, false>, &Renderer::trace_packet<true, true, true>}},
+    };
+    return kKernels[f.textures][f.specular][f.elements];
 }
 
 void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
@@ -187,189 +281,162 @@ void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
     frame.origin = glm::vec3(camera.position);
     // A viewer whose eye is inside a warped region sends its primary rays already warped.
     frame.eye_region = warped_region_at(scene_, frame.origin);
-    frame.settings = &settings;
+    frame.max_portal_depth = settings.max_portal_depth < 0 ? scene_.max_portal_depth : settings.max_portal_depth;
+    frame.shading = settings.shading;
+    frame.cached_shadows = settings.cached_shadows;
     frame.avatars = avatars;
+
+    KernelFeatures features{true, true, true};
+    if (settings.specialised_kernel) {
+        features = features_;
+        features.specular = features.specular && settings.shading == Shading::Phong;
+        features.elements = features.elements || !avatars.empty() || frame.eye_region >= 0;
+    }
+    const PacketKernel kernel = kernel_for(features);
+
     const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
     sums.resize(std::size_t(width) * height, glm::vec3(0));
-
     ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
         int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
         for (int by = y0; by < std::min(y0 + kTileSize, height); by += kPacketSide)
             for (int bx = x0; bx < std::min(x0 + kTileSize, width); bx += kPacketSide)
-                for (int s = first_sample; s < first_sample + samples; ++s) trace_packet(frame, bx, by, s, sums);
+                for (int s = first_sample; s < first_sample + samples; ++s) (this->*kernel)(frame, bx, by, s, sums);
     });
 }
 
-glm::vec3 Renderer::primary_direction(const Frame& frame, int x, int y, int sample) const {
-    glm::vec2 at = sample_position(x, y, sample);
-    return glm::normalize(frame.to_world * camera_ray_direction(x + at.x, y + at.y, frame.width, frame.height, frame.tan_half_fov));
-}
-
+template <bool kTextures, bool kSpecular, bool kElements>
 void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const {
-    constexpr int kLanes = kPacketSide * kPacketSide;
-    const RenderSettings& settings = *frame.settings;
     alignas(64) int valid[kLanes];
-    glm::vec3 directions[kLanes];
+    float dx[kLanes], dy[kLanes], dz[kLanes];
     for (int i = 0; i < kLanes; ++i) {
         int x = bx + i % kPacketSide, y = by + i / kPacketSide;
         valid[i] = x < frame.width && y < frame.height ? -1 : 0;
-        if (valid[i]) directions[i] = primary_direction(frame, x, y, sample);
+        glm::vec2 at = sample_position(x, y, sample);
+        glm::vec3 d = frame.to_world * camera_ray_direction(float(x) + at.x, float(y) + at.y, frame.width, frame.height,
+                                                             frame.tan_half_fov);
+        dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
     }
+    for (int i = 0; i < kLanes; ++i) {
+        float inverse_length = 1 / std::sqrt(dx[i] * dx[i] + dy[i] * dy[i] + dz[i] * dz[i]);  // as glm::normalize
+        dx[i] *= inverse_length, dy[i] *= inverse_length, dz[i] *= inverse_length;
+    }
+    auto direction = [&](int i) { return glm::vec3(dx[i], dy[i], dz[i]); };
     auto add = [&](int lane, const glm::vec3& colour) {
         int x = bx + lane % kPacketSide, y = by + lane / kPacketSide;
         sums[std::size_t(y) * frame.width + x] += colour;
     };
-    // Lanes whose light path goes on (an eye inside a warped region, rays that meet a portal, a
-    // region or an avatar) follow it in packets of their own; where they end on a solid, they
-    // join the others for shading.
-    Hit hits[kLanes];
-    glm::vec3 shading_directions[kLanes];
-    int shaded[kLanes], shaded_count = 0;
-    auto finish = [&](int lane, const PathEnd& end) {
-        if (end.kind != PathEnd::Kind::Solid) {
-            add(lane, shade_end(end, frame.footprint, settings.shading, frame.avatars));
-            return;
-        }
-        hits[lane] = surface_hit(rays_.surface(end.geometry), end.primitive, end.u, end.v, end.direction,
-                                 end.apparent_distance * end.scale);
-        shading_directions[lane] = end.direction;
-        shaded[shaded_count++] = lane;
-    };
-    // Constructed only for the lanes that need one: most packets need none.
-    std::optional<LightPath> paths[kLanes];
-    auto follow = [&](int lane) {
-        paths[lane].emplace(scene_, rays_, RayStart{frame.origin, directions[lane], frame.eye_region, 1.0f},
-                            settings.max_portal_depth < 0 ? scene_.max_portal_depth : settings.max_portal_depth,
-                            frame.avatars);
-    };
-    if (scene_.lights.size() > kMaxPacketLights) {
-        for (int i = 0; i < kLanes; ++i)
-            if (valid[i]) add(i, trace(frame.origin, directions[i], frame.footprint, settings.shading, frame.eye_region,
-                                       settings.max_portal_depth, frame.avatars));
-        return;
-    }
-    auto fill_packet = [&](RTCRayHit16& packet, const int* active, auto origin_of, auto direction_of) {
-        for (int i = 0; i < kLanes; ++i)
-            if (active[i]) set_packet_query(packet, i, origin_of(i), direction_of(i), kLightMask);
-    };
+    ShadingPoints points;
+
     RTCIntersectContext coherent;
     rtcInitIntersectContext(&coherent);
     coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit16 packet;
-    if (frame.eye_region >= 0) {
+    auto intersect_primary = [&] {
         for (int i = 0; i < kLanes; ++i)
-            if (valid[i]) follow(i);
-    } else {
-        fill_packet(packet, valid, [&](int) { return frame.origin; }, [&](int i) { return directions[i]; });
+            if (valid[i]) set_packet_query(packet, i, frame.origin, direction(i), kLightMask);
         rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
+    };
+    auto hit_distance = [&](int i) {
+        return packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
+    };
+
+    if constexpr (!kElements) {
+        // Nothing bends light here: a primary ray ends on a solid or in the sky.
+        intersect_primary();
         for (int i = 0; i < kLanes; ++i) {
             if (!valid[i]) continue;
-            unsigned geometry = packet.hit.geomID[i];
-            float t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
-            bool simple = frame.avatars.empty() || !avatar_before(frame.avatars, frame.origin, directions[i], t);
-            if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
-                add(i, sky_.lookup(directions[i]));
-            } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
-                hits[i] = surface_hit(rays_.surface(geometry), packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
-                                      directions[i], t);
-                shading_directions[i] = directions[i];
-                shaded[shaded_count++] = i;
-            } else {
-                follow(i);  // its first segment is the primary ray just traced
-                paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], t);
+            if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID)
+                add(i, sky_.lookup(direction(i)));
+            else
+                add_solid_hit<kTextures>(points, i, packet.hit.geomID[i], packet.hit.primID[i], packet.hit.u[i],
+                                         packet.hit.v[i], direction(i), packet.ray.tfar[i], frame.footprint, frame.cached_shadows);
+        }
+    } else {
+        // Lanes whose light path goes on (an eye inside a warped region, rays that meet a portal,
+        // a region or an avatar) follow it in packets of their own; where they end on a solid,
+        // they join the others for shading. Per thread, so that packets construct none.
+        thread_local LightPath paths[kLanes];
+        std::uint32_t following = 0;
+        auto follow = [&](int i) {
+            paths[i] = LightPath(scene_, rays_, RayStart{frame.origin, direction(i), frame.eye_region, 1.0f},
+                                 frame.max_portal_depth, frame.avatars);
+            following |= 1u << i;
+        };
+        if (frame.eye_region >= 0) {
+            for (int i = 0; i < kLanes; ++i)
+                if (valid[i]) follow(i);
+        } else {
+            intersect_primary();
+            for (int i = 0; i < kLanes; ++i) {
+                if (!valid[i]) continue;
+                unsigned geometry = packet.hit.geomID[i];
+                float t = hit_distance(i);
+                bool simple = frame.avatars.empty() || !avatar_before(frame.avatars, frame.origin, direction(i), t);
+                if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
+                    add(i, sky_.lookup(direction(i)));
+                } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
+                    add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
+                                             direction(i), t, frame.footprint, frame.cached_shadows);
+                } else {
+                    follow(i);  // its first segment is the primary ray just traced
+                    paths[i].advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], t);
+                }
             }
         }
-    }
-    // Paths that go on (through portals and warped regions) are advanced sixteen at a time;
-    // each one's crossings are bounded, so this ends.
-    for (;;) {
-        alignas(64) int active[kLanes];
-        bool any = false;
-        for (int i = 0; i < kLanes; ++i) {
-            active[i] = paths[i] && !paths[i]->done() ? -1 : 0;
-            any = any || active[i];
-        }
-        if (!any) break;
-        fill_packet(packet, active, [&](int i) { return paths[i]->origin(); }, [&](int i) { return paths[i]->velocity(); });
-        rtcIntersect16(active, rays_.handle(), &coherent, &packet);
-        for (int i = 0; i < kLanes; ++i) {
-            if (!active[i]) continue;
-            unsigned geometry = packet.hit.geomID[i];
-            if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i]->skips(geometry, packet.hit.primID[i])) {
-                paths[i]->advance_single(coherent);  // met the surface it left: look beyond it, alone
-            } else {
-                paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
+        // Paths that go on (through portals and warped regions) are advanced sixteen at a time;
+        // each one's crossings are bounded, so this ends.
+        while (following) {
+            alignas(64) int active[kLanes];
+            bool any = false;
+            for (int i = 0; i < kLanes; ++i) {
+                active[i] = (following >> i & 1u) && !paths[i].done() ? -1 : 0;
+                any = any || active[i];
+            }
+            if (!any) break;
+            for (int i = 0; i < kLanes; ++i)
+                if (active[i]) set_packet_query(packet, i, paths[i].origin(), paths[i].velocity(), kLightMask);
+            rtcIntersect16(active, rays_.handle(), &coherent, &packet);
+            for (int i = 0; i < kLanes; ++i) {
+                if (!active[i]) continue;
+                unsigned geometry = packet.hit.geomID[i];
+                if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i].skips(geometry, packet.hit.primID[i]))
+                    paths[i].advance_single(coherent);  // met the surface it left: look beyond it, alone
+                else
+                    paths[i].advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
             }
         }
-    }
-    for (int i = 0; i < kLanes; ++i)
-        if (paths[i]) finish(i, paths[i]->end());
-    if (shaded_count == 0) return;
-
-    // Shadow rays, sixteen at a time per light.
-    LightSample light_samples[kLanes][kMaxPacketLights];
-    bool visible[kLanes][kMaxPacketLights];
-    RTCIntersectContext incoherent;
-    rtcInitIntersectContext(&incoherent);
-    for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
-        alignas(64) int shadow_valid[kLanes] = {};
-        RTCRay16 shadows;
-        for (int k = 0; k < shaded_count; ++k) {
-            int i = shaded[k];
-            LightSample& ls = light_samples[i][l];
-            ls = sample_light(scene_.lights[l], hits[i].position, hits[i].normal);
-            visible[i][l] = ls.cosine > 0;
-            if (!visible[i][l]) continue;
-            shadow_valid[i] = -1;
-            // Portal and region surfaces cast no shadows.
-            set_packet_ray(shadows, i, offset_ray_origin(hits[i].position, hits[i].normal), ls.to_light, ls.distance, kSolidMask);
-        }
-        rtcOccluded16(shadow_valid, rays_.handle(), &incoherent, &shadows);
-        for (int k = 0; k < shaded_count; ++k) {
-            int i = shaded[k];
-            if (shadow_valid[i]) visible[i][l] = shadows.tfar[i] >= 0;  // -inf when occluded
+        for (int i = 0; i < kLanes; ++i) {
+            if (!(following >> i & 1u)) continue;
+            const PathEnd& end = paths[i].end();
+            if (end.kind == PathEnd::Kind::Solid)
+                add_solid_hit<kTextures>(points, i, end.geometry, end.primitive, end.u, end.v, end.direction,
+                                         end.apparent_distance * end.scale, frame.footprint, frame.cached_shadows);
+            else
+                add(i, shade_end(end, frame.footprint, frame.shading, frame.avatars));
         }
     }
-    for (int k = 0; k < shaded_count; ++k) {
-        int i = shaded[k];
-        add(i, combine(hits[i], shading_directions[i], frame.footprint, settings.shading, light_samples[i], visible[i]));
-    }
-}
-
-Renderer::Hit Renderer::surface_hit(const Surface& surface, unsigned primitive, float u, float v,
-                                    const glm::vec3& direction, float apparent_distance) const {
-    const SceneObject& object = scene_.objects[surface.index];
-    const auto& tri = object.mesh.triangles[primitive];
-    Hit hit;
-    hit.distance = apparent_distance;
-    // From the triangle, not origin + t*direction: the offset of secondary rays assumes a hit
-    // point accurate to the triangle's own coordinates, which t*direction is not far away.
-    hit.position = (1 - u - v) * object.mesh.positions[tri.x] + u * object.mesh.positions[tri.y] + v * object.mesh.positions[tri.z];
-    hit.normal = surface.normals[primitive];
-    if (glm::dot(hit.normal, direction) > 0) hit.normal = -hit.normal;  // surfaces are two-sided
-    hit.material = &scene_.materials[object.material];
-    hit.uv = glm::vec2(0);
-    hit.texel_density = 0;
-    if (!object.mesh.uvs.empty()) {
-        hit.uv = (1 - u - v) * object.mesh.uvs[tri.x] + u * object.mesh.uvs[tri.y] + v * object.mesh.uvs[tri.z];
-        if (!texel_density_[surface.index].empty()) hit.texel_density = texel_density_[surface.index][primitive];
-    }
-    return hit;
+    if (points.count == 0) return;
+    glm::vec3 colours[kLanes];
+    shade_points<kTextures, kSpecular>(points, frame.footprint, frame.shading, colours);
+    for (int k = 0; k < points.count; ++k) add(points.lane[k], colours[k]);
 }
 
 Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int height) {
     Image8 image(width, height, 3);
     const float scale = 1.0f / float(std::max(1, samples));
-    for (std::size_t p = 0; p < sums.size(); ++p) {
-        glm::vec3 colour = sums[p] * scale;
-        std::uint8_t* out = &image.pixels[p * 3];
-        out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
-    }
+    ThreadPool::shared().parallel_for(std::size_t(height), [&](std::size_t row, unsigned) {
+        for (std::size_t p = row * width; p < (row + 1) * width; ++p) {
+            glm::vec3 colour = sums[p] * scale;
+            std::uint8_t* out = &image.pixels[p * 3];
+            out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
+        }
+    });
     return image;
 }
 
 Image8 Renderer::render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars) const {
-    std::vector<glm::vec3> sums;
+    thread_local std::vector<glm::vec3> sums;  // kept, so that a frame allocates nothing but its image
+    sums.assign(std::size_t(settings.width) * settings.height, glm::vec3(0));
     int samples = std::max(1, settings.samples_per_pixel);
     accumulate(camera, settings, avatars, 0, samples, sums);
     return resolve(sums, samples, settings.width, settings.height);

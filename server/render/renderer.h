@@ -1,5 +1,11 @@
 // Renders images of a loaded scene: Embree for visibility, Lambert or Phong shading with hard
 // shadows, trilinear textures, a cube-map sky, linear shading written as sRGB.
+//
+// Rays go sixteen at a time (4x4 pixels) through one fused kernel: generate, intersect, follow
+// the lanes that meet portals or warped regions, shade in structure-of-arrays loops, write. The
+// kernel is compiled in variants without texture, specular or element work, and each scene is
+// rendered by the leanest variant that still draws it exactly (the same image as the general
+// one, tests/unit/render_test.cpp).
 #pragma once
 
 #include <cstdint>
@@ -9,11 +15,13 @@
 
 #include "image/image.h"
 #include "render/camera.h"
-#include "space/ray_path.h"
-#include "space/ray_scene.h"
+#include "render/light_cache.h"
+#include "render/light_sample.h"
 #include "render/sky.h"
 #include "render/texture.h"
 #include "scene/scene.h"
+#include "space/ray_path.h"
+#include "space/ray_scene.h"
 
 namespace bolyai {
 
@@ -24,6 +32,11 @@ struct RenderSettings {
     Shading shading = Shading::Phong;
     int samples_per_pixel = 1;  // 1: the pixel centre; more: stratified jitter
     int max_portal_depth = -1;  // portal crossings per ray; -1: the scene's own limit
+    // Shadows of static geometry from the visibility cache where it is certain (render/light_cache.h);
+    // false: a shadow ray for every lit point, as the reference does.
+    bool cached_shadows = true;
+    // The kernel variant fitted to the scene; false: the general one (for the benchmark's table).
+    bool specialised_kernel = true;
 };
 
 // The average of accumulated sums as an sRGB image.
@@ -45,26 +58,16 @@ public:
     glm::vec3 trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
                     int warped_region = -1, int max_portal_depth = -1, std::span<const Avatar> avatars = {}) const;
 
-private:
-    struct Hit {
-        glm::vec3 position, normal;  // normal faces the incoming ray
-        glm::vec2 uv;
-        float distance;
-        const Material* material;
-        float texel_density;  // texels per world unit on this triangle, for mip selection
+    // What the scene needs of the kernel; a variant may leave out what is false.
+    struct KernelFeatures {
+        bool textures;  // some material has a texture
+        bool specular;  // some material has a specular term
+        bool elements;  // portals or regions that bend light (avatars count at render time)
     };
-    struct LightSample {
-        glm::vec3 to_light, irradiance;
-        float distance, cosine;  // cosine: N.L, at most 0 for a light behind the surface
-    };
-    static LightSample sample_light(const Light& light, const glm::vec3& position, const glm::vec3& normal);
-    glm::vec3 albedo_at(const Hit& hit, const glm::vec3& direction, float footprint) const;
-    // Lambert or Phong from the lights' samples and whether each is visible (one per light).
-    glm::vec3 combine(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading,
-                      const LightSample* samples, const bool* visible) const;
-    glm::vec3 shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const;
-    bool light_visible(const glm::vec3& from, const glm::vec3& normal, const glm::vec3& to_light, float distance) const;
+    KernelFeatures scene_features() const { return features_; }
 
+private:
+    struct ShadingPoints;
     // What every packet of one image shares.
     struct Frame {
         int width, height;
@@ -72,23 +75,33 @@ private:
         glm::mat3 to_world;
         glm::vec3 origin;
         int eye_region;
-        const RenderSettings* settings;
+        int max_portal_depth;
+        Shading shading;
+        bool cached_shadows;
         std::span<const Avatar> avatars;
     };
-    static constexpr std::size_t kMaxPacketLights = 8;
-    PathEnd light_path(const glm::vec3& origin, const glm::vec3& direction, int warped_region, int max_portal_depth,
-                       std::span<const Avatar> avatars) const;
-    glm::vec3 shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const;
-    glm::vec3 primary_direction(const Frame& frame, int x, int y, int sample) const;
+    template <bool kTextures, bool kSpecular, bool kElements>
     void trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const;
-    Hit surface_hit(const Surface& surface, unsigned primitive, float u, float v, const glm::vec3& direction,
-                    float apparent_distance) const;
+    using PacketKernel = void (Renderer::*)(const Frame&, int, int, int, std::vector<glm::vec3>&) const;
+    PacketKernel kernel_for(const KernelFeatures& features) const;
+
+    // Adds a solid's hit to the points to shade, with the cache's word on its shadows.
+    template <bool kTextures>
+    void add_solid_hit(ShadingPoints& points, int lane, unsigned geometry, unsigned primitive, float u, float v,
+                       const glm::vec3& direction, float apparent_distance, float footprint, bool cached_shadows) const;
+    void add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const;
+    // Lambert or Phong with hard shadows for up to sixteen points at once, in linear RGB.
+    template <bool kTextures, bool kSpecular>
+    void shade_points(ShadingPoints& points, float footprint, Shading shading, glm::vec3* colours) const;
+    glm::vec3 shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const;
 
     const Scene& scene_;
     RayScene rays_;
+    LightVisibilityCache light_cache_;
     SkyMap sky_;
     std::vector<MipTexture> textures_;
     std::vector<std::vector<float>> texel_density_;  // per object, per triangle
+    KernelFeatures features_;
 };
 
 }  // namespace bolyai

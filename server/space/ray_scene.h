@@ -42,6 +42,7 @@ public:
 
     RTCScene handle() const { return scene_; }
     const Surface& surface(unsigned geometry_id) const { return surfaces_[geometry_id]; }
+    unsigned geometry_count() const { return unsigned(surfaces_.size()); }
     unsigned portal_geometry(int portal) const { return portal_geometry_[portal]; }
 
 private:

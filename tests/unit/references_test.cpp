@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,8 @@ namespace bolyai {
 namespace {
 
 const std::filesystem::path kSource = BOLYAI_SOURCE_DIR;
+// Cached against traced shadows: a few pixels of a shadow edge may fall either way.
+constexpr double kCachedShadowMinPsnr = 50, kCachedShadowMaxBad = 0.0005;
 
 nlohmann::json read_views() {
     std::ifstream file(kSource / "tests/references/views.json");
@@ -28,18 +31,21 @@ std::string view_name(const nlohmann::json& view) {
     return std::filesystem::path(view["scene"].get<std::string>()).stem().string() + "-" + view["view"].get<std::string>();
 }
 
-Image8 render_view(const Scene& scene, const nlohmann::json& view, int width, int height) {
-    Renderer renderer(scene);
+Image8 render_view(const Renderer& renderer, const Scene& scene, const nlohmann::json& view, int width, int height,
+                   RenderSettings settings = {}) {
     const auto& pose = view["pose"];
     Camera camera;
     camera.position = {pose[0], pose[1], pose[2]};
     camera.orientation = orientation_from_yaw_pitch(pose[3], pose[4]);
     camera.fov_deg = scene.fov_deg;
-    RenderSettings settings;
     settings.width = width;
     settings.height = height;
     settings.shading = view.value("shading", "phong") == "lambert" ? Shading::Lambert : Shading::Phong;
     return renderer.render(camera, settings);
+}
+
+Image8 render_view(const Scene& scene, const nlohmann::json& view, int width, int height) {
+    return render_view(Renderer(scene), scene, view, width, height);
 }
 
 void expect_close(const Image8& image, const Image8& reference, const nlohmann::json& spec) {
@@ -76,6 +82,43 @@ TEST(References, ThesisScenesMatchStoredImages) {
         auto reference = read_image(reference_path);
         ASSERT_TRUE(reference.ok()) << reference.error();
         expect_close(image, reference.value(), spec);
+    }
+}
+
+// Every view three ways: the scene's own kernel with cached shadows (the default), the general
+// kernel, and a shadow ray for every lit point. The specialised kernel must draw exactly what the
+// general one draws; the cache may only miss occluders smaller than a cell, which these views,
+// and an avatar standing in them, must not show.
+TEST(References, KernelVariantsAndCachedShadowsAgree) {
+    nlohmann::json spec = read_views();
+    const int width = spec["size"][0], height = spec["size"][1];
+    const auto artifacts = artifact_dir("cached-shadows");
+    std::string loaded_path;
+    std::optional<Scene> scene;
+    std::optional<Renderer> renderer;
+    for (const auto& view : spec["views"]) {
+        std::string name = view_name(view);
+        SCOPED_TRACE(name);
+        if (loaded_path != view["scene"].get<std::string>()) {
+            loaded_path = view["scene"].get<std::string>();
+            renderer.reset();
+            auto loaded = load_scene(kSource / loaded_path);
+            ASSERT_TRUE(loaded.ok()) << loaded.error();
+            scene.emplace(std::move(loaded.value()));
+            renderer.emplace(*scene);
+        }
+        RenderSettings general, exact;
+        general.specialised_kernel = false;
+        exact.cached_shadows = false;
+        Image8 image = render_view(*renderer, *scene, view, width, height);
+        EXPECT_EQ(image.pixels, render_view(*renderer, *scene, view, width, height, general).pixels)
+            << "the specialised kernel drew something the general one did not";
+        Image8 traced = render_view(*renderer, *scene, view, width, height, exact);
+        ASSERT_TRUE(write_image(artifacts / (name + "-exact.png"), traced).ok());
+        auto difference = compare_images(image, traced);
+        ASSERT_TRUE(difference.ok()) << difference.error();
+        EXPECT_GE(difference->psnr_db, kCachedShadowMinPsnr);
+        EXPECT_LE(difference->bad_pixel_fraction, kCachedShadowMaxBad);
     }
 }
 

@@ -1,0 +1,67 @@
+// Which lights the static solid surfaces see, sampled once at load on a grid laid over each
+// triangle, so that most shading points need no shadow rays. Where the four corners of the cell
+// around a point agree about a light, that is the answer; where they disagree a shadow edge
+// crosses the cell and the caller traces the ray. The answer is therefore exact except for an
+// occluder, or a gap between occluders, that falls between the corners of one cell; that error
+// is measured (tests/unit/light_cache_test.cpp and the accuracy benchmark).
+//
+// Nothing in a scene moves except the viewers' avatars, and avatars cast no shadows, so the
+// cache never needs to be invalidated.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "scene/scene.h"
+#include "space/ray_scene.h"
+
+namespace bolyai {
+
+class LightVisibilityCache {
+public:
+    // Light bits are one per light, in scene order: at most this many lights are cached.
+    static constexpr std::size_t kMaxLights = 8;
+    // About this many corners in all, whatever the scene's size: a few MiB, built in well under
+    // a second on two cores.
+    static constexpr std::size_t kCornerBudget = std::size_t(1) << 22;
+
+    // An empty cache (every lookup uncertain) when the scene has more than kMaxLights lights.
+    LightVisibilityCache(const Scene& scene, const RayScene& rays);
+
+    struct Visibility {
+        std::uint8_t visible;    // lights seen by all four corners
+        std::uint8_t uncertain;  // lights some corners see and some don't: trace these
+    };
+    // At barycentric (u, v) of an object's triangle, on the side its normal faces (back: the
+    // other side). Geometries that are not objects, or an empty cache, are all uncertain.
+    Visibility at(unsigned geometry, unsigned primitive, float u, float v, bool back) const {
+        if (geometry >= grids_.size() || grids_[geometry].empty()) return {0, all_lights_};
+        const Grid& grid = grids_[geometry][primitive];
+        unsigned i = std::min(unsigned(u * float(grid.cells_u)), grid.cells_u - 1);
+        unsigned j = std::min(unsigned(v * float(grid.cells_v)), grid.cells_v - 1);
+        const std::uint16_t* row = &corners_[grid.first + std::size_t(j) * (grid.cells_u + 1) + i];
+        const std::uint16_t* next_row = row + grid.cells_u + 1;
+        unsigned all = row[0] & row[1] & next_row[0] & next_row[1];
+        unsigned any = row[0] | row[1] | next_row[0] | next_row[1];
+        unsigned shift = back ? 8 : 0;
+        auto visible = std::uint8_t(all >> shift), seen_somewhere = std::uint8_t(any >> shift);
+        return {visible, std::uint8_t(seen_somewhere & ~visible)};
+    }
+
+    float cell_size() const { return cell_size_; }
+    std::size_t corner_count() const { return corners_.size(); }
+
+private:
+    struct Grid {
+        std::size_t first;  // its corners in corners_, (cells_u + 1) per row, cells_v + 1 rows
+        unsigned cells_u, cells_v;
+    };
+
+    std::vector<std::vector<Grid>> grids_;  // per Embree geometry, per triangle; empty: not an object
+    // Per corner: bit l set when light l is seen from the front side, bit 8 + l from the back.
+    std::vector<std::uint16_t> corners_;
+    std::uint8_t all_lights_ = 0;
+    float cell_size_ = 0;
+};
+
+}  // namespace bolyai

@@ -1,0 +1,101 @@
+// The light visibility cache against the shadow it must reproduce: a floor, a square roof above
+// it and a light straight above, so the shadow is the roof's square on the floor.
+#include <gtest/gtest.h>
+
+#include "render/light_cache.h"
+#include "render/renderer.h"
+#include "scene/mesh.h"
+
+namespace bolyai {
+namespace {
+
+Scene roofed_floor(int light_count) {
+    Scene scene;
+    scene.name = "roofed floor";
+    Material grey;
+    grey.albedo = glm::vec3(0.5f);
+    scene.materials.push_back(grey);
+    scene.objects.push_back({"floor", make_quad({-100, 0, -100}, {100, 0, 100}, 1, true, 0), 0});
+    scene.objects.push_back({"roof", make_box({-10, 50, -10}, {10, 51, 10}, {}, Facing::Outward, 0), 0});
+    for (int l = 0; l < light_count; ++l) {
+        Light light;  // straight down: the roof's shadow is x, z in [-10, 10]
+        light.direction = {0, -1, 0};
+        light.intensity = 1.0f / float(light_count);
+        scene.lights.push_back(light);
+    }
+    scene.ambient = glm::vec3(0.1f);
+    return scene;
+}
+
+// The barycentrics of a floor point on whichever of its two triangles holds it.
+struct FloorPoint {
+    unsigned primitive;
+    float u, v;
+};
+
+FloorPoint floor_point(const Scene& scene, glm::vec2 xz) {
+    const TriangleMesh& mesh = scene.objects[0].mesh;
+    for (unsigned t = 0; t < mesh.triangles.size(); ++t) {
+        glm::vec3 a = mesh.positions[mesh.triangles[t].x], b = mesh.positions[mesh.triangles[t].y],
+                  c = mesh.positions[mesh.triangles[t].z];
+        glm::vec2 e1(b.x - a.x, b.z - a.z), e2(c.x - a.x, c.z - a.z), p(xz.x - a.x, xz.y - a.z);
+        float det = e1.x * e2.y - e1.y * e2.x;
+        float u = (p.x * e2.y - p.y * e2.x) / det, v = (e1.x * p.y - e1.y * p.x) / det;
+        if (u >= 0 && v >= 0 && u + v <= 1) return {t, u, v};
+    }
+    ADD_FAILURE() << "no floor triangle holds " << xz.x << ", " << xz.y;
+    return {0, 0, 0};
+}
+
+TEST(LightCache, AgreesWithTheShadowOfTheRoofAndDefersAtItsEdge) {
+    Scene scene = roofed_floor(1);
+    RayScene rays(scene);
+    LightVisibilityCache cache(scene, rays);
+    ASSERT_GT(cache.cell_size(), 0);
+    const unsigned floor = 0;  // the first geometry added
+    auto at = [&](float x, float z, bool back = false) {
+        FloorPoint p = floor_point(scene, {x, z});
+        return cache.at(floor, p.primitive, p.u, p.v, back);
+    };
+    const float margin = 2 * cache.cell_size();  // a cell's corners lie within this of the point
+    for (float x : {-90.0f, -10 - margin, 10 + margin, 60.0f}) {
+        EXPECT_EQ(at(x, 0).visible, 1) << x;
+        EXPECT_EQ(at(x, 0).uncertain, 0) << x;
+    }
+    for (float x : {-10 + margin, 0.0f, 10 - margin}) {
+        EXPECT_EQ(at(x, 0).visible, 0) << x;
+        EXPECT_EQ(at(x, 0).uncertain, 0) << x;
+    }
+    // Somewhere along a line across the edge at x = 10 a cell straddles it and is uncertain.
+    bool deferred = false;
+    for (float x = 10 - margin; x <= 10 + margin; x += cache.cell_size() / 8) deferred = deferred || at(x, 3).uncertain;
+    EXPECT_TRUE(deferred);
+    // Seen from below, the floor faces away from the light.
+    EXPECT_EQ(at(60, 0, true).visible, 0);
+    EXPECT_EQ(at(60, 0, true).uncertain, 0);
+}
+
+TEST(LightCache, LightsBeyondTheCacheAreTracedAndAllAgreeWithExactShadows) {
+    for (int lights : {1, 8, 9}) {
+        SCOPED_TRACE(lights);
+        Scene scene = roofed_floor(lights);
+        Renderer renderer(scene);
+        Camera camera;
+        camera.position = {0, 40, 30};
+        camera.orientation = orientation_from_yaw_pitch(0, -60);
+        RenderSettings cached, exact;
+        cached.width = exact.width = 160;
+        cached.height = exact.height = 120;
+        exact.cached_shadows = false;
+        Image8 image = renderer.render(camera, cached);
+        EXPECT_EQ(image.pixels, renderer.render(camera, exact).pixels);
+        // The shadow is there: the point below the roof's centre is ambient only, one beside it lit.
+        glm::vec3 below = renderer.trace({0, 1, 0}, {0, -1, 0}, 0.001f, Shading::Phong);
+        glm::vec3 beside = renderer.trace({30, 1, 0}, {0, -1, 0}, 0.001f, Shading::Phong);
+        EXPECT_NEAR(below.x, 0.5f * 0.1f, 1e-6);
+        EXPECT_NEAR(beside.x, 0.5f + 0.05f, 1e-5);
+    }
+}
+
+}  // namespace
+}  // namespace bolyai
