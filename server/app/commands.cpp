@@ -1,5 +1,7 @@
 #include "app/commands.h"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
+#include "net/admission.h"
 #include "net/server.h"
 #include "sim/simulation.h"
 
@@ -268,6 +271,39 @@ void add_serve(CLI::App& app) {
     cmd->add_option("--max-viewers-per-room", config->max_viewers_per_room)->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_option("--max-rooms", config->max_rooms)->check(CLI::Range(1, 10000))->capture_default_str();
     cmd->add_option("--max-viewers", config->max_viewers)->check(CLI::Range(1, 100000))->capture_default_str();
+    cmd->add_option("--max-connections-per-address", config->max_connections_per_address,
+                    "Open WebSockets one client address may hold")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    cmd->add_option("--instance-id", config->instance_id, "Name in welcome and X-Bolyai-Instance (default: hostname:port)")
+        ->check(CLI::Validator(
+            [](std::string& id) -> std::string {
+                bool ok = !id.empty() && id.size() <= 64 && std::all_of(id.begin(), id.end(), [](unsigned char c) {
+                    return std::isalnum(c) || c == '.' || c == '_' || c == '-' || c == ':';
+                });
+                return ok ? "" : "expected 1-64 characters of A-Z a-z 0-9 . _ - :, got '" + id + "'";
+            },
+            "ID"));
+    cmd->add_option("--allowed-origins", config->allowed_origins,
+                    "Origins (https://host[:port], comma-separated, or *) that may open streams; "
+                    "default: the request's own host and localhost")
+        ->delimiter(',');
+    cmd->add_option("--trusted-proxies", config->trusted_proxies,
+                    "Proxy addresses (comma-separated) whose X-Real-IP / X-Forwarded-For name the client")
+        ->delimiter(',')
+        ->check(CLI::Validator(
+            [](std::string& address) -> std::string {
+                return canonical_address(address).empty() ? "expected an IPv4 or IPv6 address, got '" + address + "'" : "";
+            },
+            "ADDRESS"));
+    // Every option can come from the environment, BOLYAI_ and its name (--max-width: BOLYAI_MAX_WIDTH);
+    // a flag on the command line wins over the variable.
+    for (CLI::Option* option : cmd->get_options()) {
+        if (option->get_lnames().empty() || option->get_lnames().front() == "help") continue;
+        std::string name = "BOLYAI_" + option->get_lnames().front();
+        for (char& c : name) c = c == '-' ? '_' : char(std::toupper(static_cast<unsigned char>(c)));
+        option->envname(name);
+    }
     cmd->callback([config] { g_exit_code = run_server(*config); });
 }
 

@@ -27,7 +27,8 @@ struct WsMessage {
 
 class WsClient {
 public:
-    WsClient(int port, const std::string& path = "/ws") {
+    // extra_headers: whole lines ("Origin: http://x\r\n"), for the upgrade request.
+    explicit WsClient(int port, const std::string& path = "/ws", const std::string& extra_headers = "") {
         fd_ = socket(AF_INET, SOCK_STREAM, 0);
         sockaddr_in address{};
         address.sin_family = AF_INET;
@@ -37,25 +38,28 @@ public:
             close_socket();
             return;
         }
-        std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-                              "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n";
+        std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                              "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                              "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n" +
+                              extra_headers + "\r\n";
         write_all(request);
-        std::string response;
-        while (response.find("\r\n\r\n") == std::string::npos) {
+        while (handshake_.find("\r\n\r\n") == std::string::npos) {
             char c;
             if (!read_exact(&c, 1, 5000)) {
                 close_socket();
                 return;
             }
-            response += c;
+            handshake_ += c;
         }
-        if (response.find(" 101 ") == std::string::npos) close_socket();
+        if (handshake_.find(" 101 ") == std::string::npos) close_socket();
     }
     ~WsClient() { close_socket(); }
     WsClient(const WsClient&) = delete;
     WsClient& operator=(const WsClient&) = delete;
 
     bool connected() const { return fd_ >= 0; }
+    // The server's answer to the upgrade request (status line and headers).
+    const std::string& handshake() const { return handshake_; }
 
     void send_text(const std::string& text) { send_frame(1, text); }
     void send_binary(const std::string& data) { send_frame(2, data); }
@@ -153,6 +157,7 @@ private:
     }
 
     int fd_ = -1;
+    std::string handshake_;
     std::mt19937 random_{std::random_device{}()};
 };
 

@@ -3,13 +3,18 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <thread>
 
+#include <unistd.h>
+
 #include <App.h>
 
+#include "net/admission.h"
 #include "net/frame_worker.h"
 #include "net/protocol.h"
 #include "net/static_files.h"
@@ -27,6 +32,8 @@ void request_stop(int) { g_stop_requested = true; }
 
 struct SocketData {
     int viewer = 0;
+    std::string address;   // the client's, for the per-address limit
+    std::string url_room;  // from /ws?room=NAME, empty without one
 };
 using Socket = uWS::WebSocket<false, true, SocketData>;
 
@@ -43,7 +50,8 @@ constexpr double kFloodSeconds = 2;
 struct Session {
     Socket* socket = nullptr;
     bool greeted = false;
-    std::string room;  // empty until joined
+    std::string room;      // empty until joined
+    std::string url_room;  // a connection opened for a room (proxies route on it) joins only that one
     int width = 0, height = 0;
     bool phong = true;
     // Frames: the view's version counts changes; a frame shows one version.
@@ -65,7 +73,8 @@ struct Session {
 class StreamServer {
 public:
     StreamServer(const ServerConfig& config, SceneCatalog catalog)
-        : config_(config), catalog_(std::move(catalog)), files_(config.web), start_(Clock::now()),
+        : config_(config), catalog_(std::move(catalog)), files_(config.web), instance_(instance_id_of(config)),
+          start_(Clock::now()),
           worker_([this](FrameResult result) {
               loop_->defer([this, result = std::move(result)]() mutable { deliver(std::move(result)); });
           }) {}
@@ -78,6 +87,7 @@ public:
             return 1;
         }
         uWS::App app;
+        app.get("/healthz", [this](auto* response, auto*) { serve_health(response); });
         app.get("/*", [this](auto* response, auto* request) { serve_file(response, request->getUrl()); });
         app.ws<SocketData>("/ws", {
                                       .compression = uWS::DISABLED,
@@ -90,7 +100,9 @@ public:
                                       .resetIdleTimeoutOnSend = false,
                                       .sendPingsAutomatically = true,
                                       .maxLifetime = 0,
-                                      .upgrade = nullptr,
+                                      .upgrade = [this](auto* response, auto* request, us_socket_context_t* context) {
+                                          upgrade(response, request, context);
+                                      },
                                       .open = [this](Socket* socket) { open(socket); },
                                       .message = [this](Socket* socket, std::string_view text,
                                                         uWS::OpCode opcode) { receive(socket, text, opcode); },
@@ -110,7 +122,8 @@ public:
             std::fprintf(stderr, "cannot listen on %s:%d (in use, or not allowed)\n", config_.host.c_str(), config_.port);
             return 1;
         }
-        std::printf("Bolyai is serving %s on http://%s:%d/\n", config_.web.c_str(), config_.host.c_str(), config_.port);
+        std::printf("Bolyai (instance %s) is serving %s on http://%s:%d/\n", instance_.c_str(), config_.web.c_str(),
+                    config_.host.c_str(), config_.port);
         std::fflush(stdout);
         start_timer();
         app.run();
@@ -122,18 +135,58 @@ private:
     template <typename Response>
     void serve_file(Response* response, std::string_view url) {
         auto file = files_.get(url);
-        if (!file) {
-            response->writeStatus("404 Not Found")->writeHeader("Content-Type", "text/plain")->end("not found\n");
-            return;
-        }
-        response->writeHeader("Content-Type", file->content_type)
+        if (!file) return refuse(response, "404 Not Found", "not found\n");
+        response->writeHeader("X-Bolyai-Instance", instance_)
+            ->writeHeader("Content-Type", file->content_type)
             ->writeHeader("X-Content-Type-Options", "nosniff")
             ->writeHeader("Cache-Control", "no-cache")
             ->end(file->content);
     }
 
+    // For load balancers and container health checks: answers while the event loop runs.
+    template <typename Response>
+    void serve_health(Response* response) {
+        json health = {{"status", "ok"}, {"instance", instance_}, {"viewers", sessions_.size()}, {"rooms", rooms_.size()}};
+        response->writeHeader("X-Bolyai-Instance", instance_)
+            ->writeHeader("Content-Type", "application/json")
+            ->writeHeader("Cache-Control", "no-store")
+            ->end(health.dump() + "\n");
+    }
+
+    template <typename Response>
+    void refuse(Response* response, std::string_view status, std::string_view reason) {
+        response->writeStatus(status)
+            ->writeHeader("X-Bolyai-Instance", instance_)
+            ->writeHeader("Content-Type", "text/plain")
+            ->end(reason);
+    }
+
     // ---- connections ----
+    // Before a WebSocket opens: the Origin allow-list, the room named in the URL, and the
+    // per-address limit. A refusal is a plain HTTP answer saying why.
+    template <typename Response>
+    void upgrade(Response* response, uWS::HttpRequest* request, us_socket_context_t* context) {
+        std::string_view origin = request->getHeader("origin");
+        if (!origin_allowed(origin, request->getHeader("host"), config_.allowed_origins))
+            return refuse(response, "403 Forbidden",
+                          "origin '" + std::string(origin) + "' may not open a stream here (--allowed-origins)\n");
+        std::string room(request->getQuery("room"));
+        if (!room.empty() && !protocol::is_valid_name(room))
+            return refuse(response, "400 Bad Request", "/ws?room= must be 1-64 characters of A-Z a-z 0-9 _ -\n");
+        std::string address = client_address(address_text(response->getRemoteAddress()), request->getHeader("x-real-ip"),
+                                             request->getHeader("x-forwarded-for"), config_.trusted_proxies);
+        if (addresses_.count(address) >= config_.max_connections_per_address)
+            return refuse(response, "429 Too Many Requests",
+                          address + " already has " + std::to_string(config_.max_connections_per_address) +
+                              " connections open, the most one address may have (--max-connections-per-address)\n");
+        response->template upgrade<SocketData>({.viewer = 0, .address = std::move(address), .url_room = std::move(room)},
+                                               request->getHeader("sec-websocket-key"),
+                                               request->getHeader("sec-websocket-protocol"),
+                                               request->getHeader("sec-websocket-extensions"), context);
+    }
+
     void open(Socket* socket) {
+        addresses_.add(socket->getUserData()->address);  // counted until close, whatever happens next
         if (int(sessions_.size()) >= config_.max_viewers) {
             send(socket, protocol::error_message("server_full", "the server has its maximum of viewers"));
             socket->end(protocol::kCloseFull, "server full");
@@ -143,10 +196,12 @@ private:
         socket->getUserData()->viewer = viewer;
         Session& session = sessions_[viewer];
         session.socket = socket;
+        session.url_room = socket->getUserData()->url_room;
         session.tokens = config_.message_burst;
     }
 
     void close(Socket* socket) {
+        addresses_.remove(socket->getUserData()->address);
         int viewer = socket->getUserData()->viewer;
         auto found = sessions_.find(viewer);
         if (found == sessions_.end()) return;
@@ -217,6 +272,7 @@ private:
         send(session.socket, {{"type", "welcome"},
                               {"protocol", protocol::kVersion},
                               {"viewer", viewer},
+                              {"instance", instance_},
                               {"max_width", config_.max_width},
                               {"max_height", config_.max_height},
                               {"tick_hz", 1000.0 / tick_interval_ms()}});
@@ -226,6 +282,10 @@ private:
     }
 
     void handle(int viewer, Session& session, const protocol::Join& join) {
+        if (!session.url_room.empty() && join.room != session.url_room)
+            return reject(session, "bad_message",
+                          "this connection was opened for room '" + session.url_room + "' (/ws?room=" + session.url_room +
+                              "); open a new one to join '" + join.room + "'");
         if (!join.scene.empty() && !catalog_.find(join.scene))
             return reject(session, "unknown_scene", "no scene '" + join.scene + "' in the catalog");
         auto room = rooms_.find(join.room);
@@ -471,11 +531,13 @@ private:
     ServerConfig config_;
     SceneCatalog catalog_;
     StaticFiles files_;
+    std::string instance_;
     Clock::time_point start_;
     uWS::Loop* loop_ = nullptr;
     us_listen_socket_t* listen_socket_ = nullptr;
     us_timer_t* timer_ = nullptr;
     std::map<int, Session> sessions_;
+    AddressCounts addresses_;
     std::map<std::string, Room> rooms_;
     std::map<std::string, std::shared_ptr<const LoadedScene>> room_scenes_;  // what each room's frames render
     int next_viewer_ = 1;
@@ -484,6 +546,16 @@ private:
 };
 
 }  // namespace
+
+std::string instance_id_of(const ServerConfig& config) {
+    if (!config.instance_id.empty()) return config.instance_id;
+    char host[256] = {};
+    if (gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "bolyai");
+    std::string id = std::string(host) + ":" + std::to_string(config.port);
+    for (char& c : id)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-' && c != ':') c = '-';
+    return id;
+}
 
 int run_server(const ServerConfig& config) {
     auto catalog = SceneCatalog::scan(config.scenes);

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace bolyai {
 
@@ -18,7 +19,19 @@ struct ServerConfig {
     int refine_samples = 16;  // a still view is refined up to this many samples per pixel
     int max_viewers_per_room = 16, max_rooms = 64, max_viewers = 128;
     double messages_per_second = 200, message_burst = 400;
+    // Named in `welcome` and the X-Bolyai-Instance header, so one can tell which instance behind a
+    // proxy serves a room; empty: "<hostname>:<port>".
+    std::string instance_id;
+    std::vector<std::string> allowed_origins;  // empty: the request's own host, and localhost (net/admission.h)
+    std::vector<std::string> trusted_proxies;  // addresses whose X-Real-IP / X-Forwarded-For are believed
+    // Enough for a household or a small office behind one NAT address; few enough that one
+    // address cannot take all of max_viewers.
+    int max_connections_per_address = 8;
 };
+
+// What the instance calls itself: the configured id, else "<hostname>:<port>" (characters other
+// than A-Z a-z 0-9 . _ - : replaced by '-').
+std::string instance_id_of(const ServerConfig& config);
 
 // Runs until SIGINT or SIGTERM; returns the process exit code. Prints the URL once listening.
 int run_server(const ServerConfig& config);

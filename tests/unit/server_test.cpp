@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -123,8 +125,13 @@ TEST(Server, ServesTheClientAndNothingElse) {
     EXPECT_NE(index.find("Bolyai test client"), std::string::npos);
     EXPECT_NE(http_get(server.port(), "/assets/app.js").find("text/javascript"), std::string::npos);
     std::string secret = "bolyai-secret-" + std::to_string(server.port());
-    for (const std::string& path : std::vector<std::string>{"/../" + secret, "/assets/../../" + secret, "/%2e%2e/" + secret, "/%252e%252e/" + secret,
-                             "/assets/%2e%2e%2f%2e%2e%2f" + secret, "/..%5c" + secret, "/nothing.html"}) {
+    for (const std::string& path : std::vector<std::string>{
+             "/../" + secret, "/assets/../../" + secret, "/%2e%2e/" + secret, "/%252e%252e/" + secret,
+             "/assets/%2e%2e%2f%2e%2e%2f" + secret, "/..%5c" + secret, "/nothing.html",
+             // doubled and mixed: "....//" is no parent, ".%2e" is one, "%25" escapes are refused
+             "/....//....//" + secret, "/assets/....//....//" + secret, "/.%2e/" + secret, "/%2e./" + secret,
+             "/assets/..%2f..%2f" + secret, "/%252e%252e%252f" + secret, "/assets/%2e%2e%5c%2e%2e%5c" + secret,
+             "//" + secret, "/assets/./../../" + secret}) {
         std::string response = http_get(server.port(), path);
         EXPECT_NE(response.find("404"), std::string::npos) << path << ": " << response.substr(0, 60);
         EXPECT_EQ(response.find("secret"), std::string::npos) << path;
@@ -241,6 +248,11 @@ TEST(Server, BadInputGetsErrorsAndDoesNotDisturbOthers) {
         {R"({"type": "view", "width": 99999999, "height": 1})", "bad_message"},
         {R"({"type": "input", "seq": 1, "events": [{"kind": "key", "key": "w", "down": "yes"}]})", "bad_message"},
         {R"({"type": "select_scene", "scene": "../../etc/passwd"})", "bad_message"},
+        // Scenes only by catalog id: never a path, not even to a scene that exists.
+        {R"({"type": "select_scene", "scene": "thesis/1-3d-portal"})", "bad_message"},
+        {R"({"type": "select_scene", "scene": "1-3d-portal.json"})", "bad_message"},
+        {R"({"type": "join", "room": "shared", "scene": "../scenes/thesis/3-infinite-tunnel"})", "bad_message"},
+        {R"({"type": "join", "room": "shared", "scene": "/etc/passwd"})", "bad_message"},
         {R"({"type": "select_scene", "scene": "no-such-scene"})", "unknown_scene"},
     };
     for (const auto& [text, code] : cases) {
@@ -316,6 +328,140 @@ TEST(Server, AViewerThatStopsReadingDoesNotStopTheOthers) {
     EXPECT_GT(frames, 20) << "the good viewer should keep getting frames (moving, 160x120)";
     long memory_end = server.resident_kib();
     EXPECT_LT(memory_end - memory_start, 20 * 1024) << "server memory grew by " << (memory_end - memory_start) << " KiB";
+}
+
+// ---- deployment: addresses, origins, limits, instances ----
+
+// Addresses the server listens on at `port`, from /proc/net/tcp and tcp6 ("127.0.0.1", "0.0.0.0", ...).
+std::set<std::string> listening_addresses(int port) {
+    std::set<std::string> found;
+    for (const char* table : {"/proc/net/tcp", "/proc/net/tcp6"}) {
+        std::ifstream file(table);
+        std::string line;
+        std::getline(file, line);  // the column titles
+        while (std::getline(file, line)) {
+            std::istringstream fields(line);
+            std::string slot, local, remote, state;
+            fields >> slot >> local >> remote >> state;
+            auto colon = local.find(':');
+            if (state != "0A" || std::stoi(local.substr(colon + 1), nullptr, 16) != port) continue;  // 0A: LISTEN
+            std::string hex = local.substr(0, colon);
+            if (hex.size() == 8) {  // IPv4, in host byte order
+                std::uint32_t address = std::stoul(hex, nullptr, 16);
+                found.insert(std::to_string(address & 0xff) + "." + std::to_string((address >> 8) & 0xff) + "." +
+                             std::to_string((address >> 16) & 0xff) + "." + std::to_string(address >> 24));
+            } else {
+                found.insert(hex == std::string(32, '0') ? "::" : "ipv6:" + hex);
+            }
+        }
+    }
+    return found;
+}
+
+TEST(Server, ListensOnLoopbackUnlessToldOtherwise) {
+    TestServer quiet;  // no --host
+    EXPECT_EQ(listening_addresses(quiet.port()), std::set<std::string>{"127.0.0.1"});
+    TestServer told({"--host", "0.0.0.0"});
+    EXPECT_EQ(listening_addresses(told.port()), std::set<std::string>{"0.0.0.0"});
+}
+
+// The upgrade's answer: 101 when the WebSocket opened, else the HTTP status the server refused with.
+std::string upgrade_status(int port, const std::string& headers, const std::string& path = "/ws") {
+    WsClient client(port, path, headers);
+    const std::string& answer = client.handshake();
+    return answer.substr(answer.find(' ') + 1, 3);
+}
+
+TEST(Server, WebSocketsOpenOnlyFromAllowedOrigins) {
+    TestServer server;
+    std::string own = "http://127.0.0.1:" + std::to_string(server.port());
+    EXPECT_EQ(upgrade_status(server.port(), ""), "101") << "no Origin: not a browser, so no cross-site page";
+    EXPECT_EQ(upgrade_status(server.port(), "Origin: " + own + "\r\n"), "101") << "the page this server served";
+    EXPECT_EQ(upgrade_status(server.port(), "Origin: http://localhost:5173\r\n"), "101") << "a local dev server";
+    EXPECT_EQ(upgrade_status(server.port(), "Origin: https://evil.example\r\n"), "403");
+    EXPECT_EQ(upgrade_status(server.port(), "Origin: http://127.0.0.1.evil.example\r\n"), "403");
+    EXPECT_EQ(upgrade_status(server.port(), "Origin: null\r\n"), "403");
+    WsClient refused(server.port(), "/ws", "Origin: https://evil.example\r\n");
+    EXPECT_FALSE(refused.connected());
+    EXPECT_NE(refused.handshake().find("X-Bolyai-Instance"), std::string::npos);
+
+    TestServer listed({"--allowed-origins", "https://bolyai.example,https://other.example:8443"});
+    EXPECT_EQ(upgrade_status(listed.port(), "Origin: https://bolyai.example\r\n"), "101");
+    EXPECT_EQ(upgrade_status(listed.port(), "Origin: https://OTHER.example:8443\r\n"), "101");
+    EXPECT_EQ(upgrade_status(listed.port(), "Origin: http://127.0.0.1:" + std::to_string(listed.port()) + "\r\n"), "403")
+        << "a list replaces the default";
+    EXPECT_EQ(upgrade_status(listed.port(), "Origin: https://bolyai.example.evil\r\n"), "403");
+}
+
+TEST(Server, LimitsConnectionsPerAddressBelievingOnlyTrustedProxies) {
+    TestServer direct({"--max-connections-per-address", "2"});
+    {
+        WsClient first(direct.port(), "/ws", "X-Real-IP: 10.0.0.1\r\n"), second(direct.port(), "/ws", "X-Real-IP: 10.0.0.2\r\n");
+        ASSERT_TRUE(first.connected() && second.connected());
+        WsClient third(direct.port(), "/ws", "X-Real-IP: 10.0.0.3\r\nX-Forwarded-For: 10.0.0.4\r\n");
+        EXPECT_FALSE(third.connected()) << "headers from an untrusted peer name nobody";
+        EXPECT_NE(third.handshake().find("429"), std::string::npos) << third.handshake();
+    }
+    // Closed connections give their places back.
+    bool reopened = false;
+    for (int attempt = 0; attempt < 40 && !reopened; ++attempt) {
+        WsClient again(direct.port());
+        reopened = again.connected();
+        if (!reopened) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    EXPECT_TRUE(reopened);
+
+    TestServer proxied({"--max-connections-per-address", "1", "--trusted-proxies", "127.0.0.1"});
+    WsClient a(proxied.port(), "/ws", "X-Real-IP: 10.0.0.1\r\n");
+    WsClient b(proxied.port(), "/ws", "X-Forwarded-For: 6.6.6.6, 10.0.0.2\r\n");  // the proxy's own entry is the last
+    EXPECT_TRUE(a.connected());
+    EXPECT_TRUE(b.connected());
+    WsClient a_again(proxied.port(), "/ws", "X-Real-IP: 10.0.0.1\r\n");
+    EXPECT_FALSE(a_again.connected());
+    WsClient forged(proxied.port(), "/ws", "X-Forwarded-For: 10.0.0.9, 10.0.0.2\r\n");
+    EXPECT_FALSE(forged.connected()) << "only the last X-Forwarded-For entry counts";
+}
+
+TEST(Server, SaysWhichInstanceItIsAndAnswersHealthChecks) {
+    TestServer server({"--instance-id", "test-instance-1"});
+    std::string health = http_get(server.port(), "/healthz");
+    EXPECT_NE(health.find("200 OK"), std::string::npos) << health;
+    EXPECT_NE(health.find("X-Bolyai-Instance: test-instance-1"), std::string::npos) << health;
+    json body = json::parse(health.substr(health.find("\r\n\r\n") + 4));
+    EXPECT_EQ(body["status"], "ok");
+    EXPECT_EQ(body["instance"], "test-instance-1");
+    EXPECT_NE(http_get(server.port(), "/").find("X-Bolyai-Instance: test-instance-1"), std::string::npos);
+    WsClient client(server.port());
+    client.send_text(R"({"type": "hello", "protocol": 1})");
+    EXPECT_EQ(receive_json(client, "welcome")["instance"], "test-instance-1");
+}
+
+TEST(Server, EnvironmentConfiguresAndFlagsWin) {
+    setenv("BOLYAI_INSTANCE_ID", "from-env", 1);
+    setenv("BOLYAI_ALLOWED_ORIGINS", "https://env.example", 1);
+    TestServer by_env;
+    TestServer by_flag({"--instance-id", "from-flag"});
+    unsetenv("BOLYAI_INSTANCE_ID");
+    unsetenv("BOLYAI_ALLOWED_ORIGINS");
+    EXPECT_NE(http_get(by_env.port(), "/healthz").find("\"instance\":\"from-env\""), std::string::npos);
+    EXPECT_NE(http_get(by_flag.port(), "/healthz").find("\"instance\":\"from-flag\""), std::string::npos);
+    EXPECT_EQ(upgrade_status(by_env.port(), "Origin: https://env.example\r\n"), "101");
+    EXPECT_EQ(upgrade_status(by_env.port(), "Origin: https://evil.example\r\n"), "403");
+}
+
+TEST(Server, AConnectionOpenedForARoomJoinsOnlyThatRoom) {
+    TestServer server;
+    WsClient client(server.port(), "/ws?room=north");
+    ASSERT_TRUE(client.connected());
+    client.send_text(R"({"type": "hello", "protocol": 1})");
+    client.send_text(R"({"type": "join", "room": "south"})");
+    json error = receive_json(client, "error");
+    EXPECT_EQ(error["code"], "bad_message");
+    EXPECT_NE(error["message"].get<std::string>().find("north"), std::string::npos) << error.dump();
+    client.send_text(R"({"type": "join", "room": "north"})");
+    EXPECT_EQ(receive_json(client, "room")["room"], "north");
+    EXPECT_EQ(upgrade_status(server.port(), "", "/ws?room=..%2Fetc"), "400");
+    EXPECT_EQ(upgrade_status(server.port(), "", "/ws?room=ok-room_1"), "101");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The WebSocket to ws(s)://<host>/ws: opens it, hands decoded text messages and binary frames
+// The WebSocket to ws(s)://<host>/ws?room=NAME: opens it, hands decoded text messages and binary frames
 // on, and after an unexpected close opens a new one with growing delays, unless the close says
 // that retrying cannot help.
 
@@ -16,9 +16,13 @@ export interface ConnectionHandlers {
   closed(code: number, meaning: CloseMeaning, retryInMs: number | null): void;
 }
 
-export function webSocketUrl(location: Location): string {
+/**
+ * The room goes in the URL as well as in `join`: a proxy in front of several servers routes on
+ * it, so that everyone in a room reaches the same one (and a reconnect finds it again).
+ */
+export function webSocketUrl(location: Pick<Location, 'protocol' | 'host'>, room: string): string {
   const scheme = location.protocol === 'https:' ? 'wss:' : 'ws:';
-  return `${scheme}//${location.host}/ws`;
+  return `${scheme}//${location.host}/ws?room=${encodeURIComponent(room)}`;
 }
 
 export class Connection {

@@ -42,7 +42,7 @@ const metrics = new FrameMetrics();
 const debug = createDebugState(options.room);
 const now = (): number => performance.now();
 
-const connection: Connection = new Connection(webSocketUrl(location), {
+const connection: Connection = new Connection(webSocketUrl(location, options.room), {
   opened() {
     debug.connections++;
     session.socketOpened();

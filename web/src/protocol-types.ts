@@ -121,6 +121,8 @@ export interface WelcomeMessage {
   type: 'welcome';
   protocol: number;
   viewer: number;
+  /** Which server instance this is (behind a proxy, each room lives on one). */
+  instance: string;
   max_width: number;
   max_height: number;
   tick_hz: number;

@@ -44,6 +44,7 @@ const MESSAGE_RULES: Readonly<Record<ServerMessage['type'], FieldRules>> = {
     type: typeIs('welcome'),
     protocol: required(INTEGER, isInteger),
     viewer: required(INTEGER, isInteger),
+    instance: required('a string of 1-64 characters', (value) => isString(value) && value.length >= 1 && value.length <= 64),
     max_width: required(INTEGER, isInteger),
     max_height: required(INTEGER, isInteger),
     tick_hz: required(NUMBER, isFiniteNumber),

@@ -4,6 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import { Backoff } from '../src/backoff';
 import { describeClose, OUT_OF_DATE_NOTICE } from '../src/close-reasons';
+import { webSocketUrl } from '../src/connection';
 import { InputBatcher } from '../src/input-batcher';
 import { LatencyTracker } from '../src/latency';
 import { LatestOnlyDecoder } from '../src/latest-only-decoder';
@@ -14,7 +15,7 @@ import { INPUT_MESSAGE_BUDGET_PER_SECOND, ViewerSession, type SessionListener } 
 import { median, SlidingWindow } from '../src/sliding-window';
 import { readUrlOptions } from '../src/url-options';
 
-const WELCOME: ServerMessage = { type: 'welcome', protocol: 1, viewer: 7, max_width: 1920, max_height: 1080, tick_hz: 120 };
+const WELCOME: ServerMessage = { type: 'welcome', protocol: 1, viewer: 7, instance: 'test-instance', max_width: 1920, max_height: 1080, tick_hz: 120 };
 const SCENES: ServerMessage = {
   type: 'scenes',
   scenes: [
@@ -317,6 +318,11 @@ describe('small pieces', () => {
     for (const code of [4001, 4002, 4003]) expect(describeClose(code).reconnect).toBe('slow');
     expect(describeClose(4003).notice).toMatch(/full/);
     expect(describeClose(1006)).toEqual({ notice: 'Reconnecting…', reconnect: 'backoff' });
+  });
+
+  it('puts the room in the WebSocket URL, for a proxy to route on', () => {
+    expect(webSocketUrl({ protocol: 'http:', host: '127.0.0.1:8080' }, 'lobby')).toBe('ws://127.0.0.1:8080/ws?room=lobby');
+    expect(webSocketUrl({ protocol: 'https:', host: 'bolyai.example' }, 'e2e-two')).toBe('wss://bolyai.example/ws?room=e2e-two');
   });
 
   it('reads room and scene from the URL, refusing names the server would reject', () => {
