@@ -31,7 +31,7 @@ web: deps web/dist/index.html
 build: deps $(BUILD)/build.ninja web
 	cmake --build $(BUILD) -j $(JOBS)
 
-unit-tests: build
+unit-tests: test-deps build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 web-tests: build

@@ -7,8 +7,9 @@
 #include <fstream>
 #include <thread>
 
+#include "bench/percentile.h"
 #include "bench/server_process.h"
-#include "bench/ws_client.h"
+#include "bench/viewer.h"
 #include "net/protocol.h"
 
 namespace bolyai {
@@ -18,47 +19,6 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-// A headless viewer speaking the real protocol: it acknowledges every frame, as the page does.
-class Viewer {
-public:
-    Viewer(int port, const std::string& room, int width, int height) : client_(port) {
-        client_.send_text(R"({"type": "hello", "protocol": 1, "client": "bolyai-bench"})");
-        client_.send_text(json{{"type", "join"}, {"room", room}}.dump());
-        client_.send_text(json{{"type", "view"}, {"width", width}, {"height", height}}.dump());
-    }
-    void input(const json& events) { client_.send_text(json{{"type", "input"}, {"seq", ++seq_}, {"events", events}}.dump()); }
-    std::uint32_t seq() const { return seq_; }
-    // The next frame's header (acknowledged), or nothing after timeout_ms.
-    std::optional<protocol::FrameHeader> frame(int timeout_ms) {
-        auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
-        for (;;) {
-            int left = int(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count());
-            if (left <= 0) return std::nullopt;
-            auto message = client_.receive(left);
-            if (!message || message->opcode == 8) return std::nullopt;
-            if (message->opcode != 2) continue;
-            auto header = protocol::decode_frame_header(message->data);
-            if (!std::holds_alternative<protocol::FrameHeader>(header)) continue;
-            auto h = std::get<protocol::FrameHeader>(header);
-            client_.send_text(json{{"type", "ack"}, {"frame", h.frame_id}}.dump());
-            bytes_ += message->data.size();
-            return h;
-        }
-    }
-    std::size_t bytes() const { return bytes_; }
-
-private:
-    WsClient client_;
-    std::uint32_t seq_ = 0;
-    std::size_t bytes_ = 0;
-};
-
-double percentile(std::vector<double> values, double p) {
-    if (values.empty()) return 0;
-    std::sort(values.begin(), values.end());
-    return values[std::min(values.size() - 1, std::size_t(p * double(values.size())))];
-}
 
 json measure_latency(const ServerProcess& server, int samples) {
     Viewer viewer(server.port(), "bench-latency", 800, 600);
@@ -151,7 +111,7 @@ json idle(const ServerProcess& server, int viewers, double settle_seconds, doubl
 nlohmann::json run_stream_bench(const StreamBenchOptions& options) {
     ServerProcess server("/proc/self/exe", free_loopback_port(),
                          {"--scenes", options.scenes.string(), "--web", options.web.string(), "--max-width", "800",
-                          "--max-height", "600"});
+                          "--max-height", "600", "--max-connections-per-address", "64"});
     json result;
     std::printf("streaming: latency ...\n");
     std::fflush(stdout);
