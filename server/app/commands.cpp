@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench.h"
+#include "bench/load.h"
 #include "image/compare.h"
 #include "render/renderer.h"
 #include "scene/load.h"
@@ -323,6 +324,33 @@ void add_bench(CLI::App& app) {
     cmd->callback([options] { g_exit_code = run_bench(*options); });
 }
 
+void add_load(CLI::App& app) {
+    auto options = std::make_shared<LoadOptions>();
+    auto size = std::make_shared<std::string>("800x600");
+    auto* cmd = app.add_subcommand("load", "Step up walking headless viewers on one instance until one falls below --min-fps");
+    cmd->add_option("--scenes", options->scenes, "Folder of scene files")->capture_default_str();
+    cmd->add_option("--web", options->web, "The built client")->capture_default_str();
+    cmd->add_option("--out", options->out, "Results (JSON)")->capture_default_str();
+    cmd->add_option("--scene", options->scene, "Scene every room shows")->capture_default_str();
+    cmd->add_option("--size", *size, "WIDTHxHEIGHT of every viewer")->capture_default_str();
+    cmd->add_option("--min-fps", options->min_fps, "Frame rate every viewer must get")->check(CLI::Range(1.0, 240.0))->capture_default_str();
+    cmd->add_option("--max-viewers", options->max_viewers, "Last step")->check(CLI::Range(1, 64))->capture_default_str();
+    cmd->add_option("--warmup", options->warmup_seconds, "Seconds before each measurement")->check(CLI::Range(0.0, 60.0))->capture_default_str();
+    cmd->add_option("--seconds", options->seconds, "Seconds measured per step")->check(CLI::Range(1.0, 600.0))->capture_default_str();
+    cmd->add_option("--jpeg-quality", options->jpeg_quality, "For the viewer steps")->check(CLI::Range(1, 100))->capture_default_str();
+    cmd->add_option("--qualities", options->qualities, "JPEG qualities measured with one viewer each")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 100));
+    cmd->callback([options, size] {
+        if (!parse_size(*size, options->width, options->height)) {
+            std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", size->c_str());
+            g_exit_code = 2;
+            return;
+        }
+        g_exit_code = run_load(*options);
+    });
+}
+
 }  // namespace
 
 void add_commands(CLI::App& app) {
@@ -333,6 +361,7 @@ void add_commands(CLI::App& app) {
     add_simulate(app);
     add_serve(app);
     add_bench(app);
+    add_load(app);
 }
 
 int exit_code() { return g_exit_code; }

@@ -22,4 +22,8 @@ struct BenchOptions {
 
 int run_bench(const BenchOptions& options);
 
+// For the reports: "<CPU model>, <n> threads", and the date as "2026-12-12 11:06 UTC".
+std::string machine_description();
+std::string utc_now();
+
 }  // namespace bolyai
