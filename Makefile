@@ -3,6 +3,8 @@ BUILD ?= build
 PORT ?= 8080
 HOST ?= 127.0.0.1
 JOBS ?= $(shell nproc)
+# Extra configure options, e.g. -DBOLYAI_NATIVE=OFF for binaries that run on other CPUs (Dockerfile).
+CMAKE_FLAGS ?=
 WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
 .PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render bench load references clean
@@ -16,7 +18,7 @@ test-deps:
 	@bash scripts/install-deps.sh --test
 
 $(BUILD)/build.ninja: CMakeLists.txt
-	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 
 # npm ci only when the lock file changed; the client rebuilds when its sources change.
 web/node_modules/.package-lock.json: web/package-lock.json
