@@ -80,7 +80,8 @@ json step(const ServerProcess& server, int count, int width, int height, const L
     std::this_thread::sleep_for(std::chrono::duration<double>(options.seconds));
     measuring = false;
     double elapsed = seconds_since(start);
-    double cpu_percent = (server.cpu_seconds() - cpu_before) / elapsed * 100;
+    double cpu_seconds = server.cpu_seconds() - cpu_before;
+    double cpu_percent = cpu_seconds / elapsed * 100;
     long resident = server.resident_kib();
     stop = true;
     for (auto& thread : threads) thread.join();
@@ -110,6 +111,10 @@ json step(const ServerProcess& server, int count, int width, int height, const L
             {"latency_p99_ms", percentile(latencies, 0.99)},
             {"server_cpu_percent", cpu_percent},
             {"server_cpu_percent_per_viewer", cpu_percent / count},
+            // Less disturbed by other load on the machine than the frame rate: the server's CPU
+            // time per frame sent, and so the cores one viewer needs at the wanted rate.
+            {"server_cpu_ms_per_frame", frames ? cpu_seconds * 1000 / frames : 0.0},
+            {"cores_per_viewer_at_min_fps", frames ? cpu_seconds / frames * options.min_fps : 0.0},
             {"server_rss_kib", resident},
             {"bytes_per_second", bytes / elapsed},
             {"bytes_per_second_per_viewer", bytes / elapsed / count},
@@ -129,10 +134,12 @@ std::unique_ptr<ServerProcess> start_server(const LoadOptions& options, int widt
 }
 
 void print_step(const char* label, const json& result) {
-    std::printf("%s %2d viewer(s): fps min %5.1f  latency p50 %6.1f ms p99 %6.1f ms  server CPU %5.1f%%  RSS %ld KiB  %7.0f KiB/s%s\n",
+    std::printf("%s %2d viewer(s): fps min %5.1f  latency p50 %6.1f ms p99 %6.1f ms  server CPU %5.1f%% (%.1f ms/frame)  "
+                "RSS %ld KiB  %7.0f KiB/s (%.1f KiB/frame)%s\n",
                 label, result["viewers"].get<int>(), result["min_fps"].get<double>(), result["latency_p50_ms"].get<double>(),
                 result["latency_p99_ms"].get<double>(), result["server_cpu_percent"].get<double>(),
-                result["server_rss_kib"].get<long>(), result["bytes_per_second"].get<double>() / 1024,
+                result["server_cpu_ms_per_frame"].get<double>(), result["server_rss_kib"].get<long>(),
+                result["bytes_per_second"].get<double>() / 1024, result["kib_per_frame"].get<double>(),
                 result["sustained"].get<bool>() ? "" : "  (below the wanted rate)");
     std::fflush(stdout);
 }
