@@ -3,9 +3,16 @@
 #   proxy   Debian's nginx with deploy/nginx.conf.template, routing each room to one server
 # The builder runs the same `make build` as a bare Debian 12 machine.
 
-# Debian 12 with Node.js 20 (Debian's own nodejs 18 is older than Vite needs); install-deps.sh,
-# run by `make build`, adds every other package.
-FROM node:20-bookworm AS builder
+FROM node:20-bookworm AS node
+
+# Debian 12 with cargo from the Rust image and Node.js 20 from Node's: Debian's own are too old
+# (cargo 0.66 cannot read Cargo.lock version 4, nodejs 18 is older than Vite needs).
+# install-deps.sh, run by `make build`, finds both and adds every other package from Debian.
+FROM rust:1.83-bookworm AS builder
+COPY --from=node /usr/local/bin/node /usr/local/bin/node
+COPY --from=node /usr/local/lib/node_modules /usr/local/lib/node_modules
+RUN ln -s ../lib/node_modules/npm/bin/npm-cli.js /usr/local/bin/npm \
+    && ln -s ../lib/node_modules/npm/bin/npx-cli.js /usr/local/bin/npx
 WORKDIR /src
 COPY . .
 # Portable code rather than -march=native of whichever machine builds the image; no test binaries.
