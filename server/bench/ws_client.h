@@ -27,9 +27,20 @@ struct WsMessage {
 
 class WsClient {
 public:
-    // extra_headers: whole lines ("Origin: http://x\r\n"), for the upgrade request.
-    explicit WsClient(int port, const std::string& path = "/ws", const std::string& extra_headers = "") {
+    // extra_headers: whole lines ("Origin: http://x\r\n"), for the upgrade request; source: the
+    // loopback address to connect from (any of 127.0.0.0/8), so tests can be several clients.
+    explicit WsClient(int port, const std::string& path = "/ws", const std::string& extra_headers = "",
+                      const char* source = nullptr) {
         fd_ = socket(AF_INET, SOCK_STREAM, 0);
+        if (source) {
+            sockaddr_in local{};
+            local.sin_family = AF_INET;
+            if (inet_pton(AF_INET, source, &local.sin_addr) != 1 ||
+                bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) != 0) {
+                close_socket();
+                return;
+            }
+        }
         sockaddr_in address{};
         address.sin_family = AF_INET;
         address.sin_port = htons(std::uint16_t(port));

@@ -84,7 +84,7 @@ private:
 // Three instances named bolyai-a, -b, -c behind nginx, which they trust to name the client.
 class Cluster {
 public:
-    Cluster() {
+    explicit Cluster(int connections_per_address = 64) {
         std::vector<int> ports;
         for (const char* name : {"bolyai-a", "bolyai-b", "bolyai-c"}) {
             int port = free_loopback_port();
@@ -93,7 +93,8 @@ public:
                 BOLYAI_BINARY, port,
                 std::vector<std::string>{"--scenes", std::string(BOLYAI_SOURCE_DIR) + "/scenes", "--web",
                                          std::string(BOLYAI_SOURCE_DIR) + "/web", "--instance-id", name,
-                                         "--trusted-proxies", "127.0.0.1", "--max-connections-per-address", "64",
+                                         "--trusted-proxies", "127.0.0.1", "--max-connections-per-address",
+                                         std::to_string(connections_per_address),
                                          "--max-width", "64", "--max-height", "48"});
         }
         nginx_ = std::make_unique<Nginx>(free_loopback_port(), ports);
@@ -182,6 +183,21 @@ TEST(ScaleOut, WhenAnInstanceStopsItsViewersRejoinElsewhereAndOtherRoomsStay) {
             EXPECT_TRUE(viewer->connected()) << room << " lost its connection";
             EXPECT_EQ(viewer->viewer_id(), viewer_ids.at(viewer.get())) << room << " was reconnected";
         }
+}
+
+TEST(ScaleOut, ThroughTheProxyEachClientAddressHasItsOwnLimit) {
+    Cluster cluster(1);
+    ASSERT_TRUE(cluster.all_running()) << cluster.nginx().log();
+    // Every connection reaches the instance from nginx's 127.0.0.1; the limit must count the
+    // clients' own addresses, which nginx reports in X-Real-IP.
+    WsClient first(cluster.port(), "/ws?room=limits", "", "127.0.0.2");
+    WsClient other(cluster.port(), "/ws?room=limits", "", "127.0.0.3");
+    EXPECT_TRUE(first.connected()) << first.handshake();
+    EXPECT_TRUE(other.connected()) << other.handshake();
+    // Claiming another address does not help: nginx replaces the client's own X-Real-IP.
+    WsClient second(cluster.port(), "/ws?room=limits", "X-Real-IP: 10.0.0.1\r\n", "127.0.0.2");
+    EXPECT_FALSE(second.connected());
+    EXPECT_NE(second.handshake().find(" 429 "), std::string::npos) << second.handshake();
 }
 
 }  // namespace
