@@ -433,7 +433,18 @@ TEST(Server, SaysWhichInstanceItIsAndAnswersHealthChecks) {
     EXPECT_NE(http_get(server.port(), "/").find("X-Bolyai-Instance: test-instance-1"), std::string::npos);
     WsClient client(server.port());
     client.send_text(R"({"type": "hello", "protocol": 1})");
-    EXPECT_EQ(receive_json(client, "welcome")["instance"], "test-instance-1");
+    json welcome = receive_json(client, "welcome");
+    EXPECT_EQ(welcome["instance"], "test-instance-1");
+    // The same fields as the protocol's welcome vector, which the client's decoder is tested on.
+    std::ifstream vectors(std::string(BOLYAI_SOURCE_DIR) + "/protocol/vectors/server_messages.json");
+    json all = json::parse(vectors), expected;
+    for (const auto& vector : all["valid"])
+        if (vector["message"]["type"] == "welcome") expected = vector["message"];
+    ASSERT_TRUE(expected.is_object());
+    std::set<std::string> sent, wanted;
+    for (const auto& [key, value] : welcome.items()) sent.insert(key);
+    for (const auto& [key, value] : expected.items()) wanted.insert(key);
+    EXPECT_EQ(sent, wanted);
 }
 
 TEST(Server, EnvironmentConfiguresAndFlagsWin) {
