@@ -44,11 +44,6 @@ const CameraPath kPaths[] = {
     {"bigger-inside", {0, 0, 400}, {0, 0, -500}, 0},
 };
 
-double median(std::vector<double> values) {
-    std::sort(values.begin(), values.end());
-    return values.empty() ? 0 : values[values.size() / 2];
-}
-
 Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int frames) {
     Camera camera;
     double t = frames > 1 ? double(frame) / (frames - 1) : 0;
@@ -108,6 +103,11 @@ double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, 
 
 }  // namespace
 
+double median(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values.empty() ? 0 : values[values.size() / 2];
+}
+
 std::string machine_description() {
     std::ifstream cpuinfo("/proc/cpuinfo");
     std::string line, model = "unknown CPU";
@@ -119,7 +119,7 @@ std::string machine_description() {
     return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " threads";
 }
 
-std::string utc_now() {
+std::string utc_timestamp() {
     std::time_t now = std::time(nullptr);
     char date[32];
     std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
@@ -191,7 +191,7 @@ int run_bench(const BenchOptions& options) {
         stream_options.soak_seconds = options.soak_seconds;
         streaming = run_stream_bench(stream_options);
     }
-    nlohmann::json report = {{"date", utc_now()},
+    nlohmann::json report = {{"date", utc_timestamp()},
                              {"machine", machine_description()},
                              {"command", "make bench"},
                              {"jpeg_quality", options.jpeg_quality},

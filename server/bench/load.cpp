@@ -175,7 +175,7 @@ int run_load(const LoadOptions& options) {
         print_step("", result);
         qualities.push_back(result);
     }
-    json report = {{"date", utc_now()},
+    json report = {{"date", utc_timestamp()},
                    {"machine", machine_description()},
                    {"command", "make load"},
                    {"scene", options.scene},
