@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
-.PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render bench load references clean
+.PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render bench references clean
 
 all: build
 
@@ -47,6 +47,12 @@ test: test-deps unit-tests web-tests e2e-tests
 run: build
 	$(BUILD)/bolyai serve --host $(HOST) --port $(PORT) --scenes scenes --web web/dist
 
+# How many walking 800x600 viewers one instance sustains at >= 20 fps each (a server of its own on
+# loopback, viewers stepped up until one falls behind; about two minutes); writes bench/load.json.
+.PHONY: load
+load: build
+	$(BUILD)/bolyai load --scenes scenes --web web/dist --out bench/load.json
+
 # Renders the default scene to an image, no browser needed.
 render: build
 	@mkdir -p $(BUILD)/out
@@ -57,11 +63,6 @@ render: build
 # with the bare Embree ray budget measured in the same run.
 bench: build
 	$(BUILD)/bolyai bench --scenes scenes --out bench/results.json
-
-# How many walking 800x600 viewers one instance sustains at >= 20 fps each (a server of its own on
-# loopback, viewers stepped up until one falls behind; about two minutes); writes bench/load.json.
-load: build
-	$(BUILD)/bolyai load --scenes scenes --web web/dist --out bench/load.json
 
 # Rewrites the stored reference images from the current renderer. Only after looking at the
 # new images and deciding the change is right; see tests/references/README.md.

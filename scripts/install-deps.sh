@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the build needs (with --test: and what the tests need, a
-# browser and nginx among them); quick and silent when all are there.
+# browser among them); quick and silent when all are there.
 set -euo pipefail
 
 packages=(
@@ -9,9 +9,11 @@ packages=(
   libtinyobjloader-dev libstb-dev libcli11-dev libgtest-dev
 )
 if [ "${1:-}" = "--test" ]; then
-  # nginx: the scale-out test runs the repo's proxy config in front of several servers.
-  packages+=(chromium nginx)
+  packages+=(chromium)
 fi
+
+# The scale-out test runs the repo's proxy config (deploy/) in Debian's nginx.
+case " $* " in *" --test "*) packages+=(nginx) ;; esac
 
 missing=()
 for package in "${packages[@]}"; do

@@ -308,22 +308,6 @@ void add_serve(CLI::App& app) {
     cmd->callback([config] { g_exit_code = run_server(*config); });
 }
 
-void add_bench(CLI::App& app) {
-    auto options = std::make_shared<BenchOptions>();
-    auto* cmd = app.add_subcommand("bench", "Frame rate of every scene along a camera path, against the bare ray budget");
-    cmd->add_option("--scenes", options->scenes, "Folder of scene files")->capture_default_str();
-    cmd->add_option("--out", options->out, "Results (JSON)")->capture_default_str();
-    cmd->add_option("--frames", options->frames, "Frames per path")->check(CLI::Range(1, 10000))->capture_default_str();
-    cmd->add_option("--size", options->sizes, "WIDTHxHEIGHT, repeatable")->capture_default_str();
-    cmd->add_option("--scene", options->only, "Run one scene only (no streaming part)");
-    cmd->add_option("--web", options->web, "The built client, for the server the streaming part starts")->capture_default_str();
-    cmd->add_option("--soak", options->soak_seconds, "Seconds four viewers walk for the memory measurement")
-        ->check(CLI::Range(10.0, 3600.0))
-        ->capture_default_str();
-    cmd->add_flag("!--no-streaming", options->streaming, "Skip the server benchmarks");
-    cmd->callback([options] { g_exit_code = run_bench(*options); });
-}
-
 void add_load(CLI::App& app) {
     auto options = std::make_shared<LoadOptions>();
     auto size = std::make_shared<std::string>("800x600");
@@ -351,6 +335,22 @@ void add_load(CLI::App& app) {
     });
 }
 
+void add_bench(CLI::App& app) {
+    auto options = std::make_shared<BenchOptions>();
+    auto* cmd = app.add_subcommand("bench", "Frame rate of every scene along a camera path, against the bare ray budget");
+    cmd->add_option("--scenes", options->scenes, "Folder of scene files")->capture_default_str();
+    cmd->add_option("--out", options->out, "Results (JSON)")->capture_default_str();
+    cmd->add_option("--frames", options->frames, "Frames per path")->check(CLI::Range(1, 10000))->capture_default_str();
+    cmd->add_option("--size", options->sizes, "WIDTHxHEIGHT, repeatable")->capture_default_str();
+    cmd->add_option("--scene", options->only, "Run one scene only (no streaming part)");
+    cmd->add_option("--web", options->web, "The built client, for the server the streaming part starts")->capture_default_str();
+    cmd->add_option("--soak", options->soak_seconds, "Seconds four viewers walk for the memory measurement")
+        ->check(CLI::Range(10.0, 3600.0))
+        ->capture_default_str();
+    cmd->add_flag("!--no-streaming", options->streaming, "Skip the server benchmarks");
+    cmd->callback([options] { g_exit_code = run_bench(*options); });
+}
+
 }  // namespace
 
 void add_commands(CLI::App& app) {
@@ -360,8 +360,8 @@ void add_commands(CLI::App& app) {
     add_import_thesis(app);
     add_simulate(app);
     add_serve(app);
-    add_bench(app);
     add_load(app);
+    add_bench(app);
 }
 
 int exit_code() { return g_exit_code; }
