@@ -3,6 +3,8 @@ BUILD ?= build
 PORT ?= 8080
 HOST ?= 127.0.0.1
 JOBS ?= $(shell nproc)
+# Extra configure options, e.g. -DBOLYAI_MARCH=x86-64-v2 for binaries that run on other CPUs (Dockerfile).
+CMAKE_FLAGS ?=
 WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
 .PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render bench references clean
@@ -16,7 +18,7 @@ test-deps:
 	@bash scripts/install-deps.sh --test
 
 $(BUILD)/build.ninja: CMakeLists.txt
-	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 
 # npm ci only when the lock file changed; the client rebuilds when its sources change.
 web/node_modules/.package-lock.json: web/package-lock.json
@@ -31,7 +33,7 @@ web: deps web/dist/index.html
 build: deps $(BUILD)/build.ninja web
 	cmake --build $(BUILD) -j $(JOBS)
 
-unit-tests: build
+unit-tests: test-deps build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 web-tests: build
@@ -44,6 +46,12 @@ test: test-deps unit-tests web-tests e2e-tests
 
 run: build
 	$(BUILD)/bolyai serve --host $(HOST) --port $(PORT) --scenes scenes --web web/dist
+
+# How many walking 800x600 viewers one instance sustains at >= 20 fps each (a server of its own on
+# loopback, viewers stepped up until one falls behind; about two minutes); writes bench/load.json.
+.PHONY: load
+load: build
+	$(BUILD)/bolyai load --scenes scenes --web web/dist --out bench/load.json
 
 # Renders the default scene to an image, no browser needed.
 render: build

@@ -12,6 +12,9 @@ if [ "${1:-}" = "--test" ]; then
   packages+=(chromium)
 fi
 
+# The scale-out test runs the repo's proxy config (deploy/) in Debian's nginx.
+case " $* " in *" --test "*) packages+=(nginx) ;; esac
+
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

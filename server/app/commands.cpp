@@ -1,5 +1,7 @@
 #include "app/commands.h"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,10 +10,12 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench.h"
+#include "bench/load.h"
 #include "image/compare.h"
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
+#include "net/admission.h"
 #include "net/server.h"
 #include "sim/simulation.h"
 
@@ -272,7 +276,67 @@ void add_serve(CLI::App& app) {
     cmd->add_option("--max-viewers-per-room", config->max_viewers_per_room)->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_option("--max-rooms", config->max_rooms)->check(CLI::Range(1, 10000))->capture_default_str();
     cmd->add_option("--max-viewers", config->max_viewers)->check(CLI::Range(1, 100000))->capture_default_str();
+    cmd->add_option("--max-connections-per-address", config->max_connections_per_address,
+                    "Open WebSockets one client address may hold")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    cmd->add_option("--instance-id", config->instance_id, "Name in welcome and X-Bolyai-Instance (default: hostname:port)")
+        ->check(CLI::Validator(
+            [](std::string& id) -> std::string {
+                bool ok = !id.empty() && id.size() <= 64 && std::all_of(id.begin(), id.end(), [](unsigned char c) {
+                    return std::isalnum(c) || c == '.' || c == '_' || c == '-' || c == ':';
+                });
+                return ok ? "" : "expected 1-64 characters of A-Z a-z 0-9 . _ - :, got '" + id + "'";
+            },
+            "ID"));
+    cmd->add_option("--allowed-origins", config->allowed_origins,
+                    "Origins (https://host[:port], comma-separated, or *) that may open streams; "
+                    "default: the request's own host and localhost")
+        ->delimiter(',');
+    cmd->add_option("--trusted-proxies", config->trusted_proxies,
+                    "Proxy addresses (comma-separated) whose X-Real-IP / X-Forwarded-For name the client")
+        ->delimiter(',')
+        ->check(CLI::Validator(
+            [](std::string& address) -> std::string {
+                return canonical_address(address).empty() ? "expected an IPv4 or IPv6 address, got '" + address + "'" : "";
+            },
+            "ADDRESS"));
+    // Every option can come from the environment, BOLYAI_ and its name (--max-width: BOLYAI_MAX_WIDTH);
+    // a flag on the command line wins over the variable.
+    for (CLI::Option* option : cmd->get_options()) {
+        if (option->get_lnames().empty() || option->get_lnames().front() == "help") continue;
+        std::string name = "BOLYAI_" + option->get_lnames().front();
+        for (char& c : name) c = c == '-' ? '_' : char(std::toupper(static_cast<unsigned char>(c)));
+        option->envname(name);
+    }
     cmd->callback([config] { g_exit_code = run_server(*config); });
+}
+
+void add_load(CLI::App& app) {
+    auto options = std::make_shared<LoadOptions>();
+    auto size = std::make_shared<std::string>("800x600");
+    auto* cmd = app.add_subcommand("load", "Step up walking headless viewers on one instance until one falls below --min-fps");
+    cmd->add_option("--scenes", options->scenes, "Folder of scene files")->capture_default_str();
+    cmd->add_option("--web", options->web, "The built client")->capture_default_str();
+    cmd->add_option("--out", options->out, "Results (JSON)")->capture_default_str();
+    cmd->add_option("--scene", options->scene, "Scene every room shows")->capture_default_str();
+    cmd->add_option("--size", *size, "WIDTHxHEIGHT of every viewer")->capture_default_str();
+    cmd->add_option("--min-fps", options->min_fps, "Frame rate every viewer must get")->check(CLI::Range(1.0, 240.0))->capture_default_str();
+    cmd->add_option("--max-viewers", options->max_viewers, "Last step")->check(CLI::Range(1, 64))->capture_default_str();
+    cmd->add_option("--warmup", options->warmup_seconds, "Seconds before each measurement")->check(CLI::Range(0.0, 60.0))->capture_default_str();
+    cmd->add_option("--seconds", options->seconds, "Seconds measured per step")->check(CLI::Range(1.0, 600.0))->capture_default_str();
+    cmd->add_option("--jpeg-quality", options->jpeg_quality, "For the viewer steps")->check(CLI::Range(1, 100))->capture_default_str();
+    cmd->add_option("--qualities", options->qualities, "JPEG qualities measured with one viewer each")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 100));
+    cmd->callback([options, size] {
+        if (!parse_size(*size, options->width, options->height)) {
+            std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", size->c_str());
+            g_exit_code = 2;
+            return;
+        }
+        g_exit_code = run_load(*options);
+    });
 }
 
 void add_bench(CLI::App& app) {
@@ -300,6 +364,7 @@ void add_commands(CLI::App& app) {
     add_import_thesis(app);
     add_simulate(app);
     add_serve(app);
+    add_load(app);
     add_bench(app);
 }
 

@@ -68,11 +68,6 @@ Timing timed(Work&& work) {
     return {std::chrono::duration<double, std::milli>(Clock::now() - start).count(), process_cpu_ms() - cpu_start};
 }
 
-double median(std::vector<double> values) {
-    std::sort(values.begin(), values.end());
-    return values.empty() ? 0 : values[values.size() / 2];
-}
-
 Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int frames) {
     Camera camera;
     double t = frames > 1 ? double(frame) / (frames - 1) : 0;
@@ -128,6 +123,13 @@ void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width,
     });
 }
 
+}  // namespace
+
+double median(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values.empty() ? 0 : values[values.size() / 2];
+}
+
 std::string machine_description() {
     std::ifstream cpuinfo("/proc/cpuinfo");
     std::string line, model = "unknown CPU";
@@ -139,7 +141,12 @@ std::string machine_description() {
     return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " threads";
 }
 
-}  // namespace
+std::string utc_timestamp() {
+    std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    return date;
+}
 
 int run_bench(const BenchOptions& options) {
     auto catalog = SceneCatalog::scan(options.scenes);
@@ -228,10 +235,7 @@ int run_bench(const BenchOptions& options) {
         stream_options.soak_seconds = options.soak_seconds;
         streaming = run_stream_bench(stream_options);
     }
-    std::time_t now = std::time(nullptr);
-    char date[32];
-    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-    nlohmann::json report = {{"date", date},
+    nlohmann::json report = {{"date", utc_timestamp()},
                              {"machine", machine_description()},
                              {"command", "make bench"},
                              {"jpeg_quality", options.jpeg_quality},
