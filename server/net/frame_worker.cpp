@@ -37,7 +37,15 @@ void FrameWorker::run() {
         }
         auto start = clock::now();
         if (job.first_sample == 0) job.sums->clear();
-        job.scene->renderer.accumulate(job.camera, job.settings, job.avatars, job.first_sample, job.samples, *job.sums);
+        bool finished = job.scene->renderer.accumulate(job.camera, job.settings, job.avatars, job.first_sample, job.samples,
+                                                       *job.sums, job.abandon.get());
+        if (!finished) {
+            FrameResult result;
+            result.viewer = job.viewer;
+            result.abandoned = true;
+            deliver_(std::move(result));
+            continue;
+        }
         int total = job.first_sample + job.samples;
         Image8 image = resolve(*job.sums, total, job.settings.width, job.settings.height);
         auto rendered = clock::now();

@@ -2,6 +2,7 @@
 // cores by the renderer, so viewers are served in the order their frames became due.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -31,6 +32,8 @@ struct FrameJob {
                                          // the id when the frame is sent
     int jpeg_quality = 80;
     bool encode = true;                  // false: only accumulate (a refinement step not sent)
+    // Set when the view changed under a refinement step: the step stops and is dropped.
+    std::shared_ptr<std::atomic<bool>> abandon;
 };
 
 struct FrameResult {
@@ -39,6 +42,7 @@ struct FrameResult {
     int samples = 0;  // accumulated in this image
     std::vector<std::uint8_t> message;  // header + JPEG, ready to send but for the frame id; empty if not encoded
     double render_ms = 0, encode_ms = 0;
+    bool abandoned = false;  // stopped part-way: nothing accumulated counts
 };
 
 class FrameWorker {

@@ -58,6 +58,7 @@ struct Session {
     std::uint64_t version = 1, shown_version = 0;  // shown: of the last image rendered
     int samples_accumulated = 0;                    // in that image
     bool job_pending = false;
+    std::shared_ptr<std::atomic<bool>> abandon_refinement;  // of the pending job, if a refinement step
     std::uint32_t last_frame_id = 0, last_acked_id = 0;
     std::shared_ptr<std::vector<glm::vec3>> sums = std::make_shared<std::vector<glm::vec3>>();
     // Abuse control.
@@ -423,7 +424,11 @@ private:
         for (int viewer : room.viewer_ids()) {
             auto session = sessions_.find(viewer);
             if (session == sessions_.end()) continue;
-            if (room.take_changed(viewer) || room.any_changed_last_tick()) session->second.version++;
+            if (room.take_changed(viewer) || room.any_changed_last_tick()) {
+                session->second.version++;
+                // Refining a view that has changed is wasted work the new frame would wait behind.
+                if (session->second.abandon_refinement) session->second.abandon_refinement->store(true);
+            }
             schedule(viewer);
         }
     }
@@ -472,6 +477,8 @@ private:
         job.sums = session.sums;
         job.header.last_input_seq = room.last_input_seq(viewer);
         job.jpeg_quality = config_.jpeg_quality;
+        session.abandon_refinement = fresh ? nullptr : std::make_shared<std::atomic<bool>>(false);
+        job.abandon = session.abandon_refinement;
         session.job_pending = true;
         worker_.submit(std::move(job));
     }
@@ -481,6 +488,8 @@ private:
         if (found == sessions_.end()) return;  // gone while its frame was rendered
         Session& session = found->second;
         session.job_pending = false;
+        session.abandon_refinement = nullptr;
+        if (result.abandoned) return schedule(result.viewer);  // the changed view's frame, now
         session.shown_version = result.version;
         session.samples_accumulated = result.samples;
         if (!result.message.empty()) {

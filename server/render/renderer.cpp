@@ -269,8 +269,9 @@ Renderer::PacketKernel Renderer::kernel_for(const KernelFeatures& f) const {
     return kKernels[f.textures][f.specular][f.elements];
 }
 
-void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
-                          int first_sample, int samples, std::vector<glm::vec3>& sums) const {
+bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                          int first_sample, int samples, std::vector<glm::vec3>& sums,
+                          const std::atomic<bool>* abandon) const {
     const int width = settings.width, height = settings.height;
     Frame frame;
     frame.width = width;
@@ -297,11 +298,13 @@ void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
     const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
     sums.resize(std::size_t(width) * height, glm::vec3(0));
     ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
+        if (abandon && abandon->load(std::memory_order_relaxed)) return;
         int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
         for (int by = y0; by < std::min(y0 + kTileSize, height); by += kPacketSide)
             for (int bx = x0; bx < std::min(x0 + kTileSize, width); bx += kPacketSide)
                 for (int s = first_sample; s < first_sample + samples; ++s) (this->*kernel)(frame, bx, by, s, sums);
     });
+    return !(abandon && abandon->load());
 }
 
 template <bool kTextures, bool kSpecular, bool kElements>

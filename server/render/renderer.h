@@ -8,6 +8,7 @@
 // one, tests/unit/render_test.cpp).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -50,8 +51,10 @@ public:
     Image8 render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars = {}) const;
     // Adds samples more samples per pixel (numbers first_sample on: sample 0 is the pixel
     // centre) to sums, linear RGB, resized to width*height if empty. For progressive refinement.
-    void accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
-                    int first_sample, int samples, std::vector<glm::vec3>& sums) const;
+    // Stops early, returning false, once *abandon is set (the sums are then of no use).
+    bool accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                    int first_sample, int samples, std::vector<glm::vec3>& sums,
+                    const std::atomic<bool>* abandon = nullptr) const;
     // Linear radiance of the light arriving at origin from the unit direction, along its path
     // through portals and warped regions; footprint is the world size of a pixel at unit
     // distance (drives texture filtering); warped_region is the one containing origin, or -1.

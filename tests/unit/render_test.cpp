@@ -1,6 +1,7 @@
 // Camera rays and shading against hand-computed values.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <numbers>
 
 #include "render/colour.h"
@@ -139,6 +140,25 @@ TEST(Render, ImageOfALitFloorMatchesTheClosedForm) {
     ASSERT_EQ(image.width, 40);
     EXPECT_EQ(image.at(20, 15)[0], linear_to_srgb8(0.5f));
     EXPECT_EQ(image.at(0, 0)[1], linear_to_srgb8(0.5f));
+}
+
+TEST(Render, AnAbandonedAccumulationStopsAndSaysSo) {
+    Scene scene = floor_scene({distant({0, -1, 0}, 1)});
+    Renderer renderer(scene);
+    Camera camera;
+    camera.position = {0, 10, 0};
+    camera.orientation = orientation_from_yaw_pitch(0, -89);
+    RenderSettings settings;
+    settings.width = 64;
+    settings.height = 48;
+    std::vector<glm::vec3> sums;
+    std::atomic<bool> abandon{false};
+    EXPECT_TRUE(renderer.accumulate(camera, settings, {}, 0, 1, sums, &abandon));
+    EXPECT_GT(sums[0].x, 0);
+    abandon = true;
+    std::vector<glm::vec3> untouched;
+    EXPECT_FALSE(renderer.accumulate(camera, settings, {}, 1, 1, untouched, &abandon));
+    EXPECT_EQ(untouched[0], glm::vec3(0));  // no tile was traced
 }
 
 }  // namespace
