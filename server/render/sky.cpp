@@ -25,11 +25,13 @@ SkyMap::SkyMap(const Sky& sky) {
     for (int f = 0; f < 6; ++f) {
         Face& face = faces_[f];
         face.size = size;
-        face.texels.resize(std::size_t(size) * size);
-        for (int y = 0; y < size; ++y)
-            for (int x = 0; x < size; ++x) {
-                const std::uint8_t* p = sky.cube_cross.at(kCell[f][0] * size + x, kCell[f][1] * size + y);
-                face.texels[std::size_t(y) * size + x] =
+        const int stride = size + 2;
+        face.texels.resize(std::size_t(stride) * stride);
+        for (int y = 0; y < stride; ++y)
+            for (int x = 0; x < stride; ++x) {
+                int inside_x = std::clamp(x - 1, 0, size - 1), inside_y = std::clamp(y - 1, 0, size - 1);
+                const std::uint8_t* p = sky.cube_cross.at(kCell[f][0] * size + inside_x, kCell[f][1] * size + inside_y);
+                face.texels[std::size_t(y) * stride + x] =
                     glm::vec3(srgb_to_linear(p[0] / 255.0f), srgb_to_linear(p[1] / 255.0f), srgb_to_linear(p[2] / 255.0f));
             }
     }
@@ -40,14 +42,14 @@ glm::vec3 SkyMap::lookup(const glm::vec3& direction) const {
     float u, v;
     float d[3] = {direction.x, direction.y, direction.z};
     const Face& face = faces_[cube_cross_face(d, u, v)];
-    // Bilinear, clamped to the face: neighbouring cells of the cross are other faces.
-    int n = face.size;
-    float fx = std::clamp(u * n - 0.5f, 0.0f, float(n - 1)), fy = std::clamp(v * n - 0.5f, 0.0f, float(n - 1));
-    int x0 = std::min(int(fx), n - 1), y0 = std::min(int(fy), n - 1);
-    int x1 = std::min(x0 + 1, n - 1), y1 = std::min(y0 + 1, n - 1);
-    float tx = fx - x0, ty = fy - y0;
-    auto texel = [&](int x, int y) { return face.texels[std::size_t(y) * n + x]; };
-    return glm::mix(glm::mix(texel(x0, y0), texel(x1, y0), tx), glm::mix(texel(x0, y1), texel(x1, y1), tx), ty);
+    // Bilinear, clamped to the face (neighbouring cells of the cross are other faces) by the
+    // border: the face's texel i is bordered texel i + 1, whose centre u * n + 0.5 reaches at i + 1.
+    const int n = face.size, stride = n + 2;
+    float fx = std::min(u * float(n) + 0.5f, float(n) + 0.5f), fy = std::min(v * float(n) + 0.5f, float(n) + 0.5f);
+    int x0 = int(fx), y0 = int(fy);
+    float tx = fx - float(x0), ty = fy - float(y0);
+    const glm::vec3* row = &face.texels[std::size_t(y0) * stride + x0];
+    return glm::mix(glm::mix(row[0], row[1], tx), glm::mix(row[stride], row[stride + 1], tx), ty);
 }
 
 }  // namespace bolyai

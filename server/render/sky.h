@@ -18,7 +18,9 @@ public:
 private:
     struct Face {
         int size = 0;
-        std::vector<glm::vec3> texels;  // linear RGB
+        // Linear RGB, (size + 2)^2: a border of one texel repeats the edge, so that bilinear
+        // lookups clamp to the face without a test.
+        std::vector<glm::vec3> texels;
     };
     bool uniform_ = true;
     glm::vec3 colour_{0};

@@ -33,19 +33,27 @@ MipTexture::MipTexture(const Image8& srgb) {
             }
         levels_.push_back(std::move(coarse));
     }
+    for (Level& level : levels_) level = with_wrapped_border(level);
+}
+
+MipTexture::Level MipTexture::with_wrapped_border(const Level& level) {
+    const int w = level.width, h = level.height;
+    Level bordered{w, h, std::vector<glm::vec3>(std::size_t(w + 2) * (h + 2))};
+    for (int y = 0; y < h + 2; ++y)
+        for (int x = 0; x < w + 2; ++x)
+            bordered.texels[std::size_t(y) * (w + 2) + x] = level.texels[std::size_t((y + h - 1) % h) * w + (x + w - 1) % w];
+    return bordered;
 }
 
 glm::vec3 MipTexture::bilinear(const Level& level, glm::vec2 uv) const {
-    // uv is in [0, 1) (sample() wraps it), so the lower texel is at least -1 and the upper at
-    // most n: one compare each wraps them, no division.
-    float fx = uv.x * level.width - 0.5f, fy = uv.y * level.height - 0.5f;
-    float x0f = std::floor(fx), y0f = std::floor(fy);
-    float tx = fx - x0f, ty = fy - y0f;
-    auto wrap = [](int i, int n) { return i < 0 ? i + n : i >= n ? i - n : i; };
-    int x0 = wrap(int(x0f), level.width), x1 = wrap(int(x0f) + 1, level.width);
-    int y0 = wrap(int(y0f), level.height), y1 = wrap(int(y0f) + 1, level.height);
-    auto texel = [&](int x, int y) { return level.texels[std::size_t(y) * level.width + x]; };
-    return glm::mix(glm::mix(texel(x0, y0), texel(x1, y0), tx), glm::mix(texel(x0, y1), texel(x1, y1), tx), ty);
+    // uv is in [0, 1) (sample() wraps it), so the texel below is at least -1 and the one above
+    // at most n: bordered texels 0 .. n + 1, no wrapping to do.
+    const int stride = level.width + 2;
+    float fx = uv.x * float(level.width) + 0.5f, fy = uv.y * float(level.height) + 0.5f;
+    int x0 = std::min(int(fx), level.width), y0 = std::min(int(fy), level.height);
+    float tx = fx - float(x0), ty = fy - float(y0);
+    const glm::vec3* row = &level.texels[std::size_t(y0) * stride + x0];
+    return glm::mix(glm::mix(row[0], row[1], tx), glm::mix(row[stride], row[stride + 1], tx), ty);
 }
 
 glm::vec3 MipTexture::sample(glm::vec2 uv, float lod) const {

@@ -22,8 +22,11 @@ public:
 private:
     struct Level {
         int width, height;
+        // (width + 2) x (height + 2): a border of one texel repeats the opposite edge, so that
+        // bilinear lookups wrap without a test.
         std::vector<glm::vec3> texels;
     };
+    static Level with_wrapped_border(const Level& level);
     glm::vec3 bilinear(const Level& level, glm::vec2 uv) const;
 
     std::vector<Level> levels_;
