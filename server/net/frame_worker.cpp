@@ -39,7 +39,7 @@ void FrameWorker::run() {
         if (job.first_sample == 0) job.sums->clear();
         job.scene->renderer.accumulate(job.camera, job.settings, job.avatars, job.first_sample, job.samples, *job.sums);
         int total = job.first_sample + job.samples;
-        Image8 image = resolve(*job.sums, total, job.settings.width, job.settings.height);
+        Image8 image = resolve(*job.sums, total, job.settings);
         auto rendered = clock::now();
 
         FrameResult result;

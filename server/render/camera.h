@@ -1,6 +1,8 @@
 // A pinhole camera (SPEC section 2): right-handed, +y up, looking down -z before it turns.
 #pragma once
 
+#include <type_traits>
+
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -21,9 +23,12 @@ inline glm::dquat orientation_from_yaw_pitch(double yaw_deg, double pitch_deg) {
 
 // Camera-space direction through the image point (x, y) in pixels (a pixel's centre is at
 // +0.5): dx = (2x/W - 1) (W/H) tan(a/2), dy = (1 - 2y/H) tan(a/2), dz = -1. Not normalised.
-inline glm::vec3 camera_ray_direction(float x, float y, int width, int height, float tan_half_fov) {
-    float aspect = float(width) / float(height);
-    return {(2 * x / width - 1) * aspect * tan_half_fov, (1 - 2 * y / height) * tan_half_fov, -1};
+// T (float, or double for references) is never deduced: plain numbers give the float ray.
+template <typename T = float>
+glm::vec<3, T> camera_ray_direction(std::type_identity_t<T> x, std::type_identity_t<T> y, int width, int height,
+                                    std::type_identity_t<T> tan_half_fov) {
+    T aspect = T(width) / T(height);
+    return {(2 * x / T(width) - 1) * aspect * tan_half_fov, (1 - 2 * y / T(height)) * tan_half_fov, T(-1)};
 }
 
 }  // namespace bolyai

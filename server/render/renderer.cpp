@@ -7,6 +7,8 @@
 #include <optional>
 #include <span>
 
+#include <stb_image_resize.h>
+
 #include "render/colour.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
@@ -64,81 +66,9 @@ Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), sky_(scene
     }
 }
 
-bool Renderer::light_visible(const glm::vec3& from, const glm::vec3& normal, const glm::vec3& to_light,
-                             float distance) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    RTCRay ray{};
-    glm::vec3 origin = offset_ray_origin(from, normal);
-    ray.org_x = origin.x, ray.org_y = origin.y, ray.org_z = origin.z;
-    ray.dir_x = to_light.x, ray.dir_y = to_light.y, ray.dir_z = to_light.z;
-    ray.tnear = 0;
-    ray.tfar = distance;
-    ray.mask = kSolidMask;  // portal and region surfaces cast no shadows
-    rtcOccluded1(rays_.handle(), &context, &ray);
-    return ray.tfar >= 0;  // Embree sets tfar to -inf when occluded
-}
-
-Renderer::LightSample Renderer::sample_light(const Light& light, const glm::vec3& position, const glm::vec3& normal) {
-    LightSample sample;
-    if (light.kind == Light::Kind::Distant) {
-        sample.to_light = -light.direction;
-        sample.distance = std::numeric_limits<float>::infinity();
-        sample.irradiance = light.intensity * light.colour;
-    } else {
-        glm::vec3 offset = light.position - position;
-        sample.distance = glm::length(offset);
-        sample.to_light = offset / sample.distance;
-        sample.irradiance = light.intensity * light.colour / (4 * std::numbers::pi_v<float> * sample.distance * sample.distance);
-    }
-    sample.cosine = glm::dot(normal, sample.to_light);
-    return sample;
-}
-
-glm::vec3 Renderer::albedo_at(const Hit& hit, const glm::vec3& direction, float footprint) const {
-    const Material& m = *hit.material;
-    if (m.texture < 0) return m.albedo;
-    // Isotropic footprint: the pixel's width at this distance, widened by the geometric mean of
-    // the stretch a slanted view causes along one axis.
-    float cosine = std::max(std::abs(glm::dot(hit.normal, direction)), 1e-3f);
-    float texels = footprint * hit.distance * hit.texel_density / std::sqrt(cosine);
-    return textures_[m.texture].sample(hit.uv, std::log2(std::max(texels, 1e-8f)));
-}
-
 glm::vec3 Renderer::combine(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading,
                             const LightSample* samples, const bool* visible) const {
-    const Material& m = *hit.material;
-    glm::vec3 albedo = albedo_at(hit, direction, footprint);
-    glm::vec3 diffuse(0), specular(0);
-    const glm::vec3 view = -direction;
-    for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
-        if (!visible[l]) continue;
-        const LightSample& sample = samples[l];
-        diffuse += sample.irradiance * sample.cosine;
-        if (shading == Shading::Phong && m.ks > 0) {
-            glm::vec3 reflected = 2 * sample.cosine * hit.normal - sample.to_light;
-            specular += sample.irradiance * std::pow(std::max(0.0f, glm::dot(reflected, view)), m.ns);
-        }
-    }
-    if (shading == Shading::Lambert) return albedo * diffuse;
-    return m.kd * albedo * diffuse + m.ks * specular + m.ka * albedo * scene_.ambient;
-}
-
-glm::vec3 Renderer::shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const {
-    // Reused per thread: no allocation per shaded point.
-    thread_local std::vector<LightSample> samples;
-    thread_local std::unique_ptr<bool[]> visible;
-    thread_local std::size_t visible_capacity = 0;
-    samples.resize(scene_.lights.size());
-    if (visible_capacity < scene_.lights.size()) {
-        visible_capacity = scene_.lights.size();
-        visible.reset(new bool[visible_capacity]);
-    }
-    for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
-        samples[l] = sample_light(scene_.lights[l], hit.position, hit.normal);
-        visible[l] = samples[l].cosine > 0 && light_visible(hit.position, hit.normal, samples[l].to_light, samples[l].distance);
-    }
-    return combine(hit, direction, footprint, shading, samples.data(), visible.get());
+    return bolyai::combine(this->shading(), hit, direction, footprint, shading, samples, visible);
 }
 
 PathEnd Renderer::light_path(const glm::vec3& origin, const glm::vec3& direction, int warped_region, int max_portal_depth,
@@ -151,23 +81,7 @@ PathEnd Renderer::light_path(const glm::vec3& origin, const glm::vec3& direction
 }
 
 glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const {
-    switch (end.kind) {
-        case PathEnd::Kind::Sky:
-            return sky_.lookup(end.direction);
-        case PathEnd::Kind::Exhausted:
-            return scene_.exhausted_colour;
-        case PathEnd::Kind::Avatar: {
-            // A shaded sphere in the viewer's colour, lit by the lights where it stands.
-            Material skin{"avatar", avatars[end.avatar].colour, -1, 1, 0.9f, 0.4f, 30};
-            Hit hit{end.position, end.normal, glm::vec2(0), end.apparent_distance * end.scale, &skin, 0};
-            return shade(hit, end.direction, footprint, shading);
-        }
-        case PathEnd::Kind::Solid:
-            break;
-    }
-    const Surface& surface = rays_.surface(end.geometry);
-    Hit hit = surface_hit(surface, end.primitive, end.u, end.v, end.direction, end.apparent_distance * end.scale);
-    return shade(hit, end.direction, footprint, shading);
+    return bolyai::shade_end(this->shading(), end, footprint, shading, avatars);
 }
 
 glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
@@ -177,7 +91,8 @@ glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, f
 
 void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                           int first_sample, int samples, std::vector<glm::vec3>& sums) const {
-    const int width = settings.width, height = settings.height;
+    const glm::ivec2 size = traced_size(settings);
+    const int width = size.x, height = size.y;
     Frame frame;
     frame.width = width;
     frame.height = height;
@@ -338,30 +253,31 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
 
 Renderer::Hit Renderer::surface_hit(const Surface& surface, unsigned primitive, float u, float v,
                                     const glm::vec3& direction, float apparent_distance) const {
-    const SceneObject& object = scene_.objects[surface.index];
-    const auto& tri = object.mesh.triangles[primitive];
-    Hit hit;
-    hit.distance = apparent_distance;
-    // From the triangle, not origin + t*direction: the offset of secondary rays assumes a hit
-    // point accurate to the triangle's own coordinates, which t*direction is not far away.
-    hit.position = (1 - u - v) * object.mesh.positions[tri.x] + u * object.mesh.positions[tri.y] + v * object.mesh.positions[tri.z];
-    hit.normal = surface.normals[primitive];
-    if (glm::dot(hit.normal, direction) > 0) hit.normal = -hit.normal;  // surfaces are two-sided
-    hit.material = &scene_.materials[object.material];
-    hit.uv = glm::vec2(0);
-    hit.texel_density = 0;
-    if (!object.mesh.uvs.empty()) {
-        hit.uv = (1 - u - v) * object.mesh.uvs[tri.x] + u * object.mesh.uvs[tri.y] + v * object.mesh.uvs[tri.z];
-        if (!texel_density_[surface.index].empty()) hit.texel_density = texel_density_[surface.index][primitive];
-    }
-    return hit;
+    return surface_point(shading(), surface, primitive, u, v, direction, apparent_distance);
 }
 
-Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int height) {
-    Image8 image(width, height, 3);
+glm::ivec2 traced_size(const RenderSettings& settings) {
+    auto scaled = [&](int n) { return std::max(1, int(std::lround(n * settings.resolution_scale))); };
+    return {scaled(settings.width), scaled(settings.height)};
+}
+
+Image8 resolve(const std::vector<glm::vec3>& sums, int samples, const RenderSettings& settings) {
+    const glm::ivec2 traced = traced_size(settings);
+    std::vector<glm::vec3> upsampled;
+    const std::vector<glm::vec3>* linear = &sums;
+    if (traced != glm::ivec2(settings.width, settings.height)) {
+        // Averaging commutes with this linear filter, so the sums are resized before dividing.
+        // The triangle filter, magnifying, is bilinear interpolation between texel centres.
+        upsampled.resize(std::size_t(settings.width) * settings.height);
+        stbir_resize_float_generic(&sums[0].x, traced.x, traced.y, 0, &upsampled[0].x, settings.width, settings.height, 0, 3,
+                                   STBIR_ALPHA_CHANNEL_NONE, 0, STBIR_EDGE_CLAMP, STBIR_FILTER_TRIANGLE,
+                                   STBIR_COLORSPACE_LINEAR, nullptr);
+        linear = &upsampled;
+    }
+    Image8 image(settings.width, settings.height, 3);
     const float scale = 1.0f / float(std::max(1, samples));
-    for (std::size_t p = 0; p < sums.size(); ++p) {
-        glm::vec3 colour = sums[p] * scale;
+    for (std::size_t p = 0; p < linear->size(); ++p) {
+        glm::vec3 colour = (*linear)[p] * scale;
         std::uint8_t* out = &image.pixels[p * 3];
         out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
     }
@@ -372,7 +288,7 @@ Image8 Renderer::render(const Camera& camera, const RenderSettings& settings, st
     std::vector<glm::vec3> sums;
     int samples = std::max(1, settings.samples_per_pixel);
     accumulate(camera, settings, avatars, 0, samples, sums);
-    return resolve(sums, samples, settings.width, settings.height);
+    return resolve(sums, samples, settings);
 }
 
 }  // namespace bolyai

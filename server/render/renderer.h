@@ -9,6 +9,7 @@
 
 #include "image/image.h"
 #include "render/camera.h"
+#include "render/shading.h"
 #include "space/ray_path.h"
 #include "space/ray_scene.h"
 #include "render/sky.h"
@@ -17,17 +18,21 @@
 
 namespace bolyai {
 
-enum class Shading { Lambert, Phong };
-
 struct RenderSettings {
-    int width = 800, height = 600;
+    int width = 800, height = 600;  // of the image delivered
     Shading shading = Shading::Phong;
     int samples_per_pixel = 1;  // 1: the pixel centre; more: stratified jitter
     int max_portal_depth = -1;  // portal crossings per ray; -1: the scene's own limit
+    // Trace this fraction of width x height and upsample bilinearly: fewer rays, a softer image.
+    double resolution_scale = 1;
 };
 
-// The average of accumulated sums as an sRGB image.
-Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int height);
+// The size of the image the rays are traced for: width x height times resolution_scale, at least 1x1.
+glm::ivec2 traced_size(const RenderSettings& settings);
+
+// The average of accumulated sums (traced_size(settings) of them) as an sRGB image of the
+// settings' width x height, upsampled in linear light if traced smaller.
+Image8 resolve(const std::vector<glm::vec3>& sums, int samples, const RenderSettings& settings);
 
 class Renderer {
 public:
@@ -36,7 +41,7 @@ public:
 
     Image8 render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars = {}) const;
     // Adds samples more samples per pixel (numbers first_sample on: sample 0 is the pixel
-    // centre) to sums, linear RGB, resized to width*height if empty. For progressive refinement.
+    // centre) to sums, linear RGB, one per traced pixel (resized if empty). For progressive refinement.
     void accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                     int first_sample, int samples, std::vector<glm::vec3>& sums) const;
     // Linear radiance of the light arriving at origin from the unit direction, along its path
@@ -45,25 +50,13 @@ public:
     glm::vec3 trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
                     int warped_region = -1, int max_portal_depth = -1, std::span<const Avatar> avatars = {}) const;
 
+    // The scene as the shading law reads it (render/shading.h), for renderers built on this one.
+    ShadingScene shading() const { return {scene_, rays_, sky_, textures_, texel_density_}; }
+
 private:
-    struct Hit {
-        glm::vec3 position, normal;  // normal faces the incoming ray
-        glm::vec2 uv;
-        float distance;
-        const Material* material;
-        float texel_density;  // texels per world unit on this triangle, for mip selection
-    };
-    struct LightSample {
-        glm::vec3 to_light, irradiance;
-        float distance, cosine;  // cosine: N.L, at most 0 for a light behind the surface
-    };
-    static LightSample sample_light(const Light& light, const glm::vec3& position, const glm::vec3& normal);
-    glm::vec3 albedo_at(const Hit& hit, const glm::vec3& direction, float footprint) const;
-    // Lambert or Phong from the lights' samples and whether each is visible (one per light).
+    using Hit = ShadingPoint;
     glm::vec3 combine(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading,
                       const LightSample* samples, const bool* visible) const;
-    glm::vec3 shade(const Hit& hit, const glm::vec3& direction, float footprint, Shading shading) const;
-    bool light_visible(const glm::vec3& from, const glm::vec3& normal, const glm::vec3& to_light, float distance) const;
 
     // What every packet of one image shares.
     struct Frame {

@@ -17,44 +17,51 @@ int boundary_crossing_limit(const Scene& scene, int max_portal_crossings) {
     return (max_portal_crossings + 1) * (2 * int(scene.regions.size()) + 2);
 }
 
+template <typename T>
 struct Segment {
-    glm::vec3 from;              // where the segment starts, on the surface it leaves
-    glm::vec3 origin;            // where its ray starts: just off that surface
-    glm::vec3 velocity;          // world displacement per unit of intended distance
-    unsigned skip_geometry = RTC_INVALID_GEOMETRY_ID, skip_primitive = 0;
+    Vec3<T> from;                // where the segment starts, on the surface it leaves
+    Vec3<T> origin;              // where its ray starts: just off that surface
+    Vec3<T> velocity;            // world displacement per unit of intended distance
 };
 
-glm::vec3 hit_point(const Surface& surface, unsigned primitive, float u, float v) {
+template <typename T>
+Vec3<T> hit_point(const Surface& surface, unsigned primitive, float u, float v) {
     const auto& tri = surface.mesh->triangles[primitive];
     const auto& p = surface.mesh->positions;
-    return (1 - u - v) * p[tri.x] + u * p[tri.y] + v * p[tri.z];
+    return (T(1) - T(u) - T(v)) * Vec3<T>(p[tri.x]) + T(u) * Vec3<T>(p[tri.y]) + T(v) * Vec3<T>(p[tri.z]);
 }
 
-// Start just off the surface on the side the path continues to, by the scale-aware offset.
-glm::vec3 leave_surface(const glm::vec3& point, const glm::vec3& surface_normal, const glm::vec3& velocity) {
-    return offset_ray_origin(point, glm::dot(surface_normal, velocity) >= 0 ? surface_normal : -surface_normal);
+// Start just off the surface on the side the path continues to, by the scale-aware offset. The
+// offset is in float ULPs whatever T is: it guards against Embree's float intersection.
+template <typename T>
+Vec3<T> leave_surface(const Vec3<T>& point, const glm::vec3& surface_normal, const Vec3<T>& velocity) {
+    glm::vec3 side = glm::dot(Vec3<T>(surface_normal), velocity) >= 0 ? surface_normal : -surface_normal;
+    return Vec3<T>(offset_ray_origin(glm::vec3(point), side));
 }
 
+template <typename T>
 struct AvatarHit {
     int index;
-    float t;
+    T t;
 };
 
 // The nearest sphere the segment's ray enters before t_max (in the ray's own units).
-std::optional<AvatarHit> nearest_avatar(std::span<const Avatar> avatars, const Segment& segment, float t_max) {
-    std::optional<AvatarHit> nearest;
-    const glm::vec3& d = segment.velocity;
-    float a = glm::dot(d, d);
+template <typename T>
+std::optional<AvatarHit<T>> nearest_avatar(std::span<const Avatar> avatars, const Segment<T>& segment, T t_max) {
+    std::optional<AvatarHit<T>> nearest;
+    const Vec3<T>& d = segment.velocity;
+    T a = glm::dot(d, d);
     for (std::size_t i = 0; i < avatars.size(); ++i) {
-        glm::vec3 m = segment.origin - avatars[i].centre;
-        float b = glm::dot(m, d), c = glm::dot(m, m) - avatars[i].radius * avatars[i].radius;
+        Vec3<T> m = segment.origin - Vec3<T>(avatars[i].centre);
+        T radius = avatars[i].radius;
+        T b = glm::dot(m, d), c = glm::dot(m, m) - radius * radius;
         if (c > 0 && b > 0) continue;  // outside and moving away
-        float discriminant = b * b - a * c;
+        T discriminant = b * b - a * c;
         if (discriminant < 0) continue;
-        float t = (-b - std::sqrt(discriminant)) / a;
+        T t = (-b - std::sqrt(discriminant)) / a;
         if (t < 0) continue;  // starting inside one: seen from within, it is not drawn
-        float limit = nearest ? nearest->t : t_max;
-        if (t < limit) nearest = AvatarHit{int(i), t};
+        T limit = nearest ? nearest->t : t_max;
+        if (t < limit) nearest = AvatarHit<T>{int(i), t};
     }
     return nearest;
 }
@@ -62,7 +69,7 @@ std::optional<AvatarHit> nearest_avatar(std::span<const Avatar> avatars, const S
 }  // namespace
 
 bool avatar_before(std::span<const Avatar> avatars, const glm::vec3& origin, const glm::vec3& direction, float t_max) {
-    return nearest_avatar(avatars, Segment{origin, origin, direction}, t_max).has_value();
+    return nearest_avatar(avatars, Segment<float>{origin, origin, direction}, t_max).has_value();
 }
 
 int warped_region_at(const Scene& scene, const glm::vec3& point) {
@@ -76,8 +83,9 @@ int warped_region_at(const Scene& scene, const glm::vec3& point) {
     return -1;
 }
 
-LightPath::LightPath(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
-                     std::span<const Avatar> avatars)
+template <typename T>
+BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, const BasicRayStart<T>& start,
+                                  int max_portal_crossings, std::span<const Avatar> avatars)
     : scene_(&scene), rays_(&rays), avatars_(avatars), intended_(start.direction), region_(start.warped_region),
       scale_(start.scale), max_portal_crossings_(max_portal_crossings),
       boundary_limit_(boundary_crossing_limit(scene, max_portal_crossings)) {
@@ -85,11 +93,13 @@ LightPath::LightPath(const Scene& scene, const RayScene& rays, const RayStart& s
     velocity_ = velocity_in(region_);
 }
 
-glm::vec3 LightPath::velocity_in(int region) const {
+template <typename T>
+Vec3<T> BasicLightPath<T>::velocity_in(int region) const {
     return region < 0 ? intended_ : warped_velocity(scene_->regions[region].warped, intended_);
 }
 
-void LightPath::finish(PathEnd::Kind kind) {
+template <typename T>
+void BasicLightPath<T>::finish(PathEndKind kind) {
     end_.kind = kind;
     end_.direction = glm::normalize(velocity_);
     end_.apparent_distance = apparent_;
@@ -97,24 +107,25 @@ void LightPath::finish(PathEnd::Kind kind) {
     done_ = true;
 }
 
-void LightPath::advance(unsigned geometry, unsigned primitive, float u, float v, float t) {
-    float surface_t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : t;
-    if (auto avatar = nearest_avatar(avatars_, Segment{from_, origin_, velocity_}, surface_t)) {
-        glm::vec3 point = origin_ + velocity_ * avatar->t;
-        float length = glm::length(point - from_);
+template <typename T>
+void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, float v, float t) {
+    T surface_t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<T>::infinity() : T(t);
+    if (auto avatar = nearest_avatar(avatars_, Segment<T>{from_, origin_, velocity_}, surface_t)) {
+        Vec3<T> point = origin_ + velocity_ * avatar->t;
+        T length = glm::length(point - from_);
         apparent_ += length / scale_;
         end_.intended_distance += length / glm::length(velocity_);
         end_.avatar = avatar->index;
         end_.position = point;
-        end_.normal = glm::normalize(point - avatars_[avatar->index].centre);
-        return finish(PathEnd::Kind::Avatar);
+        end_.normal = glm::normalize(point - Vec3<T>(avatars_[avatar->index].centre));
+        return finish(PathEndKind::Avatar);
     }
-    if (geometry == RTC_INVALID_GEOMETRY_ID) return finish(PathEnd::Kind::Sky);
+    if (geometry == RTC_INVALID_GEOMETRY_ID) return finish(PathEndKind::Sky);
 
     const Surface& surface = rays_->surface(geometry);
-    const glm::vec3 point = hit_point(surface, primitive, u, v);
+    const Vec3<T> point = hit_point<T>(surface, primitive, u, v);
     // Measured from the surface left, not the offset origin, so offsets do not add up.
-    float length = glm::length(point - from_);
+    T length = glm::length(point - from_);
     apparent_ += length / scale_;
     end_.intended_distance += length / glm::length(velocity_);
     const glm::vec3 normal = surface.normals[primitive];
@@ -123,15 +134,15 @@ void LightPath::advance(unsigned geometry, unsigned primitive, float u, float v,
         end_.geometry = geometry;
         end_.primitive = primitive;
         end_.u = u, end_.v = v;
-        return finish(PathEnd::Kind::Solid);
+        return finish(PathEndKind::Solid);
     }
     if (surface.kind == SurfaceKind::Portal) {
-        if (end_.portal_crossings == max_portal_crossings_) return finish(PathEnd::Kind::Exhausted);
+        if (end_.portal_crossings == max_portal_crossings_) return finish(PathEndKind::Exhausted);
         ++end_.portal_crossings;
         const Portal& portal = scene_->portals[surface.index];
-        glm::vec3 exit = portal_point(portal.transform, point);
+        Vec3<T> exit = portal_point(portal.transform, point);
         intended_ = portal_direction(portal.transform, intended_);
-        scale_ = float(portal_scale(portal.transform, scale_));
+        scale_ = T(portal_scale(portal.transform, scale_));
         // Where the exit lies decides the region the path continues in.
         region_ = warped_region_at(*scene_, exit);
         velocity_ = velocity_in(region_);
@@ -143,8 +154,8 @@ void LightPath::advance(unsigned geometry, unsigned primitive, float u, float v,
         return;
     }
     // A warped region's boundary: entering when moving against its outward normal.
-    if (++boundary_crossings_ > boundary_limit_) return finish(PathEnd::Kind::Exhausted);
-    bool entering = glm::dot(normal, velocity_) < 0;
+    if (++boundary_crossings_ > boundary_limit_) return finish(PathEndKind::Exhausted);
+    bool entering = glm::dot(Vec3<T>(normal), velocity_) < 0;
     if (entering) {
         region_ = surface.index;
     } else if (region_ == surface.index) {
@@ -157,19 +168,22 @@ void LightPath::advance(unsigned geometry, unsigned primitive, float u, float v,
     skip_primitive_ = primitive;
 }
 
-bool LightPath::skips(unsigned geometry, unsigned primitive) const {
+template <typename T>
+bool BasicLightPath<T>::skips(unsigned geometry, unsigned primitive) const {
     return geometry == skip_geometry_ && primitive == skip_primitive_;
 }
 
-void LightPath::advance_single(RTCIntersectContext& context) {
+template <typename T>
+void BasicLightPath<T>::advance_single(RTCIntersectContext& context) {
     RTCRayHit query;
     float tnear = 0;
+    const glm::vec3 origin = this->origin(), velocity = this->velocity();
     // Ignore the one triangle the segment starts on: a straight ray cannot meet the plane it
     // leaves again, so any such hit is rounding.
     do {
         query = {};
-        query.ray.org_x = origin_.x, query.ray.org_y = origin_.y, query.ray.org_z = origin_.z;
-        query.ray.dir_x = velocity_.x, query.ray.dir_y = velocity_.y, query.ray.dir_z = velocity_.z;
+        query.ray.org_x = origin.x, query.ray.org_y = origin.y, query.ray.org_z = origin.z;
+        query.ray.dir_x = velocity.x, query.ray.dir_y = velocity.y, query.ray.dir_z = velocity.z;
         query.ray.tnear = tnear;
         query.ray.tfar = std::numeric_limits<float>::infinity();
         query.ray.mask = kLightMask;
@@ -180,11 +194,20 @@ void LightPath::advance_single(RTCIntersectContext& context) {
     advance(query.hit.geomID, query.hit.primID, query.hit.u, query.hit.v, query.ray.tfar);
 }
 
-PathEnd trace_light_path(const Scene& scene, const RayScene& rays, const RayStart& start, int max_portal_crossings,
-                         RTCIntersectContext& context, std::span<const Avatar> avatars) {
-    LightPath path(scene, rays, start, max_portal_crossings, avatars);
+template <typename T>
+BasicPathEnd<T> trace_light_path(const Scene& scene, const RayScene& rays, const std::type_identity_t<BasicRayStart<T>>& start,
+                                 int max_portal_crossings, RTCIntersectContext& context, std::span<const Avatar> avatars) {
+    BasicLightPath<T> path(scene, rays, start, max_portal_crossings, avatars);
     while (!path.done()) path.advance_single(context);
     return path.end();
 }
+
+template class BasicLightPath<float>;
+template class BasicLightPath<double>;
+template PathEnd trace_light_path<float>(const Scene&, const RayScene&, const RayStart&, int, RTCIntersectContext&,
+                                         std::span<const Avatar>);
+template BasicPathEnd<double> trace_light_path<double>(const Scene&, const RayScene&, const BasicRayStart<double>&, int,
+                                                       RTCIntersectContext&, std::span<const Avatar>);
+
 
 }  // namespace bolyai
