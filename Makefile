@@ -5,7 +5,7 @@ HOST ?= 127.0.0.1
 JOBS ?= $(shell nproc)
 WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
-.PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render bench references clean
+.PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render bench bench-accuracy references clean
 
 all: build
 
@@ -55,6 +55,14 @@ render: build
 # with the bare Embree ray budget measured in the same run.
 bench: build
 	$(BUILD)/bolyai bench --scenes scenes --out bench/results.json
+
+# Run time against error: every quality knob swept from the server's defaults, for the fixed views
+# of tests/references/views.json, against reference renders cached in $(BUILD)/accuracy-references
+# (rendered again when the executable or a scene changes). Writes bench/accuracy.json and one plot
+# per scene in bench/accuracy/.
+bench-accuracy: build
+	$(BUILD)/bolyai bench-accuracy --views tests/references/views.json --out bench/accuracy.json \
+		--plots bench/accuracy --cache $(BUILD)/accuracy-references
 
 # Rewrites the stored reference images from the current renderer. Only after looking at the
 # new images and deciding the change is right; see tests/references/README.md.

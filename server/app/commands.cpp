@@ -7,8 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/accuracy.h"
 #include "bench/bench.h"
 #include "image/compare.h"
+#include "render/reference.h"
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
@@ -22,7 +24,28 @@ int g_exit_code = 0;
 
 struct RenderOptions {
     std::string scene, out, size = "800x600", pose, shading = "phong";
-    int spp = 1, jpeg_quality = 90, max_portal_depth = -1;
+    int spp = -1, jpeg_quality = 90, max_portal_depth = -1;  // -1: the mode's default
+    double resolution_scale = 1;
+    bool reference = false;
+};
+
+// One line on the terminal, rewritten as rows finish: how far, how long so far, how long to go.
+class ProgressLine {
+public:
+    void operator()(int done, int total) {
+        int percent = 100 * done / total;
+        if (percent == shown_ && done < total) return;
+        shown_ = percent;
+        double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        double left = elapsed * (total - done) / std::max(1, done);
+        std::fprintf(stderr, "\rreference: %3d%% (%d/%d rows), %.0f s, about %.0f s left ", percent, done, total, elapsed, left);
+        if (done == total) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    }
+
+private:
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+    int shown_ = -1;
 };
 
 bool parse_size(const std::string& text, int& width, int& height) {
@@ -66,22 +89,36 @@ int run_render(const RenderOptions& options) {
         return 2;
     }
     settings.shading = options.shading == "lambert" ? Shading::Lambert : Shading::Phong;
-    settings.samples_per_pixel = options.spp;
+    settings.samples_per_pixel = options.spp > 0 ? options.spp : 1;
     settings.max_portal_depth = options.max_portal_depth;
+    settings.resolution_scale = options.resolution_scale;
 
     auto start = std::chrono::steady_clock::now();
     Renderer renderer(scene.value());
     auto built = std::chrono::steady_clock::now();
-    Image8 image = renderer.render(camera, settings);
+    Image8 image;
+    if (options.reference) {
+        ReferenceSettings reference;
+        reference.width = settings.width;
+        reference.height = settings.height;
+        reference.shading = settings.shading;
+        if (options.spp > 0) reference.samples_per_pixel = options.spp;
+        if (options.max_portal_depth >= 0) reference.max_portal_depth = options.max_portal_depth;
+        reference.progress = ProgressLine();
+        settings.samples_per_pixel = reference.samples_per_pixel;
+        image = ReferenceRenderer(renderer).render(camera, reference);
+    } else {
+        image = renderer.render(camera, settings);
+    }
     auto rendered = std::chrono::steady_clock::now();
     if (auto written = write_image(options.out, image, options.jpeg_quality); !written) {
         std::fprintf(stderr, "%s\n", written.error().c_str());
         return 1;
     }
     using ms = std::chrono::duration<double, std::milli>;
-    std::printf("%s: %dx%d, %d spp, %s; scene set-up %.1f ms, render %.1f ms\n", options.out.c_str(), settings.width,
-                settings.height, settings.samples_per_pixel, options.shading.c_str(), ms(built - start).count(),
-                ms(rendered - built).count());
+    std::printf("%s: %dx%d, %d spp, %s%s; scene set-up %.1f ms, render %.1f ms\n", options.out.c_str(), settings.width,
+                settings.height, settings.samples_per_pixel, options.shading.c_str(), options.reference ? ", reference" : "",
+                ms(built - start).count(), ms(rendered - built).count());
     return 0;
 }
 
@@ -95,10 +132,17 @@ void add_render(CLI::App& app) {
     cmd->add_option("--shading", options->shading, "lambert or phong")
         ->check(CLI::IsMember({"lambert", "phong"}))
         ->capture_default_str();
-    cmd->add_option("--spp", options->spp, "Samples per pixel")->check(CLI::Range(1, 4096))->capture_default_str();
+    cmd->add_option("--spp", options->spp, "Samples per pixel (default 1; 64 with --reference)")->check(CLI::Range(1, 4096));
     cmd->add_option("--jpeg-quality", options->jpeg_quality, "1..100")->check(CLI::Range(1, 100))->capture_default_str();
-    cmd->add_option("--max-portal-depth", options->max_portal_depth, "Portal crossings per ray (default: the scene's)")
+    cmd->add_option("--max-portal-depth", options->max_portal_depth,
+                    "Portal crossings per ray (default: the scene's; 256 with --reference)")
         ->check(CLI::Range(0, 4096));
+    cmd->add_option("--resolution-scale", options->resolution_scale, "Trace this fraction of the size, upsample bilinearly")
+        ->check(CLI::Range(0.05, 1.0))
+        ->capture_default_str();
+    cmd->add_flag("--reference", options->reference,
+                  "What the image converges to: double-precision light paths, 256 crossings, 64 jittered samples per "
+                  "pixel, exact texture filtering; progress on stderr");
     cmd->callback([options] { g_exit_code = run_render(*options); });
 }
 
@@ -287,6 +331,30 @@ void add_bench(CLI::App& app) {
     cmd->callback([options] { g_exit_code = run_bench(*options); });
 }
 
+void add_bench_accuracy(CLI::App& app) {
+    auto options = std::make_shared<AccuracyOptions>();
+    auto size = std::make_shared<std::string>("400x300");
+    auto* cmd = app.add_subcommand("bench-accuracy", "Run time against error for every quality knob, against reference renders");
+    cmd->add_option("--views", options->views, "Fixed views (views.json format)")->capture_default_str();
+    cmd->add_option("--out", options->out, "Report (JSON)")->capture_default_str();
+    cmd->add_option("--plots", options->plots, "Folder for one SVG plot per scene")->capture_default_str();
+    cmd->add_option("--cache", options->cache, "Folder of cached references")->capture_default_str();
+    cmd->add_option("--size", *size, "WIDTHxHEIGHT of references and sweep")->capture_default_str();
+    cmd->add_option("--reference-spp", options->reference_samples, "Samples per pixel of the references")
+        ->check(CLI::Range(1, 65536))
+        ->capture_default_str();
+    cmd->add_option("--repetitions", options->repetitions, "Timed runs of every setting")->check(CLI::Range(1, 1000))->capture_default_str();
+    cmd->add_option("--scene", options->only, "One scene (file stem) only");
+    cmd->callback([options, size] {
+        if (!parse_size(*size, options->width, options->height)) {
+            std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", size->c_str());
+            g_exit_code = 2;
+            return;
+        }
+        g_exit_code = run_accuracy_bench(*options);
+    });
+}
+
 }  // namespace
 
 void add_commands(CLI::App& app) {
@@ -297,6 +365,7 @@ void add_commands(CLI::App& app) {
     add_simulate(app);
     add_serve(app);
     add_bench(app);
+    add_bench_accuracy(app);
 }
 
 int exit_code() { return g_exit_code; }

@@ -44,11 +44,6 @@ const CameraPath kPaths[] = {
     {"bigger-inside", {0, 0, 400}, {0, 0, -500}, 0},
 };
 
-double median(std::vector<double> values) {
-    std::sort(values.begin(), values.end());
-    return values.empty() ? 0 : values[values.size() / 2];
-}
-
 Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int frames) {
     Camera camera;
     double t = frames > 1 ? double(frame) / (frames - 1) : 0;
@@ -106,6 +101,13 @@ double bare_rays_ms(const LoadedScene& loaded, const Camera& camera, int width, 
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+}  // namespace
+
+double median(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values.empty() ? 0 : values[values.size() / 2];
+}
+
 std::string machine_description() {
     std::ifstream cpuinfo("/proc/cpuinfo");
     std::string line, model = "unknown CPU";
@@ -117,7 +119,12 @@ std::string machine_description() {
     return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " threads";
 }
 
-}  // namespace
+std::string utc_timestamp() {
+    std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    return date;
+}
 
 int run_bench(const BenchOptions& options) {
     auto catalog = SceneCatalog::scan(options.scenes);
@@ -184,10 +191,7 @@ int run_bench(const BenchOptions& options) {
         stream_options.soak_seconds = options.soak_seconds;
         streaming = run_stream_bench(stream_options);
     }
-    std::time_t now = std::time(nullptr);
-    char date[32];
-    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-    nlohmann::json report = {{"date", date},
+    nlohmann::json report = {{"date", utc_timestamp()},
                              {"machine", machine_description()},
                              {"command", "make bench"},
                              {"jpeg_quality", options.jpeg_quality},

@@ -22,4 +22,9 @@ struct BenchOptions {
 
 int run_bench(const BenchOptions& options);
 
+// Shared by the benchmarks' reports.
+double median(std::vector<double> values);  // the upper median of an even count; 0 if empty
+std::string machine_description();         // CPU model and hardware threads
+std::string utc_timestamp();               // "2026-12-12 11:06 UTC"
+
 }  // namespace bolyai

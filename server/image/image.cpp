@@ -11,12 +11,22 @@
 
 namespace bolyai {
 
-Expected<Image8> read_image(const std::filesystem::path& path) {
+Expected<Image8> decode_image(std::span<const std::uint8_t> bytes) {
     int width = 0, height = 0, channels = 0;
-    std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &width, &height, &channels, 3), stbi_image_free);
-    if (!data) return Error{path.string() + ": cannot read the image (" + stbi_failure_reason() + "); expected PNG or JPEG"};
+    std::unique_ptr<stbi_uc, void (*)(void*)> data(
+        stbi_load_from_memory(bytes.data(), int(bytes.size()), &width, &height, &channels, 3), stbi_image_free);
+    if (!data) return Error{std::string("cannot decode the image (") + stbi_failure_reason() + "); expected PNG or JPEG"};
     Image8 image(width, height, 3);
     std::copy_n(data.get(), image.pixels.size(), image.pixels.begin());
+    return image;
+}
+
+Expected<Image8> read_image(const std::filesystem::path& path) {
+    std::ifstream file(path, std::ios::binary);
+    std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (!file && !file.eof()) return Error{path.string() + ": cannot read the file"};
+    auto image = decode_image(bytes);
+    if (!image) return Error{path.string() + ": " + image.error()};
     return image;
 }
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct Image8 {
 
 // PNG or JPEG, by content. Always returns 3 channels.
 Expected<Image8> read_image(const std::filesystem::path& path);
+// A PNG or JPEG file's bytes, decoded (what a viewer sees of a frame). Always returns 3 channels.
+Expected<Image8> decode_image(std::span<const std::uint8_t> bytes);
 // Format by extension: .png, .jpg/.jpeg (quality 1..100).
 Expected<void> write_image(const std::filesystem::path& path, const Image8& image, int jpeg_quality = 90);
 

@@ -107,11 +107,16 @@ void Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
     const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
     sums.resize(std::size_t(width) * height, glm::vec3(0));
 
+    // Sample s of a pixel filters textures over 1/(s+1) of its area: n samples spread evenly
+    // cover the pixel in cells of about that size, so the average of many samples converges to
+    // the box filter over the pixel instead of blurring the first sample's mip level once more.
+    std::vector<Frame> sample_frames(std::size_t(std::max(0, samples)), frame);
+    for (int k = 0; k < samples; ++k) sample_frames[k].footprint = frame.footprint / std::sqrt(float(first_sample + k + 1));
     ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
         int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
         for (int by = y0; by < std::min(y0 + kTileSize, height); by += kPacketSide)
             for (int bx = x0; bx < std::min(x0 + kTileSize, width); bx += kPacketSide)
-                for (int s = first_sample; s < first_sample + samples; ++s) trace_packet(frame, bx, by, s, sums);
+                for (int k = 0; k < samples; ++k) trace_packet(sample_frames[k], bx, by, first_sample + k, sums);
     });
 }
 

@@ -1,0 +1,400 @@
+#include "bench/accuracy.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/bench.h"
+#include "bench/svg_plot.h"
+#include "encode/jpeg.h"
+#include "image/compare.h"
+#include "render/reference.h"
+#include "render/renderer.h"
+#include "scene/load.h"
+
+namespace bolyai {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One point of the sweep: the server's defaults with one knob turned.
+struct Setting {
+    enum class Kind {
+        Frame,       // Renderer::render, then the JPEG: what the server sends while the view moves
+        Scalar,      // the reference renderer at the interactive limits, in float or double
+        Refinement,  // the server's refinement, one sample per step, sent at powers of two
+    };
+    std::string knob, label;
+    double value = 0;
+    Kind kind = Kind::Frame;
+    RenderSettings render;  // width, height and shading are the view's
+    int jpeg_quality = 80;
+    Precision precision = Precision::Float;
+    int samples = 1;        // Refinement: the step whose image is measured
+};
+
+std::vector<Setting> sweep_settings(const AccuracyOptions& options) {
+    Setting defaults{"default", "default", 0, Setting::Kind::Frame, {}, options.jpeg_quality};
+    std::vector<Setting> settings{defaults};
+    auto add = [&](std::string knob, std::string label, double value, auto&& turn) {
+        Setting s = defaults;
+        s.knob = std::move(knob), s.label = std::move(label), s.value = value;
+        turn(s);
+        settings.push_back(std::move(s));
+    };
+    for (double scale : {0.5, 0.75})
+        add("resolution_scale", "scale " + std::to_string(scale).substr(0, 4), scale, [&](Setting& s) { s.render.resolution_scale = scale; });
+    for (int spp : {2, 4, 8, 16})
+        add("samples_per_pixel", std::to_string(spp) + " spp", spp, [&](Setting& s) { s.render.samples_per_pixel = spp; });
+    for (int depth : {2, 4, 8, 32, 64, 256})
+        add("crossing_limit", std::to_string(depth) + " crossings", depth, [&](Setting& s) { s.render.max_portal_depth = depth; });
+    for (Precision precision : {Precision::Float, Precision::Double}) {
+        bool is_double = precision == Precision::Double;
+        add("transport", is_double ? "scalar double" : "scalar float", is_double ? 64 : 32, [&](Setting& s) {
+            s.kind = Setting::Kind::Scalar;
+            s.precision = precision;
+        });
+    }
+    for (int quality : {50, 70, 90, 95})
+        add("jpeg_quality", "JPEG " + std::to_string(quality), quality, [&](Setting& s) { s.jpeg_quality = quality; });
+    for (int step = 2; step < options.refine_samples; step *= 2)
+        add("refinement", "refined " + std::to_string(step), step, [&](Setting& s) {
+            s.kind = Setting::Kind::Refinement;
+            s.samples = step;
+        });
+    add("refinement", "refined " + std::to_string(options.refine_samples), options.refine_samples, [&](Setting& s) {
+        s.kind = Setting::Kind::Refinement;
+        s.samples = options.refine_samples;
+    });
+    // The same samples at higher JPEG qualities (rendered at once: the image is the refined one):
+    // what the last frame would need to be sent at to keep what refinement gained.
+    for (int quality : {90, 95})
+        add("converged_jpeg_quality", std::to_string(options.refine_samples) + " spp, JPEG " + std::to_string(quality), quality,
+            [&](Setting& s) {
+                s.render.samples_per_pixel = options.refine_samples;
+                s.jpeg_quality = quality;
+            });
+    return settings;
+}
+
+struct View {
+    std::string scene_path, name;
+    Camera camera;
+    Shading shading = Shading::Phong;
+};
+
+struct Shown {
+    Image8 rendered;                 // before encoding
+    std::vector<std::uint8_t> jpeg;  // what a viewer receives
+};
+
+// Renders and encodes one image under the setting.
+Shown run_setting(const Setting& setting, const Renderer& renderer, const View& view, const AccuracyOptions& options,
+                  JpegEncoder& encoder) {
+    RenderSettings render = setting.render;
+    render.width = options.width, render.height = options.height, render.shading = view.shading;
+    Shown shown;
+    std::vector<std::uint8_t>& jpeg = shown.jpeg;
+    switch (setting.kind) {
+        case Setting::Kind::Frame:
+            shown.rendered = renderer.render(view.camera, render);
+            encoder.encode(shown.rendered, setting.jpeg_quality, jpeg);
+            break;
+        case Setting::Kind::Scalar: {
+            ReferenceSettings scalar;
+            scalar.width = render.width, scalar.height = render.height, scalar.shading = render.shading;
+            scalar.samples_per_pixel = 1;
+            scalar.max_portal_depth = renderer.shading().scene.max_portal_depth;
+            scalar.precision = setting.precision;
+            scalar.exact_textures = false;
+            shown.rendered = ReferenceRenderer(renderer).render(view.camera, scalar);
+            encoder.encode(shown.rendered, setting.jpeg_quality, jpeg);
+            break;
+        }
+        case Setting::Kind::Refinement: {
+            std::vector<glm::vec3> sums;
+            for (int total = 1; total <= setting.samples; ++total) {
+                renderer.accumulate(view.camera, render, {}, total - 1, 1, sums);
+                shown.rendered = resolve(sums, total, render);
+                // As net/server.cpp does: every step is resolved, powers of two and the last are sent.
+                if ((total & (total - 1)) == 0 || total == setting.samples) {
+                    jpeg.clear();
+                    encoder.encode(shown.rendered, setting.jpeg_quality, jpeg);
+                }
+            }
+            break;
+        }
+    }
+    return shown;
+}
+
+// FNV-1a: the cache key of a reference. Not cryptographic; it only tells stale files apart.
+std::uint64_t fnv1a(std::string_view bytes, std::uint64_t hash = 1469598103934665603ull) {
+    for (unsigned char c : bytes) hash = (hash ^ c) * 1099511628211ull;
+    return hash;
+}
+
+// The reference of a view, from the cache when the scene file, the view, the settings and the
+// executable that rendered it are all unchanged.
+Expected<Image8> reference_image(const Renderer& renderer, const View& view, const AccuracyOptions& options) {
+    std::ifstream scene_file(view.scene_path, std::ios::binary);
+    std::string key((std::istreambuf_iterator<char>(scene_file)), std::istreambuf_iterator<char>());
+    const glm::dvec3 p = view.camera.position;
+    const glm::dquat q = view.camera.orientation;
+    char settings[256];
+    std::snprintf(settings, sizeof settings, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d %d", p.x, p.y, p.z, q.w,
+                  q.x, q.y, q.z, options.width, options.height, options.reference_samples, int(view.shading));
+    key += settings;
+    std::error_code error;
+    auto built = std::filesystem::last_write_time(std::filesystem::read_symlink("/proc/self/exe", error), error);
+    key += std::to_string(built.time_since_epoch().count());
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(key)));
+    const std::string stem = std::filesystem::path(view.scene_path).stem().string() + "-" + view.name;
+    const auto path = options.cache / (stem + "-" + std::to_string(options.width) + "x" + std::to_string(options.height) + "-" +
+                                       std::to_string(options.reference_samples) + "spp-" + hash + ".png");
+    if (std::filesystem::exists(path)) return read_image(path);
+
+    ReferenceSettings reference;
+    reference.width = options.width, reference.height = options.height, reference.shading = view.shading;
+    reference.samples_per_pixel = options.reference_samples;
+    auto start = Clock::now();
+    reference.progress = [&](int done, int rows) {
+        if (done % std::max(1, rows / 10) != 0 && done != rows) return;
+        std::fprintf(stderr, "\rreference %s: %3d%%", stem.c_str(), 100 * done / rows);
+        std::fflush(stderr);
+    };
+    Image8 image = ReferenceRenderer(renderer).render(view.camera, reference);
+    std::fprintf(stderr, " (%.1f s)\n", std::chrono::duration<double>(Clock::now() - start).count());
+    std::filesystem::create_directories(options.cache);
+    if (auto written = write_image(path, image); !written) return Error{written.error()};
+    return image;
+}
+
+Expected<std::vector<View>> read_views(const AccuracyOptions& options) {
+    std::ifstream file(options.views);
+    if (!file) return Error{options.views.string() + ": cannot open the views"};
+    nlohmann::json spec = nlohmann::json::parse(file, nullptr, false);
+    if (spec.is_discarded() || !spec.contains("views")) return Error{options.views.string() + ": expected {\"views\": [...]}"};
+    std::vector<View> views;
+    for (const auto& v : spec["views"]) {
+        View view;
+        view.scene_path = v["scene"].get<std::string>();
+        view.name = v["view"].get<std::string>();
+        if (!options.only.empty() && std::filesystem::path(view.scene_path).stem() != options.only) continue;
+        const auto& pose = v["pose"];
+        view.camera.position = {pose[0].get<double>(), pose[1].get<double>(), pose[2].get<double>()};
+        view.camera.orientation = orientation_from_yaw_pitch(pose[3].get<double>(), pose[4].get<double>());
+        view.shading = v.value("shading", "phong") == "lambert" ? Shading::Lambert : Shading::Phong;
+        views.push_back(std::move(view));
+    }
+    if (views.empty()) return Error{"no views" + (options.only.empty() ? std::string() : " of scene '" + options.only + "'")};
+    return views;
+}
+
+double mse_of(double psnr_db) { return std::isinf(psnr_db) ? 0 : 255.0 * 255.0 / std::pow(10.0, psnr_db / 10); }
+double psnr_of(double mse) { return mse == 0 ? std::numeric_limits<double>::infinity() : 10 * std::log10(255.0 * 255.0 / mse); }
+
+// nlohmann writes infinity as null; a PSNR of identical images is better said as a large number.
+double finite_db(double psnr_db) { return std::min(psnr_db, 999.0); }
+
+}  // namespace
+
+std::vector<bool> pareto_front(std::span<const TradeOff> points) {
+    std::vector<bool> front(points.size(), true);
+    for (std::size_t i = 0; i < points.size(); ++i)
+        for (std::size_t j = 0; j < points.size() && front[i]; ++j) {
+            const TradeOff &p = points[i], &q = points[j];
+            bool as_good = q.time_ms <= p.time_ms && q.psnr_db >= p.psnr_db;
+            bool better = q.time_ms < p.time_ms || q.psnr_db > p.psnr_db;
+            if (j != i && as_good && better) front[i] = false;
+        }
+    return front;
+}
+
+std::vector<std::size_t> faster_and_as_accurate(const TradeOff& point, std::span<const TradeOff> points, double slack) {
+    std::vector<std::size_t> found;
+    for (std::size_t j = 0; j < points.size(); ++j)
+        if (points[j].time_ms * (1 + slack) <= point.time_ms && points[j].psnr_db >= point.psnr_db) found.push_back(j);
+    return found;
+}
+
+int run_accuracy_bench(const AccuracyOptions& options) {
+    auto views = read_views(options);
+    if (!views) {
+        std::fprintf(stderr, "%s\n", views.error().c_str());
+        return 1;
+    }
+    // Views grouped by scene, in the order the file lists them.
+    std::vector<std::string> scene_order;
+    std::map<std::string, std::vector<View>> by_scene;
+    for (View& view : views.value()) {
+        if (!by_scene.contains(view.scene_path)) scene_order.push_back(view.scene_path);
+        by_scene[view.scene_path].push_back(std::move(view));
+    }
+    const std::vector<Setting> settings = sweep_settings(options);
+    constexpr double kFrontSlack = 0.05;  // the issue's "on the front or within 5% of it"
+    constexpr double kConvergedMinPsnr = 40;
+    JpegEncoder encoder;
+    nlohmann::json scenes_json = nlohmann::json::array();
+    bool all_converged = true;
+    std::filesystem::create_directories(options.plots);
+
+    for (const std::string& scene_path : scene_order) {
+        auto scene = load_scene(scene_path);
+        if (!scene) {
+            std::fprintf(stderr, "%s\n", scene.error().c_str());
+            return 1;
+        }
+        Renderer renderer(scene.value());
+        std::vector<View>& scene_views = by_scene[scene_path];
+        std::vector<Image8> references;
+        for (View& view : scene_views) {
+            view.camera.fov_deg = scene->fov_deg;
+            auto reference = reference_image(renderer, view, options);
+            if (!reference) {
+                std::fprintf(stderr, "%s\n", reference.error().c_str());
+                return 1;
+            }
+            references.push_back(std::move(reference.value()));
+        }
+        // Round-robin: every setting once per view per repetition, so the shared machine's noise
+        // falls on all settings alike; the median per view is kept.
+        const std::size_t n = settings.size(), v = scene_views.size();
+        std::vector<std::vector<double>> times(n * v);
+        std::vector<ImageDifference> errors(n * v), render_errors(n * v);
+        for (int rep = 0; rep < options.repetitions; ++rep)
+            for (std::size_t k = 0; k < v; ++k)
+                for (std::size_t s = 0; s < n; ++s) {
+                    auto start = Clock::now();
+                    Shown shown = run_setting(settings[s], renderer, scene_views[k], options, encoder);
+                    times[s * v + k].push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+                    if (rep > 0) continue;  // renders are deterministic: the error is measured once
+                    auto decoded = decode_image(shown.jpeg);
+                    auto difference = decoded ? compare_images(decoded.value(), references[k]) : Expected<ImageDifference>(Error{decoded.error()});
+                    auto render_difference = compare_images(shown.rendered, references[k]);
+                    if (!difference || !render_difference) {
+                        std::fprintf(stderr, "%s %s: %s\n", scene_path.c_str(), settings[s].label.c_str(),
+                                     (!difference ? difference : render_difference).error().c_str());
+                        return 1;
+                    }
+                    errors[s * v + k] = difference.value();
+                    render_errors[s * v + k] = render_difference.value();
+                }
+
+        const std::string id = std::filesystem::path(scene_path).stem().string();
+        std::vector<TradeOff> points(n);
+        std::vector<double> bad(n), render_psnr(n);
+        for (std::size_t s = 0; s < n; ++s) {
+            double time = 0, mse = 0, render_mse = 0;
+            for (std::size_t k = 0; k < v; ++k) {
+                time += median(times[s * v + k]);
+                mse += mse_of(errors[s * v + k].psnr_db);
+                render_mse += mse_of(render_errors[s * v + k].psnr_db);
+                bad[s] += errors[s * v + k].bad_pixel_fraction;
+            }
+            // Over the views: the mean time, the PSNR of the mean squared error, the mean bad fraction.
+            points[s] = {time / double(v), psnr_of(mse / double(v))};
+            render_psnr[s] = psnr_of(render_mse / double(v));
+            bad[s] /= double(v);
+        }
+        std::vector<bool> front = pareto_front(points);
+        std::vector<std::size_t> beaters = faster_and_as_accurate(points[0], points, kFrontSlack);
+        // What the server sends last: refined to --refine-samples at its own JPEG quality.
+        std::size_t converged = 0;
+        for (std::size_t s = 0; s < n; ++s)
+            if (settings[s].kind == Setting::Kind::Refinement && settings[s].samples == options.refine_samples &&
+                settings[s].jpeg_quality == options.jpeg_quality)
+                converged = s;
+        double converged_min = std::numeric_limits<double>::infinity(), converged_render_min = converged_min;
+        for (std::size_t k = 0; k < v; ++k) {
+            converged_min = std::min(converged_min, errors[converged * v + k].psnr_db);
+            converged_render_min = std::min(converged_render_min, render_errors[converged * v + k].psnr_db);
+        }
+        all_converged = all_converged && converged_min >= kConvergedMinPsnr;
+
+        std::printf("%s (%zu views)\n  %-22s %10s %9s %8s %12s %s\n", id.c_str(), v, "setting", "time", "PSNR", "bad",
+                    "unencoded", "front");
+        nlohmann::json settings_json = nlohmann::json::array();
+        ScatterPlot plot{id + ": time per image against error (" + std::to_string(options.width) + "x" +
+                             std::to_string(options.height) + ", " + std::to_string(v) + " views)",
+                         "time per image, ms (log scale; refinement: until that image)", "PSNR against the reference, dB",
+                         {}};
+        for (std::size_t s = 0; s < n; ++s) {
+            std::printf("  %-22s %8.2fms %7.2fdB %8.5f %10.2fdB %s\n", settings[s].label.c_str(), points[s].time_ms,
+                        points[s].psnr_db, bad[s], render_psnr[s], front[s] ? "*" : "");
+            nlohmann::json per_view = nlohmann::json::array();
+            for (std::size_t k = 0; k < v; ++k)
+                per_view.push_back({{"view", scene_views[k].name},
+                                    {"time_ms_median", median(times[s * v + k])},
+                                    {"psnr_db", finite_db(errors[s * v + k].psnr_db)},
+                                    {"bad_fraction", errors[s * v + k].bad_pixel_fraction},
+                                    {"unencoded_psnr_db", finite_db(render_errors[s * v + k].psnr_db)}});
+            settings_json.push_back({{"knob", settings[s].knob},
+                                     {"value", settings[s].value},
+                                     {"label", settings[s].label},
+                                     {"time_ms", points[s].time_ms},
+                                     {"psnr_db", finite_db(points[s].psnr_db)},
+                                     {"bad_fraction", bad[s]},
+                                     {"unencoded_psnr_db", finite_db(render_psnr[s])},
+                                     {"on_front", bool(front[s])},
+                                     {"views", per_view}});
+            plot.points.push_back({points[s].time_ms, points[s].psnr_db, settings[s].label, front[s], s == 0});
+        }
+        nlohmann::json beaten_by = nlohmann::json::array();
+        for (std::size_t b : beaters) beaten_by.push_back(settings[b].label);
+        std::printf("  default %s; converged (%d samples, JPEG %d) at least %.2f dB in every view%s (unencoded %.2f dB)\n\n",
+                    front[0] ? "on the front" : beaters.empty() ? "within 5%% of the front" : "OFF the front",
+                    options.refine_samples, options.jpeg_quality, converged_min,
+                    converged_min >= kConvergedMinPsnr ? "" : ", BELOW 40 dB", converged_render_min);
+        std::fflush(stdout);
+        scenes_json.push_back({{"scene", id},
+                               {"views", [&] {
+                                    nlohmann::json names = nlohmann::json::array();
+                                    for (const View& view : scene_views) names.push_back(view.name);
+                                    return names;
+                                }()},
+                               {"settings", settings_json},
+                               {"default_on_front", bool(front[0])},
+                               {"default_within_5_percent", beaters.empty()},
+                               {"default_beaten_by", beaten_by},
+                               {"converged_min_psnr_db", finite_db(converged_min)},
+                               {"converged_unencoded_min_psnr_db", finite_db(converged_render_min)},
+                               {"converged_at_least_40_db", converged_min >= kConvergedMinPsnr}});
+        std::ofstream(options.plots / (id + ".svg")) << svg_scatter(plot);
+    }
+    nlohmann::json report = {
+        {"date", utc_timestamp()},
+        {"machine", machine_description()},
+        {"command", "make bench-accuracy"},
+        {"size", {options.width, options.height}},
+        {"reference",
+         {{"samples_per_pixel", options.reference_samples},
+          {"max_portal_depth", ReferenceSettings{}.max_portal_depth},
+          {"transport", "double"},
+          {"textures", "finest level, bilinear, box-filtered by the jittered samples"}}},
+        {"defaults",
+         {{"resolution_scale", 1}, {"samples_per_pixel", 1}, {"crossing_limit", "the scene's (16)"}, {"transport", "float, packets"},
+          {"jpeg_quality", options.jpeg_quality}, {"refine_samples", options.refine_samples}}},
+        {"repetitions", options.repetitions},
+        {"time", "per image: render (and resolve) plus JPEG encoding, median of the interleaved repetitions per view, "
+                 "mean over the views; refinement: every step up to that image"},
+        {"error", "decoded JPEG against the reference PNG: PSNR of the mean squared error over the views, mean bad-pixel "
+                  "fraction (largest channel off by more than 8/255); unencoded: the rendered image before JPEG"},
+        {"front_rule", "on the front: no setting is as fast and as accurate and better in one; within 5%: no setting "
+                       "takes at most 1/1.05 of the time with at least the PSNR"},
+        {"all_converged_at_least_40_db", all_converged},
+        {"scenes", scenes_json}};
+    if (!options.out.parent_path().empty()) std::filesystem::create_directories(options.out.parent_path());
+    std::ofstream(options.out) << report.dump(2) << "\n";
+    std::printf("wrote %s and %s/*.svg\n", options.out.c_str(), options.plots.c_str());
+    return 0;
+}
+
+}  // namespace bolyai
