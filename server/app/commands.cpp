@@ -345,6 +345,7 @@ void add_bench_accuracy(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--repetitions", options->repetitions, "Timed runs of every setting")->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_option("--scene", options->only, "One scene (file stem) only");
+    cmd->add_flag("--fresh", options->fresh, "Render the references again even if cached");
     cmd->callback([options, size] {
         if (!parse_size(*size, options->width, options->height)) {
             std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", size->c_str());

@@ -72,14 +72,6 @@ std::vector<Setting> sweep_settings(const AccuracyOptions& options) {
         s.kind = Setting::Kind::Refinement;
         s.samples = options.refine_samples;
     });
-    // The same samples at higher JPEG qualities (rendered at once: the image is the refined one):
-    // what the last frame would need to be sent at to keep what refinement gained.
-    for (int quality : {90, 95})
-        add("converged_jpeg_quality", std::to_string(options.refine_samples) + " spp, JPEG " + std::to_string(quality), quality,
-            [&](Setting& s) {
-                s.render.samples_per_pixel = options.refine_samples;
-                s.jpeg_quality = quality;
-            });
     return settings;
 }
 
@@ -140,8 +132,11 @@ std::uint64_t fnv1a(std::string_view bytes, std::uint64_t hash = 146959810393466
     return hash;
 }
 
-// The reference of a view, from the cache when the scene file, the view, the settings and the
-// executable that rendered it are all unchanged.
+// Part of every cache key: raise it when a change to the reference renderer, the light paths or
+// the shading law changes what references show, so that cached ones are rendered again.
+constexpr int kReferenceRevision = 1;
+
+// The reference of a view, from the cache when the scene file, the view and the settings are unchanged.
 Expected<Image8> reference_image(const Renderer& renderer, const View& view, const AccuracyOptions& options) {
     std::ifstream scene_file(view.scene_path, std::ios::binary);
     std::string key((std::istreambuf_iterator<char>(scene_file)), std::istreambuf_iterator<char>());
@@ -151,15 +146,13 @@ Expected<Image8> reference_image(const Renderer& renderer, const View& view, con
     std::snprintf(settings, sizeof settings, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d %d", p.x, p.y, p.z, q.w,
                   q.x, q.y, q.z, options.width, options.height, options.reference_samples, int(view.shading));
     key += settings;
-    std::error_code error;
-    auto built = std::filesystem::last_write_time(std::filesystem::read_symlink("/proc/self/exe", error), error);
-    key += std::to_string(built.time_since_epoch().count());
+    key += " revision " + std::to_string(kReferenceRevision);
     char hash[17];
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(key)));
     const std::string stem = std::filesystem::path(view.scene_path).stem().string() + "-" + view.name;
     const auto path = options.cache / (stem + "-" + std::to_string(options.width) + "x" + std::to_string(options.height) + "-" +
                                        std::to_string(options.reference_samples) + "spp-" + hash + ".png");
-    if (std::filesystem::exists(path)) return read_image(path);
+    if (!options.fresh && std::filesystem::exists(path)) return read_image(path);
 
     ReferenceSettings reference;
     reference.width = options.width, reference.height = options.height, reference.shading = view.shading;
@@ -203,6 +196,13 @@ double psnr_of(double mse) { return mse == 0 ? std::numeric_limits<double>::infi
 
 // nlohmann writes infinity as null; a PSNR of identical images is better said as a large number.
 double finite_db(double psnr_db) { return std::min(psnr_db, 999.0); }
+
+// What the server sends last: refined to --refine-samples at its own JPEG quality.
+std::size_t converged_setting(const std::vector<Setting>& settings, const AccuracyOptions& options) {
+    for (std::size_t s = 0; s < settings.size(); ++s)
+        if (settings[s].kind == Setting::Kind::Refinement && settings[s].samples == options.refine_samples) return s;
+    return 0;
+}
 
 }  // namespace
 
@@ -269,6 +269,9 @@ int run_accuracy_bench(const AccuracyOptions& options) {
         const std::size_t n = settings.size(), v = scene_views.size();
         std::vector<std::vector<double>> times(n * v);
         std::vector<ImageDifference> errors(n * v), render_errors(n * v);
+        std::vector<std::uint64_t> jpeg_hashes(n * v);
+        std::vector<double> jpeg_kb(n * v);
+        std::vector<Image8> converged_images(v);
         for (int rep = 0; rep < options.repetitions; ++rep)
             for (std::size_t k = 0; k < v; ++k)
                 for (std::size_t s = 0; s < n; ++s) {
@@ -286,6 +289,9 @@ int run_accuracy_bench(const AccuracyOptions& options) {
                     }
                     errors[s * v + k] = difference.value();
                     render_errors[s * v + k] = render_difference.value();
+                    jpeg_hashes[s * v + k] = fnv1a({reinterpret_cast<const char*>(shown.jpeg.data()), shown.jpeg.size()});
+                    jpeg_kb[s * v + k] = double(shown.jpeg.size()) / 1024;
+                    if (s == converged_setting(settings, options)) converged_images[k] = std::move(shown.rendered);
                 }
 
         const std::string id = std::filesystem::path(scene_path).stem().string();
@@ -304,31 +310,55 @@ int run_accuracy_bench(const AccuracyOptions& options) {
             render_psnr[s] = psnr_of(render_mse / double(v));
             bad[s] /= double(v);
         }
-        std::vector<bool> front = pareto_front(points);
-        std::vector<std::size_t> beaters = faster_and_as_accurate(points[0], points, kFrontSlack);
-        // What the server sends last: refined to --refine-samples at its own JPEG quality.
-        std::size_t converged = 0;
-        for (std::size_t s = 0; s < n; ++s)
-            if (settings[s].kind == Setting::Kind::Refinement && settings[s].samples == options.refine_samples &&
-                settings[s].jpeg_quality == options.jpeg_quality)
-                converged = s;
+        // A setting that sends the very bytes the default sends (a crossing limit no path reaches)
+        // is the default itself: its time differs only by noise, so it is left out of the front.
+        std::vector<bool> twin(n, false);
+        std::vector<TradeOff> distinct;
+        std::vector<std::size_t> distinct_index;
+        for (std::size_t s = 0; s < n; ++s) {
+            twin[s] = s > 0;
+            for (std::size_t k = 0; k < v; ++k) twin[s] = twin[s] && jpeg_hashes[s * v + k] == jpeg_hashes[k];
+            if (twin[s]) continue;
+            distinct.push_back(points[s]);
+            distinct_index.push_back(s);
+        }
+        std::vector<bool> front(n, false);
+        std::vector<bool> distinct_front = pareto_front(distinct);
+        for (std::size_t d = 0; d < distinct.size(); ++d) front[distinct_index[d]] = distinct_front[d];
+        std::vector<std::size_t> beaters;
+        for (std::size_t d : faster_and_as_accurate(points[0], distinct, kFrontSlack)) beaters.push_back(distinct_index[d]);
+        const std::size_t converged = converged_setting(settings, options);
         double converged_min = std::numeric_limits<double>::infinity(), converged_render_min = converged_min;
         for (std::size_t k = 0; k < v; ++k) {
             converged_min = std::min(converged_min, errors[converged * v + k].psnr_db);
             converged_render_min = std::min(converged_render_min, render_errors[converged * v + k].psnr_db);
         }
         all_converged = all_converged && converged_min >= kConvergedMinPsnr;
+        // The converged images sent at higher JPEG qualities: what the last frame would need.
+        nlohmann::json converged_by_quality = nlohmann::json::object();
+        for (int quality : {options.jpeg_quality, 90, 95, 100}) {
+            double worst = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k < v; ++k) {
+                std::vector<std::uint8_t> jpeg;
+                encoder.encode(converged_images[k], quality, jpeg);
+                auto decoded = decode_image(jpeg);
+                auto difference = decoded ? compare_images(decoded.value(), references[k]) : Expected<ImageDifference>(Error{decoded.error()});
+                if (difference) worst = std::min(worst, difference->psnr_db);
+            }
+            converged_by_quality[std::to_string(quality)] = finite_db(worst);
+        }
 
-        std::printf("%s (%zu views)\n  %-22s %10s %9s %8s %12s %s\n", id.c_str(), v, "setting", "time", "PSNR", "bad",
-                    "unencoded", "front");
+        std::printf("%s (%zu views)\n  %-16s %10s %9s %8s %12s %7s %s\n", id.c_str(), v, "setting", "time", "PSNR", "bad",
+                    "unencoded", "kB", "front");
         nlohmann::json settings_json = nlohmann::json::array();
         ScatterPlot plot{id + ": time per image against error (" + std::to_string(options.width) + "x" +
                              std::to_string(options.height) + ", " + std::to_string(v) + " views)",
                          "time per image, ms (log scale; refinement: until that image)", "PSNR against the reference, dB",
                          {}};
         for (std::size_t s = 0; s < n; ++s) {
-            std::printf("  %-22s %8.2fms %7.2fdB %8.5f %10.2fdB %s\n", settings[s].label.c_str(), points[s].time_ms,
-                        points[s].psnr_db, bad[s], render_psnr[s], front[s] ? "*" : "");
+            std::vector<double> kb(jpeg_kb.begin() + std::ptrdiff_t(s * v), jpeg_kb.begin() + std::ptrdiff_t(s * v + v));
+            std::printf("  %-16s %8.2fms %7.2fdB %8.5f %10.2fdB %7.1f %s\n", settings[s].label.c_str(), points[s].time_ms,
+                        points[s].psnr_db, bad[s], render_psnr[s], median(kb), front[s] ? "*" : twin[s] ? "= default" : "");
             nlohmann::json per_view = nlohmann::json::array();
             for (std::size_t k = 0; k < v; ++k)
                 per_view.push_back({{"view", scene_views[k].name},
@@ -343,9 +373,11 @@ int run_accuracy_bench(const AccuracyOptions& options) {
                                      {"psnr_db", finite_db(points[s].psnr_db)},
                                      {"bad_fraction", bad[s]},
                                      {"unencoded_psnr_db", finite_db(render_psnr[s])},
+                                     {"jpeg_kb_median", median(kb)},
                                      {"on_front", bool(front[s])},
+                                     {"same_image_as_default", bool(twin[s])},
                                      {"views", per_view}});
-            plot.points.push_back({points[s].time_ms, points[s].psnr_db, settings[s].label, front[s], s == 0});
+            if (!twin[s]) plot.points.push_back({points[s].time_ms, points[s].psnr_db, settings[s].label, front[s], s == 0});
         }
         nlohmann::json beaten_by = nlohmann::json::array();
         for (std::size_t b : beaters) beaten_by.push_back(settings[b].label);
@@ -366,6 +398,7 @@ int run_accuracy_bench(const AccuracyOptions& options) {
                                {"default_beaten_by", beaten_by},
                                {"converged_min_psnr_db", finite_db(converged_min)},
                                {"converged_unencoded_min_psnr_db", finite_db(converged_render_min)},
+                               {"converged_min_psnr_db_by_jpeg_quality", converged_by_quality},
                                {"converged_at_least_40_db", converged_min >= kConvergedMinPsnr}});
         std::ofstream(options.plots / (id + ".svg")) << svg_scatter(plot);
     }
@@ -388,7 +421,8 @@ int run_accuracy_bench(const AccuracyOptions& options) {
         {"error", "decoded JPEG against the reference PNG: PSNR of the mean squared error over the views, mean bad-pixel "
                   "fraction (largest channel off by more than 8/255); unencoded: the rendered image before JPEG"},
         {"front_rule", "on the front: no setting is as fast and as accurate and better in one; within 5%: no setting "
-                       "takes at most 1/1.05 of the time with at least the PSNR"},
+                       "takes at most 1/1.05 of the time with at least the PSNR. Settings that send the default's very "
+                       "bytes in every view (same_image_as_default) are the default and take no part"},
         {"all_converged_at_least_40_db", all_converged},
         {"scenes", scenes_json}};
     if (!options.out.parent_path().empty()) std::filesystem::create_directories(options.out.parent_path());

@@ -28,6 +28,7 @@ struct AccuracyOptions {
     int jpeg_quality = ServerConfig{}.jpeg_quality;             // the server's defaults
     int refine_samples = ServerConfig{}.refine_samples;
     std::string only;                                           // one scene (file stem), or empty: all
+    bool fresh = false;                                         // render references again even if cached
 };
 
 int run_accuracy_bench(const AccuracyOptions& options);

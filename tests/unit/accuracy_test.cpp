@@ -168,20 +168,31 @@ TEST(AccuracyBench, TinySweepWritesAConsistentReport) {
     EXPECT_EQ(scene["scene"], "2-simple-portal");
     std::map<std::string, nlohmann::json> by_label;
     std::set<std::string> knobs;
-    std::vector<TradeOff> points;
+    std::vector<TradeOff> distinct;
+    std::vector<bool> distinct_on_front;
     for (const auto& s : scene["settings"]) {
         by_label[s["label"]] = s;
         knobs.insert(s["knob"].get<std::string>());
-        points.push_back({s["time_ms"], s["psnr_db"]});
+        if (s["same_image_as_default"].get<bool>()) {
+            EXPECT_FALSE(s["on_front"].get<bool>());
+            EXPECT_EQ(s["psnr_db"], scene["settings"][0]["psnr_db"]);
+            continue;
+        }
+        distinct.push_back({s["time_ms"], s["psnr_db"]});
+        distinct_on_front.push_back(s["on_front"]);
     }
     for (const char* knob : {"default", "resolution_scale", "samples_per_pixel", "crossing_limit", "transport",
                              "jpeg_quality", "refinement"})
         EXPECT_TRUE(knobs.contains(knob)) << knob;
     EXPECT_EQ(scene["settings"][0]["label"], "default");
     // The report's front is the front of its own numbers, and the default's verdict follows from it.
-    std::vector<bool> front = pareto_front(points);
-    for (std::size_t s = 0; s < points.size(); ++s) EXPECT_EQ(scene["settings"][s]["on_front"].get<bool>(), front[s]);
-    EXPECT_EQ(scene["default_within_5_percent"].get<bool>(), faster_and_as_accurate(points[0], points, 0.05).empty());
+    EXPECT_EQ(pareto_front(distinct), distinct_on_front);
+    EXPECT_EQ(scene["default_within_5_percent"].get<bool>(), faster_and_as_accurate(distinct[0], distinct, 0.05).empty());
+    // Scene 2 has one portal: a limit of 2 crossings or more changes nothing a path meets.
+    EXPECT_TRUE(by_label["2 crossings"]["same_image_as_default"].get<bool>());
+    EXPECT_TRUE(by_label["256 crossings"]["same_image_as_default"].get<bool>());
+    EXPECT_FALSE(by_label["JPEG 90"]["same_image_as_default"].get<bool>());
+    EXPECT_GE(scene["converged_min_psnr_db_by_jpeg_quality"]["95"].get<double>(), scene["converged_min_psnr_db"].get<double>());
     // Refinement adds the same samples a one-shot render takes: the same image before encoding.
     EXPECT_EQ(by_label["refined 16"]["unencoded_psnr_db"], by_label["16 spp"]["unencoded_psnr_db"]);
     // The scalar float path at the interactive limits renders what the packets render.
