@@ -1,5 +1,6 @@
 #include "space/ray_path.h"
 
+#include <algorithm>
 #include <limits>
 #include <optional>
 
@@ -99,6 +100,17 @@ Vec3<T> BasicLightPath<T>::velocity_in(int region) const {
 }
 
 template <typename T>
+void BasicLightPath<T>::cover(T world_length) {
+    T intended = world_length / glm::length(velocity_);
+    end_.intended_distance += intended;
+    // The footprint grows with the shorter of the two lengths. Rays a pixel apart part across a
+    // warped region's axis by the intended length and along it by the world one; an isotropic
+    // footprint cannot be both, and the smaller one errs towards aliasing, which more samples per
+    // pixel average away, rather than towards blur, which none undo.
+    apparent_ += std::min(world_length, intended) / scale_;
+}
+
+template <typename T>
 void BasicLightPath<T>::finish(PathEndKind kind) {
     end_.kind = kind;
     end_.direction = glm::normalize(velocity_);
@@ -112,9 +124,7 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
     T surface_t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<T>::infinity() : T(t);
     if (auto avatar = nearest_avatar(avatars_, Segment<T>{from_, origin_, velocity_}, surface_t)) {
         Vec3<T> point = origin_ + velocity_ * avatar->t;
-        T length = glm::length(point - from_);
-        apparent_ += length / scale_;
-        end_.intended_distance += length / glm::length(velocity_);
+        cover(glm::length(point - from_));
         end_.avatar = avatar->index;
         end_.position = point;
         end_.normal = glm::normalize(point - Vec3<T>(avatars_[avatar->index].centre));
@@ -125,9 +135,7 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
     const Surface& surface = rays_->surface(geometry);
     const Vec3<T> point = hit_point<T>(surface, primitive, u, v);
     // Measured from the surface left, not the offset origin, so offsets do not add up.
-    T length = glm::length(point - from_);
-    apparent_ += length / scale_;
-    end_.intended_distance += length / glm::length(velocity_);
+    cover(glm::length(point - from_));
     const glm::vec3 normal = surface.normals[primitive];
     if (surface.kind == SurfaceKind::Object) {
         end_.position = point;

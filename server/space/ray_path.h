@@ -43,8 +43,9 @@ struct BasicPathEnd {
     int avatar = -1;          // Avatar: which one
     Vec3<T> normal{0};        // Avatar: the sphere's outward normal at the hit
     float u = 0, v = 0;       // barycentrics of the hit, as Embree found them
-    // Distance as it appears to the viewer: world length of each segment divided by the ray's
-    // scale on it, times the final scale, gives the world size of a pixel's footprint.
+    // Distance as it appears to the viewer: the length of each segment (in a warped region the
+    // shorter of its world and intended lengths) divided by the ray's scale on it; times the
+    // final scale, it gives the world size of a pixel's footprint.
     T apparent_distance = 0;
     T scale = 1;
     // Sum of the segments' lengths in intended units (inside a warped region a unit of intended
@@ -92,6 +93,7 @@ public:
 
 private:
     Vec3<T> velocity_in(int region) const;
+    void cover(T world_length);  // the segment just travelled, from from_
     void finish(PathEndKind kind);
 
     const Scene* scene_ = nullptr;
