@@ -6,7 +6,9 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <optional>
+#include <random>
 
 #include <nlohmann/json.hpp>
 
@@ -265,16 +267,22 @@ int run_accuracy_bench(const AccuracyOptions& options) {
             references.push_back(std::move(reference.value()));
         }
         // Round-robin: every setting once per view per repetition, so the shared machine's noise
-        // falls on all settings alike; the median per view is kept.
+        // falls on all settings alike; the median per view is kept. Each round runs them in its
+        // own shuffled order: a setting that always ran first (after the costliest one) measured
+        // some 10% slow.
         const std::size_t n = settings.size(), v = scene_views.size();
+        std::vector<std::size_t> order(n);
+        std::iota(order.begin(), order.end(), 0);
+        std::mt19937 shuffler(2026);
         std::vector<std::vector<double>> times(n * v);
         std::vector<ImageDifference> errors(n * v), render_errors(n * v);
         std::vector<std::uint64_t> jpeg_hashes(n * v);
         std::vector<double> jpeg_kb(n * v);
         std::vector<Image8> converged_images(v);
         for (int rep = 0; rep < options.repetitions; ++rep)
-            for (std::size_t k = 0; k < v; ++k)
-                for (std::size_t s = 0; s < n; ++s) {
+            for (std::size_t k = 0; k < v; ++k) {
+                std::shuffle(order.begin(), order.end(), shuffler);
+                for (std::size_t s : order) {
                     auto start = Clock::now();
                     Shown shown = run_setting(settings[s], renderer, scene_views[k], options, encoder);
                     times[s * v + k].push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
@@ -293,6 +301,7 @@ int run_accuracy_bench(const AccuracyOptions& options) {
                     jpeg_kb[s * v + k] = double(shown.jpeg.size()) / 1024;
                     if (s == converged_setting(settings, options)) converged_images[k] = std::move(shown.rendered);
                 }
+            }
 
         const std::string id = std::filesystem::path(scene_path).stem().string();
         std::vector<TradeOff> points(n);
