@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/stream_bench.h"
+#include "bench/svg_plot.h"
 #include "encode/jpeg.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
@@ -141,6 +142,66 @@ std::string machine_description() {
     return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " threads";
 }
 
+namespace {
+
+// The plots of one run, beside its JSON: frame rates, the ray budget, the kernel variants, the
+// latency distribution and the several viewers' rates.
+void write_plots(const nlohmann::json& results, const nlohmann::json& streaming, const std::filesystem::path& folder) {
+    std::filesystem::create_directories(folder);
+    std::vector<std::string> scenes, sizes;
+    for (const auto& r : results) {
+        if (std::find(scenes.begin(), scenes.end(), r["scene"]) == scenes.end()) scenes.push_back(r["scene"]);
+        if (std::find(sizes.begin(), sizes.end(), r["size"]) == sizes.end()) sizes.push_back(r["size"]);
+    }
+    auto per_size = [&](const char* field) {
+        std::vector<std::vector<double>> values(sizes.size(), std::vector<double>(scenes.size(), 0));
+        for (const auto& r : results) {
+            auto s = std::find(sizes.begin(), sizes.end(), r["size"]) - sizes.begin();
+            auto g = std::find(scenes.begin(), scenes.end(), r["scene"]) - scenes.begin();
+            values[s][g] = r[field].get<double>();
+        }
+        return values;
+    };
+    auto write = [&](const char* name, const std::string& svg) { std::ofstream(folder / name) << svg; };
+    write("fps.svg", svg_bars({"Frames per second, render + JPEG encode (median)", "fps", scenes, sizes, per_size("fps"),
+                               {{60, "target 800x600"}, {30, "target 1280x720"}}}));
+    write("ray-budget.svg", svg_bars({"Render time over the bare Embree loop of the same rays (median)", "ratio", scenes, sizes,
+                                      per_size("ray_budget_ratio"), {{1.25, "target"}}}));
+    std::vector<std::vector<double>> variants(3, std::vector<double>(scenes.size(), 0));
+    for (const auto& r : results) {
+        if (r["size"] != sizes.front()) continue;
+        auto g = std::find(scenes.begin(), scenes.end(), r["scene"]) - scenes.begin();
+        variants[0][g] = r["render_ms_median"], variants[1][g] = r["general_kernel_ms_median"];
+        variants[2][g] = r["exact_shadows_ms_median"];
+    }
+    write("kernels.svg", svg_bars({"Render time at " + sizes.front() + ": the scene's kernel, the general one, no shadow cache",
+                                   "ms", scenes, {"specialised + cache", "general + cache", "specialised, exact shadows"},
+                                   variants, {}}));
+    if (streaming.contains("latency_one_viewer_800x600")) {
+        constexpr double kBucketMs = 5;
+        std::vector<std::string> buckets;
+        std::vector<double> counts;
+        for (double latency : streaming["latency_one_viewer_800x600"]["latencies_ms"]) {
+            auto bucket = std::size_t(latency / kBucketMs);
+            if (bucket >= counts.size()) counts.resize(bucket + 1, 0);
+            counts[bucket] += 1;
+        }
+        for (std::size_t b = 0; b < counts.size(); ++b)
+            buckets.push_back(std::to_string(int(b * kBucketMs)) + "-" + std::to_string(int((b + 1) * kBucketMs)) + " ms");
+        write("latency.svg", svg_bars({"Input sent to first frame showing it, one viewer at 800x600", "samples", buckets,
+                                       {"samples"}, {counts}, {}}));
+    }
+    if (streaming.contains("four_viewers_800x600")) {
+        std::vector<std::string> viewers;
+        std::vector<double> fps = streaming["four_viewers_800x600"]["fps"];
+        for (std::size_t v = 0; v < fps.size(); ++v) viewers.push_back("viewer " + std::to_string(v + 1));
+        write("viewers.svg", svg_bars({"Four viewers walking at 800x600 in one room", "fps", viewers, {"fps"}, {fps},
+                                       {{15, "target"}}}));
+    }
+}
+
+}  // namespace
+
 std::string utc_timestamp() {
     std::time_t now = std::time(nullptr);
     char date[32];
@@ -243,6 +304,7 @@ int run_bench(const BenchOptions& options) {
                              {"streaming", streaming}};
     std::filesystem::create_directories(options.out.parent_path());
     std::ofstream(options.out) << report.dump(2) << "\n";
+    write_plots(results, streaming, options.out.parent_path() / "performance");
     std::printf("wrote %s\n", options.out.c_str());
     return 0;
 }

@@ -37,7 +37,10 @@ json measure_latency(const ServerProcess& server, int samples) {
         while (viewer.frame(60)) {  // let refinement of that view drain before the next input
         }
     }
-    return {{"samples", latencies.size()}, {"p50_ms", percentile(latencies, 0.5)}, {"p99_ms", percentile(latencies, 0.99)}};
+    return {{"samples", latencies.size()},
+            {"p50_ms", percentile(latencies, 0.5)},
+            {"p99_ms", percentile(latencies, 0.99)},
+            {"latencies_ms", latencies}};
 }
 
 // Viewers in one room walking in circles (W held, turning), for the given time.

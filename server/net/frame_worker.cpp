@@ -47,7 +47,7 @@ void FrameWorker::run() {
             continue;
         }
         int total = job.first_sample + job.samples;
-        Image8 image = resolve(*job.sums, total, job.settings.width, job.settings.height);
+        Image8 image = resolve(*job.sums, total, job.settings);
         auto rendered = clock::now();
 
         FrameResult result;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/light_sample.h"
+#include "render/shading.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
 #include "util/thread_pool.h"

@@ -6,8 +6,9 @@
 #include <numbers>
 #include <span>
 
+#include <stb_image_resize.h>
+
 #include "render/colour.h"
-#include "render/light_sample.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
 #include "space/ray_path.h"
@@ -272,7 +273,8 @@ Renderer::PacketKernel Renderer::kernel_for(const KernelFeatures& f) const {
 bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                           int first_sample, int samples, std::vector<glm::vec3>& sums,
                           const std::atomic<bool>* abandon) const {
-    const int width = settings.width, height = settings.height;
+    const glm::ivec2 size = traced_size(settings);
+    const int width = size.x, height = size.y;
     Frame frame;
     frame.width = width;
     frame.height = height;
@@ -297,12 +299,19 @@ bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
 
     const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
     sums.resize(std::size_t(width) * height, glm::vec3(0));
+    // Sample s of a pixel filters textures over 1/(s+1) of its area: n samples spread evenly
+    // cover the pixel in cells of about that size, so the average of many samples converges to
+    // the box filter over the pixel instead of blurring the first sample's mip level once more.
+    thread_local std::vector<Frame> frames_of_this_thread;  // the pool's threads reach it through sample_frames
+    std::vector<Frame>& sample_frames = frames_of_this_thread;
+    sample_frames.assign(std::size_t(std::max(0, samples)), frame);
+    for (int k = 0; k < samples; ++k) sample_frames[k].footprint = frame.footprint / std::sqrt(float(first_sample + k + 1));
     ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
         if (abandon && abandon->load(std::memory_order_relaxed)) return;
         int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
         for (int by = y0; by < std::min(y0 + kTileSize, height); by += kPacketSide)
             for (int bx = x0; bx < std::min(x0 + kTileSize, width); bx += kPacketSide)
-                for (int s = first_sample; s < first_sample + samples; ++s) (this->*kernel)(frame, bx, by, s, sums);
+                for (int k = 0; k < samples; ++k) (this->*kernel)(sample_frames[k], bx, by, first_sample + k, sums);
     });
     return !(abandon && abandon->load());
 }
@@ -424,12 +433,30 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     for (int k = 0; k < points.count; ++k) add(points.lane[k], colours[k]);
 }
 
-Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int height) {
-    Image8 image(width, height, 3);
+glm::ivec2 traced_size(const RenderSettings& settings) {
+    auto scaled = [&](int n) { return std::max(1, int(std::lround(n * settings.resolution_scale))); };
+    return {scaled(settings.width), scaled(settings.height)};
+}
+
+Image8 resolve(const std::vector<glm::vec3>& sums, int samples, const RenderSettings& settings) {
+    const glm::ivec2 traced = traced_size(settings);
+    thread_local std::vector<glm::vec3> upsampled;
+    const std::vector<glm::vec3>* linear = &sums;
+    if (traced != glm::ivec2(settings.width, settings.height)) {
+        // Averaging commutes with this linear filter, so the sums are resized before dividing.
+        // The triangle filter, magnifying, is bilinear interpolation between texel centres.
+        upsampled.resize(std::size_t(settings.width) * settings.height);
+        stbir_resize_float_generic(&sums[0].x, traced.x, traced.y, 0, &upsampled[0].x, settings.width, settings.height, 0, 3,
+                                   STBIR_ALPHA_CHANNEL_NONE, 0, STBIR_EDGE_CLAMP, STBIR_FILTER_TRIANGLE,
+                                   STBIR_COLORSPACE_LINEAR, nullptr);
+        linear = &upsampled;
+    }
+    Image8 image(settings.width, settings.height, 3);
     const float scale = 1.0f / float(std::max(1, samples));
-    ThreadPool::shared().parallel_for(std::size_t(height), [&](std::size_t row, unsigned) {
+    const std::size_t width = std::size_t(settings.width);
+    ThreadPool::shared().parallel_for(std::size_t(settings.height), [&](std::size_t row, unsigned) {
         for (std::size_t p = row * width; p < (row + 1) * width; ++p) {
-            glm::vec3 colour = sums[p] * scale;
+            glm::vec3 colour = (*linear)[p] * scale;
             std::uint8_t* out = &image.pixels[p * 3];
             out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
         }
@@ -439,10 +466,11 @@ Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int h
 
 Image8 Renderer::render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars) const {
     thread_local std::vector<glm::vec3> sums;  // kept, so that a frame allocates nothing but its image
-    sums.assign(std::size_t(settings.width) * settings.height, glm::vec3(0));
+    const glm::ivec2 traced = traced_size(settings);
+    sums.assign(std::size_t(traced.x) * traced.y, glm::vec3(0));
     int samples = std::max(1, settings.samples_per_pixel);
     accumulate(camera, settings, avatars, 0, samples, sums);
-    return resolve(sums, samples, settings.width, settings.height);
+    return resolve(sums, samples, settings);
 }
 
 }  // namespace bolyai

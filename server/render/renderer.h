@@ -17,7 +17,7 @@
 #include "image/image.h"
 #include "render/camera.h"
 #include "render/light_cache.h"
-#include "render/light_sample.h"
+#include "render/shading.h"
 #include "render/sky.h"
 #include "render/texture.h"
 #include "scene/scene.h"
@@ -26,10 +26,8 @@
 
 namespace bolyai {
 
-enum class Shading { Lambert, Phong };
-
 struct RenderSettings {
-    int width = 800, height = 600;
+    int width = 800, height = 600;  // of the image delivered
     Shading shading = Shading::Phong;
     int samples_per_pixel = 1;  // 1: the pixel centre; more: stratified jitter
     int max_portal_depth = -1;  // portal crossings per ray; -1: the scene's own limit
@@ -38,10 +36,16 @@ struct RenderSettings {
     bool cached_shadows = true;
     // The kernel variant fitted to the scene; false: the general one (for the benchmark's table).
     bool specialised_kernel = true;
+    // Trace this fraction of width x height and upsample bilinearly: fewer rays, a softer image.
+    double resolution_scale = 1;
 };
 
-// The average of accumulated sums as an sRGB image.
-Image8 resolve(const std::vector<glm::vec3>& sums, int samples, int width, int height);
+// The size of the image the rays are traced for: width x height times resolution_scale, at least 1x1.
+glm::ivec2 traced_size(const RenderSettings& settings);
+
+// The average of accumulated sums (traced_size(settings) of them) as an sRGB image of the
+// settings' width x height, upsampled in linear light if traced smaller.
+Image8 resolve(const std::vector<glm::vec3>& sums, int samples, const RenderSettings& settings);
 
 class Renderer {
 public:
@@ -50,7 +54,7 @@ public:
 
     Image8 render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars = {}) const;
     // Adds samples more samples per pixel (numbers first_sample on: sample 0 is the pixel
-    // centre) to sums, linear RGB, resized to width*height if empty. For progressive refinement.
+    // centre) to sums, linear RGB, one per traced pixel (resized if empty). For progressive refinement.
     // Stops early, returning false, once *abandon is set (the sums are then of no use).
     bool accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                     int first_sample, int samples, std::vector<glm::vec3>& sums,
@@ -68,6 +72,9 @@ public:
         bool elements;  // portals or regions that bend light (avatars count at render time)
     };
     KernelFeatures scene_features() const { return features_; }
+
+    // The scene as the scalar shading law reads it (render/shading.h), for the reference renderer.
+    ShadingScene shading() const { return {scene_, rays_, sky_, textures_, texel_density_}; }
 
 private:
     struct ShadingPoints;
