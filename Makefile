@@ -5,7 +5,7 @@ HOST ?= 127.0.0.1
 JOBS ?= $(shell nproc)
 WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
-.PHONY: all deps test-deps build web test unit-tests web-tests e2e-tests run render bench references clean
+.PHONY: all deps test-deps fuzz-deps build web test unit-tests web-tests e2e-tests run render bench references fuzz stress clean
 
 all: build
 
@@ -14,6 +14,9 @@ deps:
 
 test-deps:
 	@bash scripts/install-deps.sh --test
+
+fuzz-deps:
+	@bash scripts/install-deps.sh --fuzz
 
 $(BUILD)/build.ninja: CMakeLists.txt
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
@@ -61,5 +64,33 @@ bench: build
 references: build
 	BOLYAI_UPDATE_REFERENCES=1 $(BUILD)/tests/bolyai_unit_tests --gtest_filter='References*'
 
+# The stress suites (tests named Stress*) with their long counts (minutes); `make test` runs the
+# same tests with bounded counts.
+stress: build
+	BOLYAI_STRESS=long ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) -R Stress
+
+# libFuzzer targets (tests/fuzz/README.md), each run for FUZZ_SECONDS from the seed corpus in
+# the repository; new inputs collect in build-fuzz/corpus/, a crash stops the run and is kept in
+# build-fuzz/crashes/.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := scene_load obj_mtl thesis_import protocol
+
+$(FUZZ_BUILD)/build.ninja: tests/fuzz/CMakeLists.txt
+	CC=clang-14 CXX=clang++-14 cmake -S tests/fuzz -B $(FUZZ_BUILD) -G Ninja
+
+fuzz: fuzz-deps $(FUZZ_BUILD)/build.ninja
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	@mkdir -p $(FUZZ_BUILD)/crashes
+	@for target in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$target; \
+	  echo "fuzz: $$target for $(FUZZ_SECONDS) s"; \
+	  $(FUZZ_BUILD)/fuzz_$$target -max_total_time=$(FUZZ_SECONDS) -timeout=30 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_BUILD)/crashes/$$target- \
+	    $(FUZZ_BUILD)/corpus/$$target tests/fuzz/corpus/$$target 2>$(FUZZ_BUILD)/$$target.log \
+	    || { tail -n 60 $(FUZZ_BUILD)/$$target.log; echo "fuzz: $$target failed; the input is in $(FUZZ_BUILD)/crashes/"; exit 1; }; \
+	  grep -E '^stat::number_of_executed_units|^#[0-9]+ *DONE' $(FUZZ_BUILD)/$$target.log | tail -n 2; \
+	done
+
 clean:
-	rm -rf $(BUILD) web/dist web/node_modules
+	rm -rf $(BUILD) $(FUZZ_BUILD) web/dist web/node_modules

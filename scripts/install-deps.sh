@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the build needs (with --test: and what the tests need, a
-# browser among them); quick and silent when all are there.
+# browser among them; with --fuzz: clang and its libFuzzer and sanitizer runtimes for
+# `make fuzz`); quick and silent when all are there.
 set -euo pipefail
 
 packages=(
@@ -8,9 +9,13 @@ packages=(
   libembree-dev libglm-dev nlohmann-json3-dev libturbojpeg0-dev
   libtinyobjloader-dev libstb-dev libcli11-dev libgtest-dev
 )
-if [ "${1:-}" = "--test" ]; then
-  packages+=(chromium)
-fi
+for option in "$@"; do
+  case "$option" in
+    --test) packages+=(chromium) ;;
+    --fuzz) packages+=(clang-14 libclang-rt-14-dev) ;;
+    *) echo "install-deps: unknown option '$option'; expected --test or --fuzz" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for package in "${packages[@]}"; do

@@ -92,6 +92,12 @@ Expected<TriangleMesh> read_obj(const std::filesystem::path& path) {
     std::size_t face_number = 0;
     const int vertex_count = int(attrib.vertices.size() / 3), uv_count = int(attrib.texcoords.size() / 2);
     for (const auto& shape : shapes) {
+        // tinyobjloader counts a face's corners in an unsigned char: a longer face wraps round
+        // and every later face would be read from the wrong corners.
+        std::size_t counted = 0;
+        for (unsigned char corners : shape.mesh.num_face_vertices) counted += corners;
+        if (counted != shape.mesh.indices.size())
+            return Error{path.string() + ": a face has more than 255 vertices; expected faces of 3 to 255 vertices"};
         std::size_t index = 0;
         for (unsigned char corners : shape.mesh.num_face_vertices) {
             int source_line = face_number < face_lines.size() ? face_lines[face_number] : 0;

@@ -360,6 +360,9 @@ template <typename... Handlers>
 struct Overloaded : Handlers... {
     using Handlers::operator()...;
 };
+// Clang 14 (the fuzz build) does not deduce aggregate template arguments without it.
+template <typename... Handlers>
+Overloaded(Handlers...) -> Overloaded<Handlers...>;
 
 void add_element(SceneDocument& document, const std::string& name, const Json& mesh, const ThesisElement& element) {
     auto region = [&](const char* kind) { return Json{{"name", name}, {"kind", kind}, {"mesh", mesh}}; };
