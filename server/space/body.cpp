@@ -135,36 +135,89 @@ BodySpace::ElementHit BodySpace::first_element_crossing(const glm::dvec3& from, 
     return first;
 }
 
+namespace {
+
+// How far the point p (on the triangle's plane, or near it) can move along the unit direction
+// n, parallel to that plane, before its projection leaves the triangle; 0 if it is leaving.
+double distance_to_leave(const glm::dvec3& p, const glm::dvec3& n, const Triangle& triangle) {
+    const glm::dvec3 corners[3] = {triangle.a, triangle.b, triangle.c};
+    glm::dvec3 face = glm::normalize(glm::cross(triangle.b - triangle.a, triangle.c - triangle.a));
+    double leave = std::numeric_limits<double>::infinity();
+    for (int e = 0; e < 3; ++e) {
+        const glm::dvec3& a = corners[e];
+        glm::dvec3 inward = glm::cross(face, corners[(e + 1) % 3] - a);  // counter-clockwise: points inside
+        double towards = glm::dot(n, inward);
+        if (towards >= 0) continue;
+        leave = std::min(leave, std::max(0.0, glm::dot(p - a, inward)) / -towards);
+    }
+    return leave;
+}
+
+}  // namespace
+
 BodySpace::Slide BodySpace::slide_along_contacts(const glm::dvec3& centre, double radius, glm::dvec3 velocity) const {
     // Touching solids take away the part of the velocity that pushes into them (Gauss-Seidel over
     // the contacts; three rounds settle any corner, and what still pushes in is stopped).
     struct Touch {
         glm::dvec3 normal;
         bool feature;  // an edge or corner rather than a face
+        Triangle triangle;
+        glm::dvec3 face;     // the triangle's unit normal
+        glm::dvec3 closest;  // the point touched
+        bool pushed = false;
     };
     std::vector<Touch> touches;
     for (const Triangle& triangle : solids_near(centre, radius * (1 + kTouchingBand))) {
-        glm::dvec3 away = centre - closest_point_on_triangle(centre, triangle);
+        glm::dvec3 closest = closest_point_on_triangle(centre, triangle);
+        glm::dvec3 away = centre - closest;
         double distance = glm::length(away);
         if (distance > radius * (1 + kTouchingBand) || distance == 0) continue;
         glm::dvec3 normal = away / distance;
         glm::dvec3 face = glm::normalize(glm::cross(triangle.b - triangle.a, triangle.c - triangle.a));
-        touches.push_back({normal, std::abs(glm::dot(normal, face)) < 1 - 1e-12});
+        touches.push_back({normal, std::abs(glm::dot(normal, face)) < 1 - 1e-12, triangle, face, closest});
     }
+    // Two triangles of one flat surface (a box face is two): where the sphere is over one, the
+    // other's shared edge is no edge of the solid, and its tilted normal would bend the slide
+    // (out of the horizontal, by where the tick happened to end). The same plane within the skin.
+    auto continues_flat = [&](const Touch& touch) {
+        for (const Touch& other : touches)
+            if (&other != &touch && !other.feature && std::abs(glm::dot(other.face, touch.face)) > 1 - 1e-12 &&
+                std::abs(glm::dot(touch.closest - other.closest, other.face)) <= kSkin * radius)
+                return true;
+        return false;
+    };
+    std::erase_if(touches, [&](const Touch& touch) { return touch.feature && continues_flat(touch); });
     Slide slide{velocity, false};
     for (int round = 0; round < 3; ++round) {
         bool pushed = false;
-        for (const Touch& touch : touches) {
+        for (Touch& touch : touches) {
             double into = glm::dot(slide.velocity, touch.normal);
             if (into >= 0) continue;
             slide.velocity -= into * touch.normal;
             slide.round_a_feature = slide.round_a_feature || touch.feature;
-            pushed = true;
+            touch.pushed = pushed = true;
         }
-        if (!pushed) return slide;
+        if (!pushed) break;
     }
     for (const Touch& touch : touches)
         if (glm::dot(slide.velocity, touch.normal) < -1e-9 * glm::length(velocity)) return {glm::dvec3(0), false};
+    // Sliding along a face holds only while the centre is over it; past its edge the velocity
+    // must turn back towards what was intended (round the edge, or free), so the slide ends there.
+    // A face being left right now is an edge already (unless the flat goes on): rounded in short
+    // chords like one.
+    double speed = glm::length(slide.velocity);
+    if (speed > 0)
+        for (const Touch& touch : touches) {
+            if (!touch.pushed || touch.feature) continue;
+            double leave = distance_to_leave(centre, slide.velocity / speed, touch.triangle);
+            if (leave > kSkin * radius) {
+                // A skin beyond the edge: a portal or region boundary standing at the edge is
+                // then crossed inside this chord, never exactly at its end.
+                slide.release = std::min(slide.release, leave + kSkin * radius);
+            } else if (!continues_flat(touch)) {
+                slide.round_a_feature = true;
+            }
+        }
     return slide;
 }
 
@@ -233,6 +286,7 @@ MoveResult BodySpace::move(BodyState& body, const glm::dvec3& local_direction, d
         // The longest chord the curves allow: round an edge, or turning in a rotating region.
         double limit = std::numeric_limits<double>::infinity();
         if (slide.round_a_feature) limit = kMaxSlideAnglePerChord * radius(body);
+        limit = std::min(limit, slide.release);
         if (turn_rate > 0) {
             limit = std::min(limit, kMaxTurnPerStep / turn_rate);
             // Midpoint rule: take the chord along the direction the body has halfway along it.

@@ -3,6 +3,7 @@
 // slides along solids and never passes through them.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,8 @@ private:
     struct Slide {
         glm::dvec3 velocity;
         bool round_a_feature;  // sliding round an edge or corner, whose normal turns as it goes
+        // World distance along velocity after which a face slid along ends (infinity: none).
+        double release = std::numeric_limits<double>::infinity();
     };
     Slide slide_along_contacts(const glm::dvec3& centre, double radius, glm::dvec3 velocity) const;
     std::optional<SweepHit> first_contact(const glm::dvec3& centre, const glm::dvec3& direction, double length,

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 
 #include "scene/load.h"
@@ -9,6 +10,7 @@
 #include "sim/simulation.h"
 #include "space/laws.h"
 #include "space/ray_path.h"
+#include "stress.h"
 
 namespace bolyai {
 namespace {
@@ -95,6 +97,66 @@ TEST(Body, RotatedScalingPortalTurnsScalesAndReturns) {
     EXPECT_NEAR(glm::length(body.eye - start.eye), 0, 1e-9);
     EXPECT_NEAR(body.scale, 1, 1e-12);
     EXPECT_NEAR(angle_between(body.frame, start.frame), 0, 1e-6);
+}
+
+// Walking the infinite tunnel (scene 3) in moves shorter than one lap, so each crosses at most
+// once: the far portal at z = -1150 puts the body back at z = 330, so after walking D from z = 0
+// the body is at z = -D + 1480 n, n = 1 + floor((D - 1150) / 1480) crossings (none before 1150).
+TEST(StressPortalCrossings, InfiniteTunnelMatchesTheClosedForm) {
+    World world = World::thesis("3-infinite-tunnel.json");
+    const long crossings_wanted = stress_count(10000, 100000);
+    const double step = 1000, lap = 1480, first = 1150, scene_size = 1500;
+    BodyState body = world.space->at({0, 0, 0}, 0, 0);
+    double walked = 0, worst_position = 0, worst_norm = 0;
+    long crossed = 0;
+    while (crossed < crossings_wanted) {
+        MoveResult moved = world.space->move(body, kForward, step);
+        ASSERT_EQ(moved.stop, MoveStop::None) << "after " << crossed << " crossings";
+        ASSERT_LE(moved.crossings.size(), 1u);
+        crossed += long(moved.crossings.size());
+        walked += step;
+        long laps = walked < first ? 0 : 1 + long(std::floor((walked - first) / lap));
+        ASSERT_EQ(crossed, laps) << "after walking " << walked;
+        glm::dvec3 expected(0, 0, -walked + lap * double(laps));
+        worst_position = std::max(worst_position, glm::length(body.eye - expected));
+        worst_norm = std::max(worst_norm, std::abs(glm::length(body.frame) - 1));
+    }
+    std::printf("[ stress ] %ld tunnel crossings: position error %.3g, |frame| - 1 %.3g\n", crossed, worst_position,
+                worst_norm);
+    EXPECT_LT(worst_position, 1e-6 * scene_size);
+    EXPECT_LT(worst_norm, 1e-9);
+    EXPECT_NEAR(body.scale, 1, 1e-12);
+    EXPECT_NEAR(angle_between(body.frame, glm::dquat(1, 0, 0, 0)), 0, 1e-9);
+}
+
+// Through a portal that turns 90 degrees and doubles sizes and straight back through its twin,
+// again and again, without turning round (walking backwards): every round trip must return the
+// body to where it started, at scale 1, facing the same way.
+TEST(StressPortalCrossings, TurningScalingPairBackAndForth) {
+    World world(turning_portal_scene());
+    const long round_trips = stress_count(5000, 50000);
+    const double room = 1000;  // the distances walked
+    BodyState start = world.space->at({10, 0, 0}, 0, 0);
+    BodyState body = start;
+    double worst_position = 0, worst_norm = 0, worst_angle = 0, worst_scale = 0;
+    for (long trip = 0; trip < round_trips; ++trip) {
+        MoveResult there = world.space->move(body, kForward, 500);
+        MoveResult back = world.space->move(body, kBackward, 500);
+        ASSERT_EQ(there.crossings.size(), 1u) << "trip " << trip;
+        ASSERT_EQ(back.crossings.size(), 1u) << "trip " << trip;
+        ASSERT_EQ(back.crossings[0].index, 1) << "trip " << trip;
+        worst_position = std::max(worst_position, glm::length(body.eye - start.eye));
+        worst_norm = std::max(worst_norm, std::abs(glm::length(body.frame) - 1));
+        worst_angle = std::max(worst_angle, angle_between(body.frame, start.frame));
+        worst_scale = std::max(worst_scale, std::abs(body.scale - 1));
+    }
+    std::printf("[ stress ] %ld crossings of a turning, scaling pair: position error %.3g, |frame| - 1 %.3g, "
+                "angle %.3g deg, scale %.3g\n",
+                2 * round_trips, worst_position, worst_norm, worst_angle, worst_scale);
+    EXPECT_LT(worst_position, 1e-6 * room);
+    EXPECT_LT(worst_norm, 1e-9);
+    EXPECT_LT(worst_angle, glm::degrees(1e-9));  // 1e-9 rad
+    EXPECT_LT(worst_scale, 1e-12);
 }
 
 TEST(Body, CompressedAndStretchedTunnelsAgreeWithLight) {
@@ -256,32 +318,129 @@ TEST(Body, TickIndependenceOnPathsThroughEveryElement) {
     }
 }
 
-class RandomSteps : public ::testing::TestWithParam<ThesisPath> {};
+class StressRandomSteps : public ::testing::TestWithParam<ThesisPath> {};
 
-TEST_P(RandomSteps, NeverEndInsideAWallOrNaN) {
+// Random moves of 1 to 500 ms at walking speed, turns and mode switches. Each move is also made
+// as a run of shorter ticks (1 ms to the rest) from the same state: both must end at the same
+// place, the tick independence the simulation relies on; the walk continues from the whole move.
+TEST_P(StressRandomSteps, NeverInAWallNeverNaNAndTickIndependent) {
     const ThesisPath& path = GetParam();
     std::mt19937 random(12345);
     std::uniform_real_distribution<double> unit(-1, 1), tick(0.001, 0.5), chance(0, 1);
     World world = World::thesis(path.scene);
+    const double scene_size = 2000;
+    const long steps = stress_count(20000, 100000);
     BodyState body = world.space->at(path.start, path.yaw_deg, 0);
-    for (int step = 0; step < 100000; ++step) {
+    double worst_split = 0;
+    long compared = 0;
+    for (long step = 0; step < steps; ++step) {
         if (chance(random) < 0.2) world.space->turn(body, 90 * unit(random), 30 * unit(random));
         if (chance(random) < 0.01) body.mode = body.mode == MoveMode::Walk ? MoveMode::Fly : MoveMode::Walk;
         glm::dvec3 direction(unit(random), unit(random), unit(random));
         if (glm::length(direction) == 0) continue;
-        world.space->move(body, glm::normalize(direction), world.scene.walk_speed * tick(random));
+        direction = glm::normalize(direction);
+        double seconds = tick(random);
+        BodyState split = body;
+        MoveResult whole = world.space->move(body, direction, world.scene.walk_speed * seconds);
         ASSERT_TRUE(std::isfinite(body.eye.x + body.eye.y + body.eye.z + body.scale)) << "step " << step;
         ASSERT_NEAR(glm::length(body.frame), 1, 1e-12);
         // A shade under the radius: contacts stop the sphere a hair (1e-9 r) short.
         ASSERT_FALSE(world.space->overlaps_solid(body.eye, world.space->radius(body) * (1 - 1e-6))) << "step " << step;
+        // Refused moves (a ceiling, an exit without room) end where they are refused, which the
+        // pieces meet at different points of their own; only complete moves must agree.
+        if (whole.stop != MoveStop::None) continue;
+        bool complete = true;
+        for (double left = seconds; left > 0 && complete;) {
+            double piece = std::min(left, std::max(0.001, tick(random) * left));
+            complete = world.space->move(split, direction, world.scene.walk_speed * piece).stop == MoveStop::None;
+            left -= piece;
+        }
+        if (!complete) continue;
+        ++compared;
+        double gap = glm::length(split.eye - body.eye);
+        worst_split = std::max(worst_split, gap);
+        ASSERT_LT(gap, 1e-6 * scene_size) << "step " << step << ": " << seconds << " s as one move and in ticks";
+        ASSERT_NEAR(split.scale, body.scale, 1e-9 * body.scale) << "step " << step;
     }
+    std::printf("[ stress ] %ld random steps, %ld split into ticks: largest gap %.3g\n", steps, compared, worst_split);
 }
 
-INSTANTIATE_TEST_SUITE_P(ThesisScenes, RandomSteps, ::testing::ValuesIn(kThesisPaths),
+INSTANTIATE_TEST_SUITE_P(ThesisScenes, StressRandomSteps, ::testing::ValuesIn(kThesisPaths),
                          [](const ::testing::TestParamInfo<ThesisPath>& info) {
                              std::string stem = std::filesystem::path(info.param.scene).stem().string();
                              std::replace(stem.begin(), stem.end(), '-', '_');
                              return stem;
+                         });
+
+}  // namespace
+}  // namespace bolyai
+
+namespace bolyai {
+namespace {
+
+// The thesis' extremes of warping (compressed i = 8, stretched i = 0.99), put into the tunnels
+// of scenes 4 and 5, walked through at 10 Hz, where the thesis says its camera sync failed, and
+// at 1000 Hz: crossing times agree with each other and with L / ((1 + sigma i) v), the body is
+// never NaN and never stuck (every tick with a key held moves it).
+struct WarpedExtreme {
+    const char* scene;
+    double intensity;
+};
+
+class StressWarpedExtremes : public ::testing::TestWithParam<WarpedExtreme> {};
+
+TEST_P(StressWarpedExtremes, StableAtTenHertz) {
+    auto loaded = load_scene(kSource / "scenes/thesis" / GetParam().scene);
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    loaded->regions[0].warped.intensity = GetParam().intensity;
+    World world(std::move(loaded.value()));
+    const WarpedRegion& warped = world.scene.regions[0].warped;
+    const double sigma = warped.compressed ? 1 : -1, speed = world.scene.walk_speed, length = 590;
+    const double inside = length / ((1 + sigma * warped.intensity) * speed);
+    // Weaving slows the way along the axis (sliding, and by cos 8 degrees): a fifth more time.
+    const double until = std::ceil(10 * (105 / speed + 1.2 * inside + 1)) / 10;  // whole 10 Hz ticks
+    // Straight along the axis, then again with the mouse weaving, so it slides along the walls.
+    using T = InputEvent::Type;
+    std::vector<InputEvent> straight = {{T::Key, 0, 'w', true}};
+    std::vector<InputEvent> weaving = straight;
+    for (int k = 1; k * 0.25 < until; ++k) weaving.push_back({T::Mouse, k * 0.25, 0, false, k % 2 ? 80.0 : -80.0, 0});
+    BodyState start = world.space->at({650, 0, 100}, 0, 0);
+    for (const auto* inputs : {&straight, &weaving}) {
+        SCOPED_TRACE(inputs == &straight ? "straight" : "weaving");
+        Simulation fine = replay(world.scene, *world.space, *inputs, 1000, until, &start);
+        Simulation coarse(world.scene, *world.space, start);
+        std::size_t next = 0;
+        for (int k = 1; k <= std::lround(10 * until); ++k) {
+            glm::dvec3 before = coarse.body().eye;
+            while (next < inputs->size() && (*inputs)[next].time <= k * 0.1) {
+                coarse.advance_to((*inputs)[next].time);
+                coarse.apply((*inputs)[next++]);
+            }
+            coarse.advance_to(k * 0.1);
+            const BodyState& body = coarse.body();
+            ASSERT_TRUE(std::isfinite(body.eye.x + body.eye.y + body.eye.z)) << "tick " << k;
+            ASSERT_GT(glm::length(body.eye - before), 0) << "stuck at tick " << k;
+        }
+        ASSERT_GE(fine.crossings().size(), 2u);
+        ASSERT_EQ(coarse.crossings().size(), fine.crossings().size());
+        double worst = 0;
+        for (std::size_t c = 0; c < fine.crossings().size(); ++c)
+            worst = std::max(worst, std::abs(coarse.crossings()[c].time - fine.crossings()[c].time));
+        std::printf("[ stress ] %s i = %g: inside %.6g s, 10 Hz against 1000 Hz crossing times within %.3g s\n",
+                    GetParam().scene, warped.intensity, fine.crossings()[1].time - fine.crossings()[0].time, worst);
+        EXPECT_LT(worst, 1e-9);
+        EXPECT_LT(glm::length(coarse.body().eye - fine.body().eye), 1e-6 * 2000);
+        if (inputs == &straight) {
+            EXPECT_NEAR(fine.crossings()[1].time - fine.crossings()[0].time, inside, 1e-9 * inside);
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisTunnels, StressWarpedExtremes,
+                         ::testing::Values(WarpedExtreme{"4-compressed-tunnel.json", 8},
+                                           WarpedExtreme{"5-expanded-tunnel.json", 0.99}),
+                         [](const ::testing::TestParamInfo<WarpedExtreme>& info) {
+                             return std::string(info.param.intensity > 1 ? "compressed_8" : "stretched_0_99");
                          });
 
 }  // namespace
