@@ -1,8 +1,15 @@
 // Rays of light through portals and warped regions, against closed forms.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include "scene/load.h"
 #include "scene/mesh.h"
+#include "space/laws.h"
 #include "space/ray_path.h"
+#include "stress.h"
 
 namespace bolyai {
 namespace {
@@ -142,6 +149,211 @@ TEST(LightPath, ObliqueRayBendsInsideAndResumesItsDirection) {
     // path leaves moves it 256 float ULPs off that surface (the robust offset): 0.016 at 600.
     EXPECT_NEAR(end.position.x, 100 + 125 + 100, 0.05);
 }
+
+
+// ---- Stress: rays at the elements' edges and corners, and along surfaces ----------------------
+
+const std::filesystem::path kScenes = std::filesystem::path(BOLYAI_SOURCE_DIR) / "scenes";
+
+// Edges used by one triangle only: a planar portal's rim (a quad's diagonal is not one).
+std::vector<std::pair<glm::vec3, glm::vec3>> rim_edges(const TriangleMesh& mesh) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+    for (const auto& tri : mesh.triangles)
+        for (int e = 0; e < 3; ++e) {
+            std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
+            ++uses[{std::min(a, b), std::max(a, b)}];
+        }
+    std::vector<std::pair<glm::vec3, glm::vec3>> rim;
+    for (const auto& [edge, count] : uses)
+        if (count == 1) rim.push_back({mesh.positions[edge.first], mesh.positions[edge.second]});
+    return rim;
+}
+
+bool planar(const TriangleMesh& mesh) {
+    const auto& t = mesh.triangles[0];
+    glm::dvec3 a(mesh.positions[t.x]), n = glm::normalize(glm::cross(glm::dvec3(mesh.positions[t.y]) - a,
+                                                                      glm::dvec3(mesh.positions[t.z]) - a));
+    for (const auto& p : mesh.positions)
+        if (std::abs(glm::dot(glm::dvec3(p) - a, n)) > 1e-6 * glm::length(a)) return false;
+    return true;
+}
+
+struct RayStats {
+    long rays = 0, non_finite = 0, past_bound = 0, through_frame = 0, holes = 0, checked_frame = 0, checked_hole = 0;
+};
+
+// Follows one path step by step, at most as many steps as its bounds allow, and checks its end.
+struct PathChecker {
+    const Scene& scene;
+    const RayScene& rays;
+    RayStats& stats;
+    int max_crossings;
+
+    // The end, or nothing if the path needed more steps than its bounds allow.
+    std::optional<PathEnd> follow(LightPath& path, RTCIntersectContext& context) {
+        const long step_bound = long(max_crossings + 1) * (2 * long(scene.regions.size()) + 2) + max_crossings + 1;
+        for (long step = 0; !path.done(); ++step) {
+            if (step > step_bound) return std::nullopt;
+            path.advance_single(context);
+            if (!path.done() && !(std::isfinite(path.origin().x + path.origin().y + path.origin().z) &&
+                                  std::isfinite(path.velocity().x + path.velocity().y + path.velocity().z)))
+                return std::nullopt;
+        }
+        return path.end();
+    }
+
+    void trace(const glm::vec3& origin, const glm::vec3& direction) {
+        ++stats.rays;
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        LightPath path(scene, rays, {origin, direction, warped_region_at(scene, origin), 1}, max_crossings, {});
+        auto end = follow(path, context);
+        if (!end) {
+            ++stats.past_bound;
+            return;
+        }
+        float sum = end->position.x + end->position.y + end->position.z + end->direction.x + end->direction.y +
+                    end->direction.z + end->apparent_distance + end->intended_distance + end->scale;
+        if (!std::isfinite(sum)) ++stats.non_finite;
+        if (end->portal_crossings > max_crossings) ++stats.past_bound;
+    }
+
+    // A ray from origin to target, a point of the portal's plane just outside its rim (must not
+    // cross it: no light through the frame) or just inside (must cross it unless something
+    // nearer stops the ray: no hole).
+    void aim_at_rim(int portal, float size, const glm::vec3& origin, const glm::vec3& target, bool inside) {
+        ++stats.rays;
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        glm::vec3 direction = glm::normalize(target - origin);
+        LightPath path(scene, rays, {origin, direction, warped_region_at(scene, origin), 1}, max_crossings, {});
+        path.advance_single(context);
+        // Crossed this portal at the target: the next segment starts at its image (off the
+        // surface by the ray offset, a few hundred ULPs of the exit's coordinates).
+        const Similarity& m = scene.portals[portal].transform;
+        bool crossed_it = !path.done() && path.end().portal_crossings == 1 &&
+                          glm::length(glm::vec3(portal_point(m, target)) - path.origin()) < 1e-2f * float(m.scale) * size;
+        if (!inside) {
+            ++stats.checked_frame;
+            if (crossed_it) ++stats.through_frame;
+            return;
+        }
+        // A solid met no farther than the portal's plane (up to float rounding of the distance)
+        // stands in front of it or frames it at the rim; a hole lets the ray on beyond the plane.
+        float to_plane = glm::length(target - origin);
+        bool stopped_before = path.done() && path.end().kind != PathEnd::Kind::Sky &&
+                              glm::length(path.end().position - origin) <= to_plane * (1 + 1e-5f);
+        bool crossed_before = !path.done() && !crossed_it && glm::length(path.origin() - origin) <= to_plane * (1 + 1e-5f);
+        if (stopped_before || crossed_before) return;
+        ++stats.checked_hole;
+        if (!crossed_it) ++stats.holes;
+    }
+};
+
+class StressLightPaths : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(StressLightPaths, EdgesCornersAndGrazingRays) {
+    auto loaded = load_scene(kScenes / GetParam());
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    const Scene& scene = loaded.value();
+    RayScene rays(scene);
+    RayStats stats;
+    PathChecker checker{scene, rays, stats, scene.max_portal_depth};
+    const long per_kind = stress_count(10000, 1000000) / 4;  // per scene: 10^5 / 10^7 over the 11 scenes
+    std::mt19937 random(6);
+    std::uniform_real_distribution<float> unit(0, 1), sym(-1, 1);
+    auto random_direction = [&] {
+        glm::vec3 d(sym(random), sym(random), sym(random));
+        return glm::length(d) > 1e-3f ? glm::normalize(d) : glm::vec3(0, 0, -1);
+    };
+    // The scale of an element: its bounds' diagonal.
+    auto size_of = [](const TriangleMesh& mesh) {
+        Bounds b = mesh_bounds(mesh);
+        return glm::length(b.max - b.min);
+    };
+
+    // 1. Portal rims and corners, from either side, and (planar portals) just outside and inside.
+    for (std::size_t p = 0; p < scene.portals.size(); ++p) {
+        const TriangleMesh& mesh = scene.portals[p].mesh;
+        auto rim = rim_edges(mesh);
+        const float size = size_of(mesh);
+        glm::vec3 centre = (mesh_bounds(mesh).min + mesh_bounds(mesh).max) * 0.5f;
+        bool flat = planar(mesh);
+        glm::vec3 normal = glm::normalize(glm::cross(mesh.positions[mesh.triangles[0].y] - mesh.positions[mesh.triangles[0].x],
+                                                     mesh.positions[mesh.triangles[0].z] - mesh.positions[mesh.triangles[0].x]));
+        for (long i = 0; i < per_kind / long(scene.portals.size()); ++i) {
+            const auto& [a, b] = rim[i % rim.size()];
+            float t = i % 5 == 0 ? 0.0f : unit(random);  // every fifth exactly at a corner
+            glm::vec3 on_rim = a + t * (b - a);
+            glm::vec3 origin = on_rim + random_direction() * (size * (0.05f + unit(random)));
+            checker.trace(origin, glm::normalize(on_rim - origin));
+            if (!flat) continue;
+            // In the portal's plane, across the rim: away from the centre (frame side) or towards it.
+            glm::vec3 across = on_rim - centre;
+            across -= glm::dot(across, normal) * normal;
+            if (glm::length(across) == 0) continue;
+            across = glm::normalize(across);
+            float margin = 1e-5f * size;
+            float side = (i / 5) % 2 ? 1.0f : -1.0f;
+            glm::vec3 from = on_rim + normal * (side * size * (0.1f + unit(random))) + sym(random) * size * 0.3f * across;
+            checker.aim_at_rim(int(p), size, from, on_rim + across * margin, false);
+            checker.aim_at_rim(int(p), size, from, on_rim - across * margin, true);
+        }
+    }
+    // 2. Region corners and edges.
+    for (const Region& region : scene.regions) {
+        if (!region.affects_rays()) continue;
+        const TriangleMesh& mesh = region.mesh;
+        const float size = size_of(mesh);
+        for (long i = 0; i < per_kind / long(scene.regions.size()); ++i) {
+            const auto& tri = mesh.triangles[i % mesh.triangles.size()];
+            glm::vec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y];
+            glm::vec3 target = i % 3 == 0 ? a : a + unit(random) * (b - a);
+            glm::vec3 origin = target + random_direction() * (size * (0.05f + unit(random)));
+            checker.trace(origin, glm::normalize(target - origin));
+        }
+    }
+    // 3. Exactly along surfaces: from a point of a triangle, in its plane; objects and elements.
+    std::vector<const TriangleMesh*> meshes;
+    for (const auto& object : scene.objects) meshes.push_back(&object.mesh);
+    for (const auto& portal : scene.portals) meshes.push_back(&portal.mesh);
+    for (const auto& region : scene.regions) meshes.push_back(&region.mesh);
+    for (long i = 0; i < 2 * per_kind; ++i) {
+        const TriangleMesh& mesh = *meshes[i % meshes.size()];
+        const auto& tri = mesh.triangles[std::size_t(unit(random) * float(mesh.triangles.size())) % mesh.triangles.size()];
+        glm::vec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y], c = mesh.positions[tri.z];
+        float u = unit(random), v = unit(random);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        if (i % 4 == 0) v = 0;  // on an edge
+        glm::vec3 origin = a + u * (b - a) + v * (c - a);
+        glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+        glm::vec3 tangent = random_direction();
+        tangent -= glm::dot(tangent, n) * n;
+        if (glm::length(tangent) < 1e-3f) continue;
+        checker.trace(origin, glm::normalize(tangent));
+    }
+    std::printf("[ stress ] %s: %ld rays, %ld non-finite, %ld past the bound, %ld of %ld through a frame, %ld of %ld "
+                "holes\n",
+                GetParam(), stats.rays, stats.non_finite, stats.past_bound, stats.through_frame, stats.checked_frame,
+                stats.holes, stats.checked_hole);
+    EXPECT_EQ(stats.non_finite, 0);
+    EXPECT_EQ(stats.past_bound, 0);
+    EXPECT_EQ(stats.through_frame, 0);
+    EXPECT_EQ(stats.holes, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, StressLightPaths,
+                         ::testing::Values("thesis/1-3d-portal.json", "thesis/2-simple-portal.json",
+                                           "thesis/3-infinite-tunnel.json", "thesis/4-compressed-tunnel.json",
+                                           "thesis/5-expanded-tunnel.json", "thesis/6-shrinking-tunnel.json",
+                                           "thesis/7-rotating-tunnel.json", "thesis/8-rotating-tunnel-2.json",
+                                           "showcase/door-onto-ceiling.json", "showcase/small-door-giant-room.json",
+                                           "showcase/bigger-inside.json"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                             std::string stem = std::filesystem::path(info.param).stem().string();
+                             std::replace(stem.begin(), stem.end(), '-', '_');
+                             return stem;
+                         });
 
 }  // namespace
 }  // namespace bolyai
