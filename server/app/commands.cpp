@@ -61,9 +61,12 @@ int run_render(const RenderOptions& options) {
     camera.position = scene->start.position;
     camera.orientation = orientation_from_yaw_pitch(scene->start.yaw_deg, scene->start.pitch_deg);
     camera.fov_deg = scene->fov_deg;
-    if (!options.pose.empty() && !parse_pose(options.pose, camera)) {
-        std::fprintf(stderr, "--pose: expected \"x y z yaw pitch\" (five numbers, degrees), got '%s'\n", options.pose.c_str());
-        return 2;
+    if (!options.pose.empty()) {
+        if (!parse_pose(options.pose, camera)) {
+            std::fprintf(stderr, "--pose: expected \"x y z yaw pitch\" (five numbers, degrees), got '%s'\n", options.pose.c_str());
+            return 2;
+        }
+        camera.position -= scene->anchor;  // poses are in the file's coordinates
     }
     settings.shading = options.shading == "lambert" ? Shading::Lambert : Shading::Phong;
     settings.samples_per_pixel = options.spp;
@@ -195,7 +198,7 @@ nlohmann::json body_json(const Scene& scene, const Simulation& simulation) {
                              {"index", c.crossing.index}});
     }
     return {{"time", simulation.time()},
-            {"position", {body.eye.x, body.eye.y, body.eye.z}},
+            {"position", {body.eye.x + scene.anchor.x, body.eye.y + scene.anchor.y, body.eye.z + scene.anchor.z}},
             {"orientation", {view.w, view.x, view.y, view.z}},
             {"frame", {body.frame.w, body.frame.x, body.frame.y, body.frame.z}},
             {"pitch_deg", body.pitch_deg},
@@ -243,7 +246,7 @@ void add_simulate(CLI::App& app) {
                 g_exit_code = 2;
                 return;
             }
-            start = space.at(pose.position, yaw, pitch);
+            start = space.at(pose.position - scene->anchor, yaw, pitch);
         }
         Simulation simulation = replay(scene.value(), space, events.value(), options->tick_hz, options->until, &start);
         std::printf("%s\n", body_json(scene.value(), simulation).dump(2).c_str());

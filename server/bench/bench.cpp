@@ -52,7 +52,7 @@ double median(std::vector<double> values) {
 Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int frames) {
     Camera camera;
     double t = frames > 1 ? double(frame) / (frames - 1) : 0;
-    camera.position = path.from + (path.to - path.from) * t;
+    camera.position = path.from + (path.to - path.from) * t - scene.anchor;
     camera.orientation = orientation_from_yaw_pitch(path.yaw_deg, 0);
     camera.fov_deg = scene.fov_deg;
     return camera;

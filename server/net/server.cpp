@@ -441,8 +441,9 @@ private:
             if (session.room.empty()) continue;
             const Room& room = rooms_.at(session.room);
             const BodyState& body = room.body(viewer);
+            const glm::dvec3 position = body.eye + room.world().scene.anchor;  // in the file's coordinates
             send(session.socket, {{"type", "stats"},
-                                  {"position", {body.eye.x, body.eye.y, body.eye.z}},
+                                  {"position", {position.x, position.y, position.z}},
                                   {"scale", body.scale},
                                   {"mode", body.mode == MoveMode::Fly ? "fly" : "walk"},
                                   {"shading", session.phong ? "phong" : "lambert"},

@@ -182,6 +182,7 @@ public:
             if (scene_.fov_deg >= 180) root["fov_deg"].fail("expected a field of view below 180 degrees");
         }
         if (root.has("start")) read_start(root["start"]);
+        choose_anchor();
         if (root.has("ambient")) scene_.ambient = root["ambient"].colour();
         if (root.has("max_portal_depth")) scene_.max_portal_depth = int(root["max_portal_depth"].integer(0, 4096));
         if (root.has("exhausted_colour")) scene_.exhausted_colour = root["exhausted_colour"].colour();
@@ -201,6 +202,26 @@ private:
         std::filesystem::path full = dir_ / relative;
         if (!std::filesystem::is_regular_file(full)) node.fail("file not found: '" + full.string() + "'");
         return full;
+    }
+
+    // Scene coordinates start at the anchor, a point near the start: rays and geometry are float,
+    // and floats far from their origin are coarse (1e6 units out, a float's step is 1/16). It
+    // is the start rounded to whole multiples of kAnchorGrid, a power of two, so that subtracting
+    // it from the file's numbers is exact and a scene that starts within half of it from the
+    // origin keeps the file's coordinates exactly; 1024 units is the size of the scenes here, so
+    // what is left relative to the anchor is no larger than such a scene's own coordinates.
+    void choose_anchor() {
+        constexpr double kAnchorGrid = 1024;
+        scene_.anchor = glm::round(scene_.start.position / kAnchorGrid) * kAnchorGrid;
+        scene_.start.position -= scene_.anchor;
+        scene_.floor_y -= scene_.anchor.y;
+    }
+    glm::vec3 relative(const glm::dvec3& world) const { return glm::vec3(world - scene_.anchor); }
+    // The same map in scene coordinates: x -> M(x + A) - A.
+    Similarity relative(const Similarity& m) const {
+        Similarity r = m;
+        r.translation = m.apply_point(scene_.anchor) - scene_.anchor;
+        return r;
     }
 
     void read_start(const Node& node) {
@@ -294,6 +315,10 @@ private:
         float uv_scale = node.has("uv_scale") ? float(node["uv_scale"].positive()) : 0;
         TriangleMesh mesh;
         std::string where = node.file() + ": at " + node.pointer();
+        // Boxes and quads without a transform are made relative to the anchor from their double
+        // corners; everything else on the way through transform_mesh, in double too.
+        const bool transformed = node.has("transform");
+        const glm::dvec3 offset = transformed ? glm::dvec3(0) : scene_.anchor;
         if (node.has("obj")) {
             if (node.has("uv_scale")) node["uv_scale"].fail("'uv_scale' applies to box and quad meshes only");
             auto path = resolve(node["obj"]);
@@ -301,22 +326,22 @@ private:
             if (!loaded) throw SceneError{loaded.error()};
             mesh = std::move(loaded.value());
             where = path.string();
+            if (!transformed) transform_mesh(mesh, Similarity{}, scene_.anchor);
         } else if (node.has("box")) {
-            mesh = read_box(node["box"], uv_scale);
+            mesh = read_box(node["box"], uv_scale, offset);
         } else {
-            mesh = read_quad(node["quad"], uv_scale);
+            mesh = read_quad(node["quad"], uv_scale, offset);
         }
-        if (node.has("transform")) {
-            Similarity t = read_similarity(node["transform"]);
-            transform_mesh(mesh, float(t.scale), glm::quat(t.rotation), glm::vec3(t.translation));
-        }
+        if (transformed) transform_mesh(mesh, read_similarity(node["transform"]), scene_.anchor);
         if (auto checked = check_mesh_geometry(mesh, where); !checked) throw SceneError{checked.error()};
         return mesh;
     }
 
-    void read_extent(const Node& node, glm::vec3& min, glm::vec3& max, int allowed_flat_axes) {
-        min = glm::vec3(node["min"].vec3());
-        max = glm::vec3(node["max"].vec3());
+    // The corners relative to offset (the anchor, or 0 for a mesh that is transformed later).
+    void read_extent(const Node& node, glm::vec3& min, glm::vec3& max, int allowed_flat_axes, const glm::dvec3& offset) {
+        glm::dvec3 lower = node["min"].vec3() - offset, upper = node["max"].vec3() - offset;
+        min = glm::vec3(lower);
+        max = glm::vec3(upper);
         int flat = 0;
         for (int axis = 0; axis < 3; ++axis) {
             if (min[axis] > max[axis]) node["max"].fail("expected max >= min in every coordinate (" + std::string(1, "xyz"[axis]) + ")");
@@ -327,10 +352,15 @@ private:
                                              : "expected min and max to agree in exactly one coordinate (the quad's plane)");
     }
 
-    TriangleMesh read_box(const Node& node, float uv_scale) {
+    // Tiles (uv_scale > 0) start where the file's origin is, not the anchor's.
+    static glm::vec3 uv_shift(const glm::dvec3& offset, float uv_scale) {
+        return uv_scale > 0 ? glm::vec3(glm::mod(offset, glm::dvec3(uv_scale))) : glm::vec3(0);
+    }
+
+    TriangleMesh read_box(const Node& node, float uv_scale, const glm::dvec3& offset) {
         node.object({"min", "max", "omit", "facing"});
         glm::vec3 min, max;
-        read_extent(node, min, max, 0);
+        read_extent(node, min, max, 0, offset);
         BoxFaces faces;
         if (node.has("omit")) {
             Node omit = node["omit"];
@@ -344,13 +374,13 @@ private:
         }
         Facing facing = node.has("facing") && node["facing"].one_of({"outward", "inward"}) == "inward" ? Facing::Inward
                                                                                                          : Facing::Outward;
-        return make_box(min, max, faces, facing, uv_scale);
+        return make_box(min, max, faces, facing, uv_scale, uv_shift(offset, uv_scale));
     }
 
-    TriangleMesh read_quad(const Node& node, float uv_scale) {
+    TriangleMesh read_quad(const Node& node, float uv_scale, const glm::dvec3& offset) {
         node.object({"min", "max", "facing"});
         glm::vec3 min, max;
-        read_extent(node, min, max, 1);
+        read_extent(node, min, max, 1, offset);
         int axis = min.x == max.x ? 0 : min.y == max.y ? 1 : 2;
         bool positive = true;
         if (node.has("facing")) {
@@ -360,7 +390,7 @@ private:
                                     ", the axis its min and max agree in");
             positive = facing[0] == '+';
         }
-        return make_quad(min, max, axis, positive, uv_scale);
+        return make_quad(min, max, axis, positive, uv_scale, uv_shift(offset, uv_scale));
     }
 
     Similarity read_similarity(const Node& node) {
@@ -401,7 +431,7 @@ private:
             if (type == "point") {
                 l.object({"type", "position", "intensity", "colour"});
                 light.kind = Light::Kind::Point;
-                light.position = glm::vec3(l["position"].vec3());
+                light.position = relative(l["position"].vec3());
             } else {
                 l.object({"type", "direction", "intensity", "colour"});
                 l["type"];  // reports the missing type
@@ -428,6 +458,7 @@ private:
             } else {
                 portal.transform = read_similarity(p["transform"]);
             }
+            portal.transform = relative(portal.transform);
             bool two_way = p.has("two_way") && p["two_way"].boolean();
             int index = int(scene_.portals.size());
             if (two_way) portal.twin = index + 1;
@@ -456,7 +487,8 @@ private:
             if (kind == "scaling") {
                 r.object({"name", "kind", "mesh", "axis", "final_size", "length", "ceiling"});
                 region.kind = Region::Kind::Scaling;
-                region.scaling = {r["axis"].axis(), r["final_size"].positive(), r["length"].positive(), r["ceiling"].number()};
+                region.scaling = {r["axis"].axis(), r["final_size"].positive(), r["length"].positive(),
+                                  r["ceiling"].number() - scene_.anchor.y};
             } else if (kind == "rotating") {
                 r.object({"name", "kind", "mesh", "axis", "angle_deg", "body_axis", "length"});
                 region.kind = Region::Kind::Rotating;

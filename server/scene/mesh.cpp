@@ -13,12 +13,14 @@ namespace {
 
 // Texture coordinates for a face of an axis-aligned shape: vertical faces run u along their
 // horizontal axis and v down the height so textures stand upright; floors and ceilings map x, z.
-glm::vec2 face_uv(const glm::vec3& p, int normal_axis, const glm::vec3& min, const glm::vec3& max, float uv_scale) {
+glm::vec2 face_uv(const glm::vec3& p, int normal_axis, const glm::vec3& min, const glm::vec3& max, float uv_scale,
+                  const glm::vec3& uv_shift) {
     int u_axis = normal_axis == 0 ? 2 : 0;
     int v_axis = normal_axis == 1 ? 2 : 1;
     if (uv_scale > 0) {
-        float v = normal_axis == 1 ? p[v_axis] : -p[v_axis];
-        return {p[u_axis] / uv_scale, v / uv_scale};
+        glm::vec3 q = p + uv_shift;
+        float v = normal_axis == 1 ? q[v_axis] : -q[v_axis];
+        return {q[u_axis] / uv_scale, v / uv_scale};
     }
     auto fraction = [&](int axis) { return max[axis] > min[axis] ? (p[axis] - min[axis]) / (max[axis] - min[axis]) : 0.0f; };
     float v = normal_axis == 1 ? fraction(v_axis) : 1 - fraction(v_axis);
@@ -26,20 +28,24 @@ glm::vec2 face_uv(const glm::vec3& p, int normal_axis, const glm::vec3& min, con
 }
 
 void append_face(TriangleMesh& mesh, const glm::vec3& min, const glm::vec3& max, int axis, bool positive,
-                 bool reverse_winding, float uv_scale) {
+                 bool reverse_winding, float uv_scale, const glm::vec3& uv_shift) {
     // (axis, a1, a2) is a right-handed cycle, so e_a1 x e_a2 = e_axis: spanning the face by
     // (a1, a2) winds it counter-clockwise about +axis, by (a2, a1) about -axis.
     int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     if (!positive) std::swap(a1, a2);
-    glm::vec3 base = min;
-    base[axis] = positive ? max[axis] : min[axis];
-    glm::vec3 du(0), dv(0);
-    du[a1] = max[a1] - min[a1];
-    dv[a2] = max[a2] - min[a2];
+    // Corners take their coordinates from min and max as they are (min + (max - min) need not be
+    // max in float), so faces of one box meet exactly and the box stays closed at any scale.
+    auto corner_at = [&](bool far_a1, bool far_a2) {
+        glm::vec3 corner = min;
+        corner[axis] = positive ? max[axis] : min[axis];
+        corner[a1] = far_a1 ? max[a1] : min[a1];
+        corner[a2] = far_a2 ? max[a2] : min[a2];
+        return corner;
+    };
     auto first = std::uint32_t(mesh.positions.size());
-    for (glm::vec3 corner : {base, base + du, base + du + dv, base + dv}) {
+    for (glm::vec3 corner : {corner_at(false, false), corner_at(true, false), corner_at(true, true), corner_at(false, true)}) {
         mesh.positions.push_back(corner);
-        mesh.uvs.push_back(face_uv(corner, axis, min, max, uv_scale));
+        mesh.uvs.push_back(face_uv(corner, axis, min, max, uv_scale, uv_shift));
     }
     glm::uvec3 t0{first, first + 1, first + 2}, t1{first, first + 2, first + 3};
     if (reverse_winding) {
@@ -53,16 +59,19 @@ void append_face(TriangleMesh& mesh, const glm::vec3& min, const glm::vec3& max,
 
 }  // namespace
 
-TriangleMesh make_box(const glm::vec3& min, const glm::vec3& max, BoxFaces faces, Facing facing, float uv_scale) {
+TriangleMesh make_box(const glm::vec3& min, const glm::vec3& max, BoxFaces faces, Facing facing, float uv_scale,
+                      const glm::vec3& uv_shift) {
     TriangleMesh mesh;
     for (int face = 0; face < 6; ++face)
-        if (faces.present[face]) append_face(mesh, min, max, face / 2, face % 2 == 1, facing == Facing::Inward, uv_scale);
+        if (faces.present[face])
+            append_face(mesh, min, max, face / 2, face % 2 == 1, facing == Facing::Inward, uv_scale, uv_shift);
     return mesh;
 }
 
-TriangleMesh make_quad(const glm::vec3& min, const glm::vec3& max, int normal_axis, bool positive, float uv_scale) {
+TriangleMesh make_quad(const glm::vec3& min, const glm::vec3& max, int normal_axis, bool positive, float uv_scale,
+                       const glm::vec3& uv_shift) {
     TriangleMesh mesh;
-    append_face(mesh, min, max, normal_axis, positive, false, uv_scale);
+    append_face(mesh, min, max, normal_axis, positive, false, uv_scale, uv_shift);
     return mesh;
 }
 
@@ -135,8 +144,8 @@ Expected<TriangleMesh> read_obj(const std::filesystem::path& path) {
     return mesh;
 }
 
-void transform_mesh(TriangleMesh& mesh, float scale, const glm::quat& rotation, const glm::vec3& translation) {
-    for (auto& p : mesh.positions) p = rotation * (scale * p) + translation;
+void transform_mesh(TriangleMesh& mesh, const Similarity& transform, const glm::dvec3& anchor) {
+    for (auto& p : mesh.positions) p = glm::vec3(transform.apply_point(glm::dvec3(p)) - anchor);
 }
 
 Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& where) {

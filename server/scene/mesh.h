@@ -21,14 +21,18 @@ struct BoxFaces {
 };
 
 // Six faces (or fewer), two triangles each; uv_scale > 0 tiles textures at that many world units
-// per repeat, else each face spans the texture once.
-TriangleMesh make_box(const glm::vec3& min, const glm::vec3& max, BoxFaces faces, Facing facing, float uv_scale);
+// per repeat, else each face spans the texture once. Tiles start uv_shift before the origin of
+// min and max (a box given relative to an anchor tiles as it would where the file put it).
+TriangleMesh make_box(const glm::vec3& min, const glm::vec3& max, BoxFaces faces, Facing facing, float uv_scale,
+                      const glm::vec3& uv_shift = glm::vec3(0));
 // An axis-aligned rectangle in the plane where min and max agree; normal along +/- that axis.
-TriangleMesh make_quad(const glm::vec3& min, const glm::vec3& max, int normal_axis, bool positive, float uv_scale);
+TriangleMesh make_quad(const glm::vec3& min, const glm::vec3& max, int normal_axis, bool positive, float uv_scale,
+                       const glm::vec3& uv_shift = glm::vec3(0));
 // Reads v, vt and f (polygons are fanned into triangles); records each triangle's line.
 Expected<TriangleMesh> read_obj(const std::filesystem::path& path);
 
-void transform_mesh(TriangleMesh& mesh, float scale, const glm::quat& rotation, const glm::vec3& translation);
+// p -> transform(p) - anchor, in double precision, so that a far translation loses nothing.
+void transform_mesh(TriangleMesh& mesh, const Similarity& transform, const glm::dvec3& anchor);
 
 // Zero-area triangles and non-finite coordinates; where names the mesh (a path or a JSON pointer).
 Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& where);

@@ -123,6 +123,11 @@ struct StartPose {
 struct Scene {
     std::string name, description;
     std::string source_path;
+    // Where the scene's coordinates start, in the file's (world) coordinates: every position in
+    // the scene (meshes, lights, start, floor, ceilings, portal translations) is relative to it,
+    // so that float geometry and rays keep their precision in a scene far from the file's origin.
+    // World = scene position + anchor. Zero for scenes that start near the origin.
+    glm::dvec3 anchor{0};
     double floor_y = -200, eye_height = 200, body_radius = 20, walk_speed = 200;
     double fov_deg = 90;
     StartPose start;

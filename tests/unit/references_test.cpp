@@ -12,6 +12,7 @@
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
+#include "views.h"
 
 namespace bolyai {
 namespace {
@@ -30,16 +31,7 @@ std::string view_name(const nlohmann::json& view) {
 
 Image8 render_view(const Scene& scene, const nlohmann::json& view, int width, int height) {
     Renderer renderer(scene);
-    const auto& pose = view["pose"];
-    Camera camera;
-    camera.position = {pose[0], pose[1], pose[2]};
-    camera.orientation = orientation_from_yaw_pitch(pose[3], pose[4]);
-    camera.fov_deg = scene.fov_deg;
-    RenderSettings settings;
-    settings.width = width;
-    settings.height = height;
-    settings.shading = view.value("shading", "phong") == "lambert" ? Shading::Lambert : Shading::Phong;
-    return renderer.render(camera, settings);
+    return render_view(scene, renderer, view, width, height);
 }
 
 void expect_close(const Image8& image, const Image8& reference, const nlohmann::json& spec) {
