@@ -76,7 +76,7 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS := scene_load obj_mtl thesis_import protocol
 
-$(FUZZ_BUILD)/build.ninja: tests/fuzz/CMakeLists.txt
+$(FUZZ_BUILD)/build.ninja: tests/fuzz/CMakeLists.txt | fuzz-deps
 	CC=clang-14 CXX=clang++-14 cmake -S tests/fuzz -B $(FUZZ_BUILD) -G Ninja
 
 fuzz: fuzz-deps $(FUZZ_BUILD)/build.ninja
