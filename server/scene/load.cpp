@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -112,7 +113,13 @@ public:
     glm::vec3 colour() const {
         glm::dvec3 c = vec3();
         if (glm::any(glm::lessThan(c, glm::dvec3(0)))) fail("expected colour components of at least 0");
-        return glm::vec3(c);
+        return {single(c.x), single(c.y), single(c.z)};
+    }
+    // What is kept as float must fit one: beyond 3.4e38 it would turn infinite.
+    float single(double x) const {
+        if (!(std::abs(x) <= std::numeric_limits<float>::max()))
+            fail("expected a number of at most 3.4e38 in size (float range), got " + describe());
+        return float(x);
     }
 
 private:
@@ -216,7 +223,6 @@ private:
         scene_.start.position -= scene_.anchor;
         scene_.floor_y -= scene_.anchor.y;
     }
-    glm::vec3 relative(const glm::dvec3& world) const { return glm::vec3(world - scene_.anchor); }
     // The same map in scene coordinates: x -> M(x + A) - A.
     Similarity relative(const Similarity& m) const {
         Similarity r = m;
@@ -299,10 +305,10 @@ private:
                 if (found == texture_index_.end()) m["texture"].fail("no texture named '" + name + "' in /textures");
                 material.texture = found->second;
             }
-            if (m.has("ka")) material.ka = float(m["ka"].non_negative());
-            if (m.has("kd")) material.kd = float(m["kd"].non_negative());
-            if (m.has("ks")) material.ks = float(m["ks"].non_negative());
-            if (m.has("ns")) material.ns = float(m["ns"].non_negative());
+            if (m.has("ka")) material.ka = m["ka"].single(m["ka"].non_negative());
+            if (m.has("kd")) material.kd = m["kd"].single(m["kd"].non_negative());
+            if (m.has("ks")) material.ks = m["ks"].single(m["ks"].non_negative());
+            if (m.has("ns")) material.ns = m["ns"].single(m["ns"].non_negative());
             material_index_[item.key()] = int(scene_.materials.size());
             scene_.materials.push_back(material);
         }
@@ -312,7 +318,7 @@ private:
         node.object({"obj", "box", "quad", "uv_scale", "transform"});
         int sources = node.has("obj") + node.has("box") + node.has("quad");
         if (sources != 1) node.fail("expected exactly one of 'obj', 'box', 'quad'");
-        float uv_scale = node.has("uv_scale") ? float(node["uv_scale"].positive()) : 0;
+        float uv_scale = node.has("uv_scale") ? node["uv_scale"].single(node["uv_scale"].positive()) : 0;
         TriangleMesh mesh;
         std::string where = node.file() + ": at " + node.pointer();
         // Boxes and quads without a transform are made relative to the anchor from their double
@@ -431,13 +437,15 @@ private:
             if (type == "point") {
                 l.object({"type", "position", "intensity", "colour"});
                 light.kind = Light::Kind::Point;
-                light.position = relative(l["position"].vec3());
+                glm::dvec3 position = l["position"].vec3() - scene_.anchor;
+                light.position = {l["position"].single(position.x), l["position"].single(position.y),
+                                  l["position"].single(position.z)};
             } else {
                 l.object({"type", "direction", "intensity", "colour"});
                 l["type"];  // reports the missing type
                 light.direction = glm::vec3(l["direction"].axis());
             }
-            light.intensity = float(l["intensity"].non_negative());
+            light.intensity = l["intensity"].single(l["intensity"].non_negative());
             if (l.has("colour")) light.colour = l["colour"].colour();
             scene_.lights.push_back(light);
         }

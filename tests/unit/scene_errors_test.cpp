@@ -76,6 +76,15 @@ TEST_F(SceneErrors, NonFiniteNumber) {
                     "at /lights/0/intensity: expected a number of at least 0");
 }
 
+// Finite as doubles but kept as floats, where they would turn infinite (a light at infinity).
+TEST_F(SceneErrors, BeyondFloatRange) {
+    EXPECT_CONTAINS(load_error(R"(, "lights": [{"type": "point", "position": [1e39, 1, 0], "intensity": 1}])"),
+                    "at /lights/0/position: expected a number of at most 3.4e38 in size (float range), got [1e+39,1,0]");
+    EXPECT_CONTAINS(load_error(R"(, "lights": [{"type": "distant", "direction": [0, -1, 0], "intensity": 1e300}])"),
+                    "at /lights/0/intensity: expected a number of at most 3.4e38 in size (float range)");
+    EXPECT_CONTAINS(load_error(R"(, "ambient": [0, 1e40, 0])"), "at /ambient: expected a number of at most 3.4e38");
+}
+
 TEST_F(SceneErrors, NegativeSize) {
     EXPECT_CONTAINS(load_error(R"(, "eye_height": -5)"), "at /eye_height: expected a number greater than 0, got -5");
     std::string error = load_error("", R"([{"mesh": {"box": {"min": [0, 0, 0], "max": [1, -1, 1]}}, "material": "grey"}])");
