@@ -13,6 +13,7 @@
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
+#include "views.h"
 
 namespace bolyai {
 namespace {
@@ -31,21 +32,9 @@ std::string view_name(const nlohmann::json& view) {
     return std::filesystem::path(view["scene"].get<std::string>()).stem().string() + "-" + view["view"].get<std::string>();
 }
 
-Image8 render_view(const Renderer& renderer, const Scene& scene, const nlohmann::json& view, int width, int height,
-                   RenderSettings settings = {}) {
-    const auto& pose = view["pose"];
-    Camera camera;
-    camera.position = {pose[0], pose[1], pose[2]};
-    camera.orientation = orientation_from_yaw_pitch(pose[3], pose[4]);
-    camera.fov_deg = scene.fov_deg;
-    settings.width = width;
-    settings.height = height;
-    settings.shading = view.value("shading", "phong") == "lambert" ? Shading::Lambert : Shading::Phong;
-    return renderer.render(camera, settings);
-}
-
 Image8 render_view(const Scene& scene, const nlohmann::json& view, int width, int height) {
-    return render_view(Renderer(scene), scene, view, width, height);
+    Renderer renderer(scene);
+    return render_view(scene, renderer, view, width, height);
 }
 
 void expect_close(const Image8& image, const Image8& reference, const nlohmann::json& spec) {
@@ -110,10 +99,10 @@ TEST(References, KernelVariantsAndCachedShadowsAgree) {
         RenderSettings general, exact;
         general.specialised_kernel = false;
         exact.cached_shadows = false;
-        Image8 image = render_view(*renderer, *scene, view, width, height);
-        EXPECT_EQ(image.pixels, render_view(*renderer, *scene, view, width, height, general).pixels)
+        Image8 image = render_view(*scene, *renderer, view, width, height);
+        EXPECT_EQ(image.pixels, render_view(*scene, *renderer, view, width, height, 1, {}, general).pixels)
             << "the specialised kernel drew something the general one did not";
-        Image8 traced = render_view(*renderer, *scene, view, width, height, exact);
+        Image8 traced = render_view(*scene, *renderer, view, width, height, 1, {}, exact);
         ASSERT_TRUE(write_image(artifacts / (name + "-exact.png"), traced).ok());
         auto difference = compare_images(image, traced);
         ASSERT_TRUE(difference.ok()) << difference.error();
