@@ -77,19 +77,20 @@ Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cach
                                      [](const Region& region) { return region.kind == Region::Kind::Warped; });
 }
 
-// Up to sixteen surface points waiting to be shaded, one array per quantity, so that the loops
-// over them vectorise.
+// Up to sixteen surface points waiting to be shaded, one array per quantity. The loops over them
+// run over all sixteen lanes, so that each compiles to a few vector instructions: lanes past
+// count hold zeros (a zero normal faces no light), and what they compute is never used.
 struct Renderer::ShadingPoints {
     int count = 0;
-    int lane[kLanes];  // the packet lane each point came from
-    float px[kLanes], py[kLanes], pz[kLanes];  // position, from the triangle's own coordinates
-    float nx[kLanes], ny[kLanes], nz[kLanes];  // unit normal on the side the viewer sees
-    float vx[kLanes], vy[kLanes], vz[kLanes];  // unit direction back towards the viewer
-    float albedo_r[kLanes], albedo_g[kLanes], albedo_b[kLanes];
-    float ka[kLanes], kd[kLanes], ks[kLanes], ns[kLanes];
+    int lane[kLanes] = {};  // the packet lane each point came from
+    alignas(64) float px[kLanes] = {}, py[kLanes] = {}, pz[kLanes] = {};  // position, from the triangle's own coordinates
+    alignas(64) float nx[kLanes] = {}, ny[kLanes] = {}, nz[kLanes] = {};  // unit normal on the side the viewer sees
+    alignas(64) float vx[kLanes] = {}, vy[kLanes] = {}, vz[kLanes] = {};  // unit direction back towards the viewer
+    alignas(64) float albedo_r[kLanes] = {}, albedo_g[kLanes] = {}, albedo_b[kLanes] = {};
+    alignas(64) float ka[kLanes] = {}, kd[kLanes] = {}, ks[kLanes] = {}, ns[kLanes] = {};
     // Lights below LightVisibilityCache::kMaxLights, one bit each: seen for certain, or to be
     // traced. Lights beyond are always traced.
-    std::uint8_t visible[kLanes], uncertain[kLanes];
+    alignas(64) std::uint8_t visible[kLanes] = {}, uncertain[kLanes] = {};
 };
 
 template <bool kTextures>
@@ -149,25 +150,26 @@ void Renderer::shade_points(ShadingPoints& points, float footprint, Shading shad
     (void)footprint;
     const int n = points.count;
     const bool phong = shading == Shading::Phong;
-    float diffuse_r[kLanes] = {}, diffuse_g[kLanes] = {}, diffuse_b[kLanes] = {};
-    float specular_r[kLanes] = {}, specular_g[kLanes] = {}, specular_b[kLanes] = {};
-    float n_dot_v[kLanes];
-    for (int k = 0; k < n; ++k) n_dot_v[k] = points.nx[k] * points.vx[k] + points.ny[k] * points.vy[k] + points.nz[k] * points.vz[k];
+    alignas(64) float diffuse_r[kLanes] = {}, diffuse_g[kLanes] = {}, diffuse_b[kLanes] = {};
+    alignas(64) float specular_r[kLanes] = {}, specular_g[kLanes] = {}, specular_b[kLanes] = {};
+    alignas(64) float n_dot_v[kLanes];
+    for (int k = 0; k < kLanes; ++k)
+        n_dot_v[k] = points.nx[k] * points.vx[k] + points.ny[k] * points.vy[k] + points.nz[k] * points.vz[k];
     RTCIntersectContext incoherent;
     rtcInitIntersectContext(&incoherent);
 
     for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
         const Light& light = scene_.lights[l];
-        // Where the light is, and how much of it arrives: LightSample's law, sixteen at a time.
-        float tx[kLanes], ty[kLanes], tz[kLanes], distance[kLanes], falloff[kLanes], cosine[kLanes];
+        // Where the light is, and how much of it arrives: sample_light's law, sixteen at a time.
+        alignas(64) float tx[kLanes], ty[kLanes], tz[kLanes], distance[kLanes], falloff[kLanes], cosine[kLanes];
         if (light.kind == Light::Kind::Distant) {
-            for (int k = 0; k < n; ++k) {
+            for (int k = 0; k < kLanes; ++k) {
                 tx[k] = -light.direction.x, ty[k] = -light.direction.y, tz[k] = -light.direction.z;
                 distance[k] = std::numeric_limits<float>::infinity();
                 falloff[k] = 1;
             }
         } else {
-            for (int k = 0; k < n; ++k) {
+            for (int k = 0; k < kLanes; ++k) {
                 float ox = light.position.x - points.px[k], oy = light.position.y - points.py[k], oz = light.position.z - points.pz[k];
                 float squared = ox * ox + oy * oy + oz * oz, length = std::sqrt(squared);
                 tx[k] = ox / length, ty[k] = oy / length, tz[k] = oz / length;
@@ -175,17 +177,18 @@ void Renderer::shade_points(ShadingPoints& points, float footprint, Shading shad
                 falloff[k] = 1 / (4 * std::numbers::pi_v<float> * squared);
             }
         }
-        for (int k = 0; k < n; ++k) cosine[k] = points.nx[k] * tx[k] + points.ny[k] * ty[k] + points.nz[k] * tz[k];
+        for (int k = 0; k < kLanes; ++k) cosine[k] = points.nx[k] * tx[k] + points.ny[k] * ty[k] + points.nz[k] * tz[k];
 
-        // Shadow rays only where the cache is not sure, sixteen at a time.
-        bool lit[kLanes];
+        // Lit for certain where the cache says so; shadow rays, sixteen at a time, where it is
+        // not sure.
+        const unsigned cached_bit = l < LightVisibilityCache::kMaxLights ? 1u << l : 0u;
+        alignas(64) int lit[kLanes];
+        for (int k = 0; k < kLanes; ++k) lit[k] = cosine[k] > 0 && (points.visible[k] & cached_bit) != 0 ? -1 : 0;
         alignas(64) int traced[kLanes] = {};
         RTCRay16 shadows;
         bool any_traced = false;
-        const bool cached_light = l < LightVisibilityCache::kMaxLights;
         for (int k = 0; k < n; ++k) {
-            bool certain = cached_light && !(points.uncertain[k] >> l & 1u);
-            lit[k] = cosine[k] > 0 && certain && (points.visible[k] >> l & 1u);
+            bool certain = cached_bit != 0 && (points.uncertain[k] & cached_bit) == 0;
             if (cosine[k] <= 0 || certain) continue;
             traced[k] = -1;
             any_traced = true;
@@ -196,38 +199,48 @@ void Renderer::shade_points(ShadingPoints& points, float footprint, Shading shad
         if (any_traced) {
             rtcOccluded16(traced, rays_.handle(), &incoherent, &shadows);
             for (int k = 0; k < n; ++k)
-                if (traced[k]) lit[k] = shadows.tfar[k] >= 0;  // -inf when occluded
+                if (traced[k]) lit[k] = shadows.tfar[k] >= 0 ? -1 : 0;  // -inf when occluded
         }
 
         const glm::vec3 power = light.intensity * light.colour;
-        for (int k = 0; k < n; ++k) {
+        for (int k = 0; k < kLanes; ++k) {
             float weight = lit[k] ? cosine[k] * falloff[k] : 0.0f;
             diffuse_r[k] += weight * power.x, diffuse_g[k] += weight * power.y, diffuse_b[k] += weight * power.z;
         }
         if constexpr (kSpecular) {
             if (!phong) continue;
-            for (int k = 0; k < n; ++k) {
-                if (!lit[k] || points.ks[k] <= 0) continue;
-                // R.V for the mirror direction R = 2 (N.L) N - L of the light about the normal.
+            // R.V for the mirror direction R = 2 (N.L) N - L of the light about the normal; the
+            // power only where R.V is large enough for the highlight to count (see below).
+            alignas(64) float r_dot_v[kLanes];
+            alignas(64) int highlighted[kLanes];
+            for (int k = 0; k < kLanes; ++k) {
                 float t_dot_v = tx[k] * points.vx[k] + ty[k] * points.vy[k] + tz[k] * points.vz[k];
-                float r_dot_v = 2 * cosine[k] * n_dot_v[k] - t_dot_v;
-                if (r_dot_v <= 0) continue;
-                float highlight = std::pow(r_dot_v, points.ns[k]) * falloff[k];
+                r_dot_v[k] = 2 * cosine[k] * n_dot_v[k] - t_dot_v;
+                highlighted[k] = lit[k] && points.ks[k] > 0 && r_dot_v[k] > 0 ? -1 : 0;
+            }
+            for (int k = 0; k < n; ++k) {
+                if (!highlighted[k]) continue;
+                float highlight = std::pow(r_dot_v[k], points.ns[k]) * falloff[k];
                 specular_r[k] += highlight * power.x, specular_g[k] += highlight * power.y, specular_b[k] += highlight * power.z;
             }
         }
     }
     const glm::vec3 ambient = scene_.ambient;
-    for (int k = 0; k < n; ++k) {
-        glm::vec3 albedo(points.albedo_r[k], points.albedo_g[k], points.albedo_b[k]);
-        glm::vec3 diffuse(diffuse_r[k], diffuse_g[k], diffuse_b[k]);
-        if (!phong) {
-            colours[k] = albedo * diffuse;
-            continue;
+    alignas(64) float red[kLanes], green[kLanes], blue[kLanes];
+    if (!phong) {
+        for (int k = 0; k < kLanes; ++k)
+            red[k] = points.albedo_r[k] * diffuse_r[k], green[k] = points.albedo_g[k] * diffuse_g[k],
+            blue[k] = points.albedo_b[k] * diffuse_b[k];
+    } else {
+        for (int k = 0; k < kLanes; ++k) {
+            red[k] = points.kd[k] * points.albedo_r[k] * diffuse_r[k] + points.ka[k] * points.albedo_r[k] * ambient.x;
+            green[k] = points.kd[k] * points.albedo_g[k] * diffuse_g[k] + points.ka[k] * points.albedo_g[k] * ambient.y;
+            blue[k] = points.kd[k] * points.albedo_b[k] * diffuse_b[k] + points.ka[k] * points.albedo_b[k] * ambient.z;
+            if constexpr (kSpecular)
+                red[k] += points.ks[k] * specular_r[k], green[k] += points.ks[k] * specular_g[k], blue[k] += points.ks[k] * specular_b[k];
         }
-        colours[k] = points.kd[k] * albedo * diffuse + points.ka[k] * albedo * ambient;
-        if constexpr (kSpecular) colours[k] += points.ks[k] * glm::vec3(specular_r[k], specular_g[k], specular_b[k]);
     }
+    for (int k = 0; k < n; ++k) colours[k] = glm::vec3(red[k], green[k], blue[k]);
 }
 
 glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const {
