@@ -70,6 +70,7 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
         const unsigned columns = grid.cells_u + 1, count = columns * (grid.cells_v + 1);
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
+        RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
         // Sixteen corners at a time, one packet of shadow rays per light and side.
         for (unsigned first = 0; first < count; first += kPacketLanes) {
             glm::vec3 positions[kPacketLanes];
@@ -83,7 +84,6 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
                 const glm::vec3 normal = side == 0 ? front : -front;
                 for (std::size_t l = 0; l < scene.lights.size(); ++l) {
                     alignas(64) int valid[kPacketLanes] = {};
-                    RTCRay16 shadows;
                     bool any = false;
                     for (unsigned k = 0; k < lanes; ++k) {
                         LightSample sample = sample_light(scene.lights[l], positions[k], normal);

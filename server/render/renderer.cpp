@@ -157,6 +157,8 @@ void Renderer::shade_points(ShadingPoints& points, float footprint, Shading shad
         n_dot_v[k] = points.nx[k] * points.vx[k] + points.ny[k] * points.vy[k] + points.nz[k] * points.vz[k];
     RTCIntersectContext incoherent;
     rtcInitIntersectContext(&incoherent);
+    // Zeroed once: Embree's AVX2 kernels check lanes the valid mask leaves out too.
+    RTCRay16 shadows{};
 
     for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
         const Light& light = scene_.lights[l];
@@ -185,7 +187,6 @@ void Renderer::shade_points(ShadingPoints& points, float footprint, Shading shad
         alignas(64) int lit[kLanes];
         for (int k = 0; k < kLanes; ++k) lit[k] = cosine[k] > 0 && (points.visible[k] & cached_bit) != 0 ? -1 : 0;
         alignas(64) int traced[kLanes] = {};
-        RTCRay16 shadows;
         bool any_traced = false;
         for (int k = 0; k < n; ++k) {
             bool certain = cached_bit != 0 && (points.uncertain[k] & cached_bit) == 0;

@@ -1,6 +1,7 @@
 #include "space/ray_scene.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 namespace bolyai {
@@ -14,7 +15,8 @@ void report_embree_error(void*, RTCError code, const char* message) {
 
 RTCDevice embree_device() {
     static RTCDevice device = [] {
-        RTCDevice d = rtcNewDevice(nullptr);
+        // BOLYAI_EMBREE_CONFIG, e.g. "max_isa=avx2", picks Embree's kernels on a machine with more.
+        RTCDevice d = rtcNewDevice(std::getenv("BOLYAI_EMBREE_CONFIG"));
         if (!d) {
             std::fprintf(stderr, "cannot create the Embree device (error %d)\n", int(rtcGetDeviceError(nullptr)));
             std::abort();

@@ -2,6 +2,14 @@
 // it and a light straight above, so the shadow is the roof's square on the floor.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "image/compare.h"
+#include "image/image.h"
+
 #include "render/light_cache.h"
 #include "render/renderer.h"
 #include "scene/mesh.h"
@@ -95,6 +103,36 @@ TEST(LightCache, LightsBeyondTheCacheAreTracedAndAllAgreeWithExactShadows) {
         EXPECT_NEAR(below.x, 0.5f * 0.1f, 1e-6);
         EXPECT_NEAR(beside.x, 0.5f + 0.05f, 1e-5);
     }
+}
+
+// Embree picks its widest kernels at run time; narrower ones check packet lanes the valid mask
+// leaves out (they once aborted on ours). Each scene with every kind of ray, on each kernel set,
+// must draw the image the default kernels draw.
+TEST(EmbreeKernels, NarrowerKernelsDrawTheSameImages) {
+    const std::filesystem::path source = BOLYAI_SOURCE_DIR;
+    auto dir = std::filesystem::temp_directory_path() / ("bolyai-kernels-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    for (const char* scene : {"thesis/3-infinite-tunnel", "thesis/4-compressed-tunnel", "showcase/bigger-inside"}) {
+        SCOPED_TRACE(scene);
+        auto render = [&](const std::string& config, const std::string& name) {
+            std::string out = (dir / (name + ".png")).string();
+            std::string command = (config.empty() ? "" : "BOLYAI_EMBREE_CONFIG=" + config + " ") + BOLYAI_BINARY +
+                                  " render " + (source / "scenes" / (std::string(scene) + ".json")).string() +
+                                  " --size 83x61 --spp 2 --out " + out + " >/dev/null 2>&1";
+            EXPECT_EQ(std::system(command.c_str()), 0) << command;
+            return read_image(out);
+        };
+        auto widest = render("", "default");
+        ASSERT_TRUE(widest.ok()) << widest.error();
+        for (const char* isa : {"avx2", "sse4.2"}) {
+            auto narrower = render(std::string("max_isa=") + isa, isa);
+            ASSERT_TRUE(narrower.ok()) << isa << ": " << narrower.error();
+            auto difference = compare_images(*narrower, *widest);
+            ASSERT_TRUE(difference.ok());
+            EXPECT_LE(difference->bad_pixel_fraction, 0.002) << isa;  // an edge pixel may fall either way
+        }
+    }
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace
