@@ -104,7 +104,7 @@ Shown run_setting(const Setting& setting, const Renderer& renderer, const View& 
             ReferenceSettings scalar;
             scalar.width = render.width, scalar.height = render.height, scalar.shading = render.shading;
             scalar.samples_per_pixel = 1;
-            scalar.max_portal_depth = renderer.shading().scene.max_portal_depth;
+            scalar.max_portal_depth = renderer.scene().max_portal_depth;
             scalar.precision = setting.precision;
             scalar.exact_textures = false;
             shown.rendered = ReferenceRenderer(renderer).render(view.camera, scalar);

@@ -164,10 +164,11 @@ std::string svg_bars(const BarChart& chart) {
         svg += "<text x=\"" + number(kLeft + plot_w + 6) + "\" y=\"" + number(sy(line.y) + 4) + "\" fill=\"#d22\">" +
                escaped(line.label) + "</text>\n";
     }
-    const double lx = kLeft + plot_w + 20;
+    // The legend, right of the plot at its foot, clear of the targets' labels.
+    const double lx = kLeft + plot_w + 20, ly = kTop + plot_h - 20 * double(chart.series.size());
     for (std::size_t s = 0; s < chart.series.size(); ++s)
-        svg += "<rect x=\"" + number(lx) + "\" y=\"" + number(kTop + 20 * double(s)) + "\" width=\"12\" height=\"12\" fill=\"" +
-               colours[s % 4] + "\"/><text x=\"" + number(lx + 18) + "\" y=\"" + number(kTop + 20 * double(s) + 11) + "\">" +
+        svg += "<rect x=\"" + number(lx) + "\" y=\"" + number(ly + 20 * double(s)) + "\" width=\"12\" height=\"12\" fill=\"" +
+               colours[s % 4] + "\"/><text x=\"" + number(lx + 18) + "\" y=\"" + number(ly + 20 * double(s) + 11) + "\">" +
                escaped(chart.series[s]) + "</text>\n";
     svg += "</svg>\n";
     return svg;

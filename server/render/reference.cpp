@@ -42,12 +42,11 @@ Image8 ReferenceRenderer::render(const Camera& camera, const ReferenceSettings& 
 
 template <typename T>
 Image8 ReferenceRenderer::render_in(const Camera& camera, const ReferenceSettings& settings) const {
-    const ShadingScene shading = renderer_.shading();
     const int width = settings.width, height = settings.height, samples = std::max(1, settings.samples_per_pixel);
     const T tan_half_fov = T(std::tan(glm::radians(camera.fov_deg) / 2));
     const glm::mat<3, 3, T> to_world = glm::mat3_cast(glm::qua<T>(camera.orientation));
     const Vec3<T> origin(camera.position);
-    const int eye_region = warped_region_at(shading.scene, glm::vec3(origin));
+    const int eye_region = warped_region_at(renderer_.scene(), glm::vec3(origin));
     // The renderer's footprint of a pixel, or none: the finest texture level.
     const float footprint = settings.exact_textures ? 0.0f : float(2 * tan_half_fov / T(height));
 
@@ -65,9 +64,9 @@ Image8 ReferenceRenderer::render_in(const Camera& camera, const ReferenceSetting
                 glm::dvec2 at = sampler(s);
                 Vec3<T> direction = glm::normalize(
                     to_world * camera_ray_direction<T>(T(x + at.x), T(y + at.y), width, height, tan_half_fov));
-                BasicPathEnd<T> end = trace_light_path<T>(shading.scene, shading.rays, {origin, direction, eye_region, T(1)},
+                BasicPathEnd<T> end = trace_light_path<T>(renderer_.scene(), renderer_.rays(), {origin, direction, eye_region, T(1)},
                                                           settings.max_portal_depth, context);
-                sum += shade_end(shading, PathEnd(end), footprint, settings.shading, {});
+                sum += renderer_.shade_exactly(PathEnd(end), footprint, settings.shading);
             }
             sums[std::size_t(y) * width + x] = sum;
         }

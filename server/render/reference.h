@@ -1,7 +1,7 @@
 // What an image converges to, for judging every faster setting against: light paths with their
 // state in double precision (each segment handed to Embree as a float ray), a deep crossing limit,
 // many jittered samples per pixel and exact texture filtering. The transport is the light paths'
-// own (space/ray_path.h) and the shading law the renderer's (render/shading.h); only the precision,
+// own (space/ray_path.h) and the shading the renderer's (Renderer::shade_exactly); only the precision,
 // the limits and the sampling differ. `bolyai render --reference` renders one.
 #pragma once
 

@@ -244,7 +244,8 @@ void Renderer::shade_points(ShadingPoints& points, float footprint, Shading shad
     for (int k = 0; k < n; ++k) colours[k] = glm::vec3(red[k], green[k], blue[k]);
 }
 
-glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const {
+glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars,
+                              bool cached_shadows) const {
     ShadingPoints point;
     switch (end.kind) {
         case PathEnd::Kind::Sky:
@@ -256,7 +257,7 @@ glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shadi
             break;
         case PathEnd::Kind::Solid:
             add_solid_hit<true>(point, 0, end.geometry, end.primitive, end.u, end.v, end.direction,
-                                end.apparent_distance * end.scale, footprint, true);
+                                end.apparent_distance * end.scale, footprint, cached_shadows);
             break;
     }
     glm::vec3 colour;

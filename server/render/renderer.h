@@ -73,8 +73,13 @@ public:
     };
     KernelFeatures scene_features() const { return features_; }
 
-    // The scene as the scalar shading law reads it (render/shading.h), for the reference renderer.
-    ShadingScene shading() const { return {scene_, rays_, sky_, textures_, texel_density_}; }
+    const Scene& scene() const { return scene_; }
+    const RayScene& rays() const { return rays_; }
+    // What the eye sees where a path ends, with a shadow ray for every lit point (no cache); a
+    // footprint of 0 reads textures' finest level bilinearly. For the reference renderer.
+    glm::vec3 shade_exactly(const PathEnd& end, float footprint, Shading shading) const {
+        return shade_end(end, footprint, shading, {}, false);
+    }
 
 private:
     struct ShadingPoints;
@@ -103,7 +108,8 @@ private:
     // Lambert or Phong with hard shadows for up to sixteen points at once, in linear RGB.
     template <bool kTextures, bool kSpecular>
     void shade_points(ShadingPoints& points, float footprint, Shading shading, glm::vec3* colours) const;
-    glm::vec3 shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars) const;
+    glm::vec3 shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars,
+                        bool cached_shadows = true) const;
 
     const Scene& scene_;
     RayScene rays_;
