@@ -395,6 +395,8 @@ void add_bench(CLI::App& app) {
     cmd->add_option("--size", options->sizes, "WIDTHxHEIGHT, repeatable")->capture_default_str();
     cmd->add_option("--scene", options->only, "Run one scene only (no streaming part)");
     cmd->add_option("--web", options->web, "The built client, for the server the streaming part starts")->capture_default_str();
+    cmd->add_option("--from", options->from, "Only write the tables and plots of an earlier run's JSON again")
+        ->check(CLI::ExistingFile);
     cmd->add_option("--soak", options->soak_seconds, "Seconds four viewers walk for the memory measurement")
         ->check(CLI::Range(10.0, 3600.0))
         ->capture_default_str();

@@ -202,6 +202,59 @@ void write_plots(const nlohmann::json& results, const nlohmann::json& streaming,
 
 }  // namespace
 
+namespace {
+
+// The README's tables, as this run measured them.
+std::string markdown_tables(const nlohmann::json& report) {
+    char line[512];
+    std::string md = "Measured " + report["date"].get<std::string>() + " on " + report["machine"].get<std::string>() +
+                     " with `" + report["command"].get<std::string>() + "` (medians):\n\n";
+    md += "| scene | size | fps | render | encode | general kernel | exact shadows | bare rays | ray budget | CPU ratio | vs seed |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : report["results"]) {
+        std::snprintf(line, sizeof line, "| %s | %s | %.1f | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.2f | %.2f | %.0fx |\n",
+                      r["scene"].get<std::string>().c_str(), r["size"].get<std::string>().c_str(), r["fps"].get<double>(),
+                      r["render_ms_median"].get<double>(), r["encode_ms_median"].get<double>(),
+                      r["general_kernel_ms_median"].get<double>(), r["exact_shadows_ms_median"].get<double>(),
+                      r["bare_rays_ms_median"].get<double>(), r["ray_budget_ratio"].get<double>(),
+                      r["ray_budget_cpu_ratio"].get<double>(), r["seed_speedup"].get<double>());
+        md += line;
+    }
+    const auto& s = report["streaming"];
+    if (s.is_object() && s.contains("latency_one_viewer_800x600")) {
+        const auto& latency = s["latency_one_viewer_800x600"];
+        const auto& four = s["four_viewers_800x600"];
+        const auto& idle = s["eight_idle_viewers"];
+        const auto& memory = s["memory_four_viewers"];
+        std::vector<double> fps = four["fps"];
+        md += "\n| streaming measurement | value |\n|---|---|\n";
+        std::snprintf(line, sizeof line, "| input event sent -> first frame showing it, one viewer at 800x600 | p50 %.1f ms, p99 %.1f ms (%d samples) |\n",
+                      latency["p50_ms"].get<double>(), latency["p99_ms"].get<double>(), latency["samples"].get<int>());
+        md += line;
+        std::snprintf(line, sizeof line, "| four viewers walking at 800x600 in one room | %.1f-%.1f fps each, max/min %.2f |\n",
+                      *std::min_element(fps.begin(), fps.end()), *std::max_element(fps.begin(), fps.end()),
+                      four["max_over_min"].get<double>());
+        md += line;
+        std::snprintf(line, sizeof line, "| eight viewers standing still (after refinement) | %d frames sent, server CPU %.1f%% |\n",
+                      idle["frames_while_still"].get<int>(), idle["server_cpu_percent"].get<double>());
+        md += line;
+        std::snprintf(line, sizeof line, "| four viewers walking %.0f s: resident memory after the first minute -> end | %ld KiB -> %ld KiB (%.2f%%) |\n",
+                      memory["seconds"].get<double>(), memory["rss_kib_after_first_minute"].get<long>(),
+                      memory["rss_kib_end"].get<long>(), memory["rss_growth_percent"].get<double>());
+        md += line;
+    }
+    return md;
+}
+
+// Beside the JSON: the tables as Markdown (.md, for the README) and the plots (performance/).
+void write_reports(const nlohmann::json& report, std::filesystem::path json_path) {
+    write_plots(report["results"], report["streaming"], json_path.parent_path() / "performance");
+    std::ofstream(json_path.replace_extension(".md")) << markdown_tables(report);
+    std::printf("wrote %s and %s\n", json_path.c_str(), (json_path.parent_path() / "performance").c_str());
+}
+
+}  // namespace
+
 std::string utc_timestamp() {
     std::time_t now = std::time(nullptr);
     char date[32];
@@ -210,6 +263,16 @@ std::string utc_timestamp() {
 }
 
 int run_bench(const BenchOptions& options) {
+    if (!options.from.empty()) {
+        std::ifstream file(options.from);
+        nlohmann::json report = nlohmann::json::parse(file, nullptr, false);
+        if (report.is_discarded() || !report.contains("results")) {
+            std::fprintf(stderr, "%s: expected the JSON `bolyai bench` writes\n", options.from.c_str());
+            return 1;
+        }
+        write_reports(report, options.from);
+        return 0;
+    }
     auto catalog = SceneCatalog::scan(options.scenes);
     if (!catalog) {
         std::fprintf(stderr, "%s\n", catalog.error().c_str());
@@ -304,7 +367,7 @@ int run_bench(const BenchOptions& options) {
                              {"streaming", streaming}};
     std::filesystem::create_directories(options.out.parent_path());
     std::ofstream(options.out) << report.dump(2) << "\n";
-    write_plots(results, streaming, options.out.parent_path() / "performance");
+    write_reports(report, options.out);
     std::printf("wrote %s\n", options.out.c_str());
     return 0;
 }

@@ -18,6 +18,7 @@ struct BenchOptions {
     bool streaming = true;  // also the server benchmarks (latency, several viewers, idle, memory)
     std::filesystem::path web = "web/dist";
     double soak_seconds = 120;
+    std::filesystem::path from;  // an earlier run's JSON: only write its tables and plots again
 };
 
 int run_bench(const BenchOptions& options);
