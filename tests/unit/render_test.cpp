@@ -126,12 +126,18 @@ TEST(Shading, MissShowsTheSky) {
     EXPECT_FLOAT_EQ(c.z, 0.75f);
 }
 
-TEST(Render, ImageOfALitFloorMatchesTheClosedForm) {
-    Scene scene = floor_scene({distant({0, -1, 0}, 1)});
-    Renderer renderer(scene);
+// 10 above the floor, looking (almost) straight down at it.
+Camera looking_down_at_the_floor() {
     Camera camera;
     camera.position = {0, 10, 0};
     camera.orientation = orientation_from_yaw_pitch(0, -89);
+    return camera;
+}
+
+TEST(Render, ImageOfALitFloorMatchesTheClosedForm) {
+    Scene scene = floor_scene({distant({0, -1, 0}, 1)});
+    Renderer renderer(scene);
+    Camera camera = looking_down_at_the_floor();
     RenderSettings settings;
     settings.width = 40;
     settings.height = 30;
@@ -145,9 +151,7 @@ TEST(Render, ImageOfALitFloorMatchesTheClosedForm) {
 TEST(Render, AnAbandonedAccumulationStopsAndSaysSo) {
     Scene scene = floor_scene({distant({0, -1, 0}, 1)});
     Renderer renderer(scene);
-    Camera camera;
-    camera.position = {0, 10, 0};
-    camera.orientation = orientation_from_yaw_pitch(0, -89);
+    Camera camera = looking_down_at_the_floor();
     RenderSettings settings;
     settings.width = 64;
     settings.height = 48;
