@@ -317,6 +317,10 @@ void add_serve(CLI::App& app) {
     cmd->add_option("--max-height", config->max_height, "Largest stream height")->check(CLI::Range(16, 8192))->capture_default_str();
     cmd->add_option("--jpeg-quality", config->jpeg_quality, "1..100")->check(CLI::Range(1, 100))->capture_default_str();
     cmd->add_option("--tick", config->tick_hz, "Simulation ticks per second")->check(CLI::Range(10, 1000))->capture_default_str();
+    cmd->add_option("--final-jpeg-quality", config->final_jpeg_quality,
+                    "1..100, for a still view's last refinement (sent with full-resolution chroma)")
+        ->check(CLI::Range(1, 100))
+        ->capture_default_str();
     cmd->add_option("--refine-samples", config->refine_samples, "Samples per pixel a still view is refined to")
         ->check(CLI::Range(1, 1024))
         ->capture_default_str();

@@ -90,21 +90,27 @@ json walk(const ServerProcess& server, int viewers, double seconds, const char* 
     return result;
 }
 
-json idle(const ServerProcess& server, int viewers, double settle_seconds, double measure_seconds) {
+json idle(const ServerProcess& server, int viewers, double settle_limit_seconds, double measure_seconds) {
     std::vector<std::unique_ptr<Viewer>> clients;
     for (int v = 0; v < viewers; ++v) clients.push_back(std::make_unique<Viewer>(server.port(), "bench-idle", 800, 600));
-    auto drain = [&](double seconds) {
+    std::vector<bool> converged(clients.size(), false);
+    auto drain = [&](double seconds, bool until_converged) {
         int frames = 0;
         auto start = Clock::now();
-        while (seconds_since(start) < seconds)
-            for (auto& viewer : clients)
-                while (viewer->frame(5)) ++frames;
+        while (seconds_since(start) < seconds) {
+            for (std::size_t v = 0; v < clients.size(); ++v)
+                while (auto header = clients[v]->frame(5)) {
+                    ++frames;
+                    converged[v] = converged[v] || (header->flags & protocol::kFlagFinal);
+                }
+            if (until_converged && std::all_of(converged.begin(), converged.end(), [](bool c) { return c; })) break;
+        }
         return frames;
     };
-    drain(settle_seconds);  // first frames and their refinement
+    drain(settle_limit_seconds, true);  // first frames and their refinement, to each one's final frame
     double cpu_before = server.cpu_seconds();
     auto start = Clock::now();
-    int frames = drain(measure_seconds);
+    int frames = drain(measure_seconds, false);
     double cpu = (server.cpu_seconds() - cpu_before) / seconds_since(start) * 100;
     return {{"viewers", viewers}, {"frames_while_still", frames}, {"server_cpu_percent", cpu}};
 }
@@ -128,7 +134,7 @@ nlohmann::json run_stream_bench(const StreamBenchOptions& options) {
                 result["four_viewers_800x600"]["max_over_min"].get<double>());
     std::printf("streaming: eight idle viewers ...\n");
     std::fflush(stdout);
-    result["eight_idle_viewers"] = idle(server, 8, 6, 5);
+    result["eight_idle_viewers"] = idle(server, 8, 60, 5);
     std::printf("  %d frames while still, server CPU %.2f%%\n", result["eight_idle_viewers"]["frames_while_still"].get<int>(),
                 result["eight_idle_viewers"]["server_cpu_percent"].get<double>());
     std::printf("streaming: memory, four viewers walking for %.0f s ...\n", options.soak_seconds);

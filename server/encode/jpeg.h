@@ -15,8 +15,9 @@ public:
     JpegEncoder(const JpegEncoder&) = delete;
     JpegEncoder& operator=(const JpegEncoder&) = delete;
 
-    // Appends the JPEG of the image (RGB, 4:2:0) to out; returns false if TurboJPEG fails.
-    bool encode(const Image8& image, int quality, std::vector<std::uint8_t>& out);
+    // Appends the JPEG of the image (RGB; chroma at half resolution, 4:2:0, unless full_chroma)
+    // to out; returns false if TurboJPEG fails.
+    bool encode(const Image8& image, int quality, std::vector<std::uint8_t>& out, bool full_chroma = false);
 
 private:
     void* handle_;

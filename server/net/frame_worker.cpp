@@ -65,7 +65,8 @@ void FrameWorker::run() {
             continue;
         }
         result.message.resize(protocol::kFrameHeaderSize);
-        if (!encoder_.encode(image, job.jpeg_quality, result.message)) {
+        const bool final = total >= job.sample_limit;
+        if (!encoder_.encode(image, final ? job.final_jpeg_quality : job.jpeg_quality, result.message, final)) {
             result.message.clear();  // delivered empty: the viewer is free for its next frame
             deliver_(std::move(result));
             continue;

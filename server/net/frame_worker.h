@@ -31,6 +31,7 @@ struct FrameJob {
     protocol::FrameHeader header;        // input seq filled in; size, times, samples by the worker;
                                          // the id when the frame is sent
     int jpeg_quality = 80;
+    int final_jpeg_quality = 100;        // for the last refinement step, with full-resolution chroma
     bool encode = true;                  // false: only accumulate (a refinement step not sent)
     // Set when the view changed under a refinement step: the step stops and is dropped.
     std::shared_ptr<std::atomic<bool>> abandon;

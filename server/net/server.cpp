@@ -477,6 +477,7 @@ private:
         job.sums = session.sums;
         job.header.last_input_seq = room.last_input_seq(viewer);
         job.jpeg_quality = config_.jpeg_quality;
+        job.final_jpeg_quality = config_.final_jpeg_quality;
         session.abandon_refinement = fresh ? nullptr : std::make_shared<std::atomic<bool>>(false);
         job.abandon = session.abandon_refinement;
         session.job_pending = true;

@@ -16,7 +16,11 @@ struct ServerConfig {
     int max_width = 1920, max_height = 1080;  // stream size limits (device pixels)
     int jpeg_quality = 80;
     int tick_hz = 120;
-    int refine_samples = 16;  // a still view is refined up to this many samples per pixel
+    // A still view is refined up to this many samples per pixel, and its last frame sent at this
+    // quality with full-resolution chroma: what a view converges to is then within 40 dB of the
+    // reference renderer's in every thesis and showcase view (README, Accuracy).
+    int refine_samples = 64;
+    int final_jpeg_quality = 100;
     int max_viewers_per_room = 16, max_rooms = 64, max_viewers = 128;
     double messages_per_second = 200, message_burst = 400;
     // Named in `welcome` and the X-Bolyai-Instance header, so one can tell which instance behind a

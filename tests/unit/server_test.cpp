@@ -58,6 +58,7 @@ private:
 struct Frame {
     protocol::FrameHeader header;
     int width = 0, height = 0;
+    int subsampling = -1;  // TurboJPEG's TJSAMP_*
     std::vector<std::uint8_t> rgb;
     glm::vec3 mean(int x0, int y0, int x1, int y1) const {
         glm::vec3 sum(0);
@@ -76,8 +77,8 @@ std::optional<Frame> decode_frame(const WsMessage& message) {
     auto* jpeg = reinterpret_cast<const unsigned char*>(message.data.data()) + protocol::kFrameHeaderSize;
     unsigned long size = message.data.size() - protocol::kFrameHeaderSize;
     tjhandle decoder = tjInitDecompress();
-    int subsampling, colourspace;
-    bool ok = tjDecompressHeader3(decoder, jpeg, size, &frame.width, &frame.height, &subsampling, &colourspace) == 0;
+    int colourspace;
+    bool ok = tjDecompressHeader3(decoder, jpeg, size, &frame.width, &frame.height, &frame.subsampling, &colourspace) == 0;
     frame.rgb.resize(std::size_t(frame.width) * frame.height * 3);
     ok = ok && tjDecompress2(decoder, jpeg, size, frame.rgb.data(), frame.width, 0, frame.height, TJPF_RGB, 0) == 0;
     tjDestroy(decoder);
@@ -170,11 +171,14 @@ TEST(Server, StreamsFramesRefinesAStillViewThenStops) {
     EXPECT_EQ(first->height, 120);
     EXPECT_EQ(first->header.samples, 1u);
     // Still: refinements 2, 4, 8 samples, the last one final, then silence.
+    EXPECT_EQ(first->subsampling, TJSAMP_420);
     std::vector<std::uint32_t> samples;
     for (int i = 0; i < 3; ++i) {
         auto frame = next_frame(client);
         ASSERT_TRUE(frame) << "refinement " << i;
         EXPECT_TRUE(frame->header.flags & protocol::kFlagRefined);
+        // Only the final frame, which stays on the screen, is sent with full-resolution chroma.
+        EXPECT_EQ(frame->subsampling, i == 2 ? TJSAMP_444 : TJSAMP_420) << "refinement " << i;
         samples.push_back(frame->header.samples);
     }
     EXPECT_EQ(samples, (std::vector<std::uint32_t>{2, 4, 8}));
