@@ -360,7 +360,8 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     RTCRayHit16 packet;
     auto intersect_primary = [&] {
         for (int i = 0; i < kLanes; ++i)
-            if (valid[i]) set_packet_query(packet, i, frame.origin, direction(i), kLightMask);
+            // Every lane, valid or not: Embree's AVX2 and SSE kernels read lanes the mask leaves out.
+            set_packet_query(packet, i, frame.origin, direction(i), kLightMask);
         rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
     };
     auto hit_distance = [&](int i) {
@@ -421,7 +422,10 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             }
             if (!any) break;
             for (int i = 0; i < kLanes; ++i)
-                if (active[i]) set_packet_query(packet, i, paths[i].origin(), paths[i].velocity(), kLightMask);
+                if (active[i])
+                    set_packet_query(packet, i, paths[i].origin(), paths[i].velocity(), kLightMask);
+                else  // a well-formed ray all the same, for Embree's narrower kernels (above)
+                    set_packet_query(packet, i, frame.origin, direction(i), kLightMask);
             rtcIntersect16(active, rays_.handle(), &coherent, &packet);
             for (int i = 0; i < kLanes; ++i) {
                 if (!active[i]) continue;
