@@ -145,9 +145,8 @@ void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& en
     points.visible[k] = 0, points.uncertain[k] = 0xff;  // avatars move: not in the cache
 }
 
-template <bool kTextures, bool kSpecular>
-void Renderer::shade_points(ShadingPoints& points, float footprint, Shading shading, glm::vec3* colours) const {
-    (void)footprint;
+template <bool kSpecular>
+void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* colours) const {
     const int n = points.count;
     const bool phong = shading == Shading::Phong;
     alignas(64) float diffuse_r[kLanes] = {}, diffuse_g[kLanes] = {}, diffuse_b[kLanes] = {};
@@ -261,7 +260,7 @@ glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shadi
             break;
     }
     glm::vec3 colour;
-    shade_points<true, true>(point, footprint, shading, &colour);
+    shade_points<true>(point, shading, &colour);
     return colour;
 }
 
@@ -448,7 +447,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     }
     if (points.count == 0) return;
     glm::vec3 colours[kLanes];
-    shade_points<kTextures, kSpecular>(points, frame.footprint, frame.shading, colours);
+    shade_points<kSpecular>(points, frame.shading, colours);
     for (int k = 0; k < points.count; ++k) add(points.lane[k], colours[k]);
 }
 

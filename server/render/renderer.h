@@ -106,8 +106,8 @@ private:
                        const glm::vec3& direction, float apparent_distance, float footprint, bool cached_shadows) const;
     void add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const;
     // Lambert or Phong with hard shadows for up to sixteen points at once, in linear RGB.
-    template <bool kTextures, bool kSpecular>
-    void shade_points(ShadingPoints& points, float footprint, Shading shading, glm::vec3* colours) const;
+    template <bool kSpecular>
+    void shade_points(ShadingPoints& points, Shading shading, glm::vec3* colours) const;
     glm::vec3 shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars,
                         bool cached_shadows = true) const;
 
