@@ -9,10 +9,12 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# The renderer's inner loops rely on auto-vectorisation; -fno-math-errno lets GCC vectorise sqrt.
+# The renderer's inner loops rely on auto-vectorisation: -fno-math-errno lets GCC vectorise sqrt,
+# -fno-trapping-math lets it compute both sides of a select (we never trap on float exceptions),
+# and -fopenmp-simd makes `#pragma omp simd` loops vectorise (no OpenMP runtime is involved).
 # BOLYAI_MARCH=x86-64-v3 (AVX2) for a build callgrind can run: valgrind has no AVX-512.
 set(BOLYAI_MARCH "native" CACHE STRING "Target CPU for -march= (empty: the compiler's default)")
-add_compile_options(-fno-math-errno)
+add_compile_options(-fno-math-errno -fno-trapping-math -fopenmp-simd)
 if(BOLYAI_MARCH)
   add_compile_options(-march=${BOLYAI_MARCH})
 endif()

@@ -9,6 +9,7 @@
 #include <stb_image_resize.h>
 
 #include "render/colour.h"
+#include "render/highlight.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
 #include "space/ray_path.h"
@@ -20,6 +21,7 @@ namespace {
 constexpr int kTileSize = 16;  // pixels; a task of 16 packets per grab of the shared counter
 constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 constexpr int kLanes = kPacketSide * kPacketSide;
+static_assert(kLanes == kHighlightLanes);
 
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const MipTexture& texture) {
     const auto& tri = mesh.triangles[t];
@@ -152,6 +154,7 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
     alignas(64) float diffuse_r[kLanes] = {}, diffuse_g[kLanes] = {}, diffuse_b[kLanes] = {};
     alignas(64) float specular_r[kLanes] = {}, specular_g[kLanes] = {}, specular_b[kLanes] = {};
     alignas(64) float n_dot_v[kLanes];
+    #pragma omp simd
     for (int k = 0; k < kLanes; ++k)
         n_dot_v[k] = points.nx[k] * points.vx[k] + points.ny[k] * points.vy[k] + points.nz[k] * points.vz[k];
     RTCIntersectContext incoherent;
@@ -164,12 +167,14 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
         // Where the light is, and how much of it arrives: sample_light's law, sixteen at a time.
         alignas(64) float tx[kLanes], ty[kLanes], tz[kLanes], distance[kLanes], falloff[kLanes], cosine[kLanes];
         if (light.kind == Light::Kind::Distant) {
+            #pragma omp simd
             for (int k = 0; k < kLanes; ++k) {
                 tx[k] = -light.direction.x, ty[k] = -light.direction.y, tz[k] = -light.direction.z;
                 distance[k] = std::numeric_limits<float>::infinity();
                 falloff[k] = 1;
             }
         } else {
+            #pragma omp simd
             for (int k = 0; k < kLanes; ++k) {
                 float ox = light.position.x - points.px[k], oy = light.position.y - points.py[k], oz = light.position.z - points.pz[k];
                 float squared = ox * ox + oy * oy + oz * oz, length = std::sqrt(squared);
@@ -178,13 +183,15 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
                 falloff[k] = 1 / (4 * std::numbers::pi_v<float> * squared);
             }
         }
+        #pragma omp simd
         for (int k = 0; k < kLanes; ++k) cosine[k] = points.nx[k] * tx[k] + points.ny[k] * ty[k] + points.nz[k] * tz[k];
 
         // Lit for certain where the cache says so; shadow rays, sixteen at a time, where it is
         // not sure.
         const unsigned cached_bit = l < LightVisibilityCache::kMaxLights ? 1u << l : 0u;
         alignas(64) int lit[kLanes];
-        for (int k = 0; k < kLanes; ++k) lit[k] = cosine[k] > 0 && (points.visible[k] & cached_bit) != 0 ? -1 : 0;
+        #pragma omp simd
+        for (int k = 0; k < kLanes; ++k) lit[k] = (cosine[k] > 0) & ((points.visible[k] & cached_bit) != 0) ? -1 : 0;
         alignas(64) int traced[kLanes] = {};
         bool any_traced = false;
         for (int k = 0; k < n; ++k) {
@@ -203,6 +210,7 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
         }
 
         const glm::vec3 power = light.intensity * light.colour;
+        #pragma omp simd
         for (int k = 0; k < kLanes; ++k) {
             float weight = lit[k] ? cosine[k] * falloff[k] : 0.0f;
             diffuse_r[k] += weight * power.x, diffuse_g[k] += weight * power.y, diffuse_b[k] += weight * power.z;
@@ -213,14 +221,20 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
             // power only where R.V is large enough for the highlight to count (see below).
             alignas(64) float r_dot_v[kLanes];
             alignas(64) int highlighted[kLanes];
+            #pragma omp simd
             for (int k = 0; k < kLanes; ++k) {
                 float t_dot_v = tx[k] * points.vx[k] + ty[k] * points.vy[k] + tz[k] * points.vz[k];
                 r_dot_v[k] = 2 * cosine[k] * n_dot_v[k] - t_dot_v;
-                highlighted[k] = lit[k] && points.ks[k] > 0 && r_dot_v[k] > 0 ? -1 : 0;
+                highlighted[k] = (lit[k] != 0) & (points.ks[k] > 0) & (r_dot_v[k] > 0) ? -1 : 0;
             }
-            for (int k = 0; k < n; ++k) {
-                if (!highlighted[k]) continue;
-                float highlight = std::pow(r_dot_v[k], points.ns[k]) * falloff[k];
+            bool any_highlighted = false;
+            for (int k = 0; k < kLanes; ++k) any_highlighted = any_highlighted || highlighted[k];
+            if (!any_highlighted) continue;
+            alignas(64) float lobe[kLanes];
+            highlight_lobes(r_dot_v, points.ns, lobe);
+            #pragma omp simd
+            for (int k = 0; k < kLanes; ++k) {
+                float highlight = highlighted[k] ? lobe[k] * falloff[k] : 0.0f;
                 specular_r[k] += highlight * power.x, specular_g[k] += highlight * power.y, specular_b[k] += highlight * power.z;
             }
         }
@@ -228,10 +242,12 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
     const glm::vec3 ambient = scene_.ambient;
     alignas(64) float red[kLanes], green[kLanes], blue[kLanes];
     if (!phong) {
+        #pragma omp simd
         for (int k = 0; k < kLanes; ++k)
             red[k] = points.albedo_r[k] * diffuse_r[k], green[k] = points.albedo_g[k] * diffuse_g[k],
             blue[k] = points.albedo_b[k] * diffuse_b[k];
     } else {
+        #pragma omp simd
         for (int k = 0; k < kLanes; ++k) {
             red[k] = points.kd[k] * points.albedo_r[k] * diffuse_r[k] + points.ka[k] * points.albedo_r[k] * ambient.x;
             green[k] = points.kd[k] * points.albedo_g[k] * diffuse_g[k] + points.ka[k] * points.albedo_g[k] * ambient.y;
