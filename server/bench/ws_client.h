@@ -4,6 +4,7 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -32,6 +33,10 @@ public:
     explicit WsClient(int port, const std::string& path = "/ws", const std::string& extra_headers = "",
                       const char* source = nullptr) {
         fd_ = socket(AF_INET, SOCK_STREAM, 0);
+        // As browsers do for WebSockets: without it, an input sent shortly after an ack waits for
+        // the server's delayed TCP acknowledgement (Nagle), 40-200 ms on Linux.
+        int no_delay = 1;
+        setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &no_delay, sizeof no_delay);
         if (source) {
             sockaddr_in local{};
             local.sin_family = AF_INET;
