@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <span>
 
 #include <stb_image_resize.h>
@@ -397,12 +398,13 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     } else {
         // Lanes whose light path goes on (an eye inside a warped region, rays that meet a portal,
         // a region or an avatar) follow it in packets of their own; where they end on a solid,
-        // they join the others for shading. Per thread, so that packets construct none.
-        thread_local LightPath paths[kLanes];
+        // they join the others for shading. Per thread, so that packets allocate none; emplaced,
+        // so that a path is built where it lives rather than copied there.
+        thread_local std::optional<LightPath> paths[kLanes];
         std::uint32_t following = 0;
         auto follow = [&](int i) {
-            paths[i] = LightPath(scene_, rays_, RayStart{frame.origin, direction(i), frame.eye_region, 1.0f},
-                                 frame.max_portal_depth, frame.avatars);
+            paths[i].emplace(scene_, rays_, RayStart{frame.origin, direction(i), frame.eye_region, 1.0f},
+                             frame.max_portal_depth, frame.avatars);
             following |= 1u << i;
         };
         if (frame.eye_region >= 0) {
@@ -422,7 +424,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                                              direction(i), t, frame.footprint, frame.cached_shadows);
                 } else {
                     follow(i);  // its first segment is the primary ray just traced
-                    paths[i].advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], t);
+                    paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], t);
                 }
             }
         }
@@ -432,28 +434,28 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             alignas(64) int active[kLanes];
             bool any = false;
             for (int i = 0; i < kLanes; ++i) {
-                active[i] = (following >> i & 1u) && !paths[i].done() ? -1 : 0;
+                active[i] = (following >> i & 1u) && !paths[i]->done() ? -1 : 0;
                 any = any || active[i];
             }
             if (!any) break;
             for (int i = 0; i < kLanes; ++i)
                 if (active[i])
-                    set_packet_query(packet, i, paths[i].origin(), paths[i].velocity(), kLightMask);
+                    set_packet_query(packet, i, paths[i]->origin(), paths[i]->velocity(), kLightMask);
                 else  // a well-formed ray all the same, for Embree's narrower kernels (above)
                     set_packet_query(packet, i, frame.origin, direction(i), kLightMask);
             rtcIntersect16(active, rays_.handle(), &coherent, &packet);
             for (int i = 0; i < kLanes; ++i) {
                 if (!active[i]) continue;
                 unsigned geometry = packet.hit.geomID[i];
-                if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i].skips(geometry, packet.hit.primID[i]))
-                    paths[i].advance_single(coherent);  // met the surface it left: look beyond it, alone
+                if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i]->skips(geometry, packet.hit.primID[i]))
+                    paths[i]->advance_single(coherent);  // met the surface it left: look beyond it, alone
                 else
-                    paths[i].advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
+                    paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
             }
         }
         for (int i = 0; i < kLanes; ++i) {
             if (!(following >> i & 1u)) continue;
-            const PathEnd& end = paths[i].end();
+            const PathEnd& end = paths[i]->end();
             if (end.kind == PathEnd::Kind::Solid)
                 add_solid_hit<kTextures>(points, i, end.geometry, end.primitive, end.u, end.v, end.direction,
                                          end.apparent_distance * end.scale, frame.footprint, frame.cached_shadows);

@@ -122,7 +122,8 @@ void BasicLightPath<T>::finish(PathEndKind kind) {
 template <typename T>
 void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, float v, float t) {
     T surface_t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<T>::infinity() : T(t);
-    if (auto avatar = nearest_avatar(avatars_, Segment<T>{from_, origin_, velocity_}, surface_t)) {
+    auto avatar = avatars_.empty() ? std::nullopt : nearest_avatar(avatars_, Segment<T>{from_, origin_, velocity_}, surface_t);
+    if (avatar) {
         Vec3<T> point = origin_ + velocity_ * avatar->t;
         cover(glm::length(point - from_));
         end_.avatar = avatar->index;
