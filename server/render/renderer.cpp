@@ -68,6 +68,23 @@ Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cach
         for (std::size_t t = 0; t < object.mesh.triangles.size(); ++t)
             texel_density_[o].push_back(triangle_texel_density(object.mesh, t, textures_[texture]));
     }
+    solids_.resize(rays_.geometry_count());
+    for (unsigned geometry = 0; geometry < rays_.geometry_count(); ++geometry) {
+        const Surface& surface = rays_.surface(geometry);
+        if (surface.kind != SurfaceKind::Object) continue;
+        const SceneObject& object = scene.objects[surface.index];
+        const Material& material = scene.materials[object.material];
+        SolidLook& look = solids_[geometry];
+        look.material = &material;
+        look.positions = object.mesh.positions.data();
+        look.triangles = object.mesh.triangles.data();
+        look.normals = surface.normals.data();
+        if (material.texture >= 0 && !object.mesh.uvs.empty()) {
+            look.texture = &textures_[material.texture];
+            look.uvs = object.mesh.uvs.data();
+            look.texel_density = texel_density_[surface.index].data();
+        }
+    }
     features_.textures = false;
     features_.specular = false;
     for (const SceneObject& object : scene.objects) {
@@ -100,17 +117,16 @@ template <bool kTextures>
 void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry, unsigned primitive, float u, float v,
                              const glm::vec3& direction, float apparent_distance, float footprint,
                              bool cached_shadows) const {
-    const Surface& surface = rays_.surface(geometry);
-    const SceneObject& object = scene_.objects[surface.index];
-    const Material& material = scene_.materials[object.material];
-    const glm::uvec3& tri = object.mesh.triangles[primitive];
+    const SolidLook& look = solids_[geometry];
+    const Material& material = *look.material;
+    const glm::uvec3 tri = look.triangles[primitive];
     const int k = points.count++;
     points.lane[k] = lane;
     // From the triangle, not origin + t*direction: the offset of shadow rays assumes a hit point
     // accurate to the triangle's own coordinates, which t*direction is not far away.
-    const auto& p = object.mesh.positions;
+    const glm::vec3* p = look.positions;
     glm::vec3 position = (1 - u - v) * p[tri.x] + u * p[tri.y] + v * p[tri.z];
-    glm::vec3 normal = surface.normals[primitive];
+    glm::vec3 normal = look.normals[primitive];
     const bool back = glm::dot(normal, direction) > 0;
     if (back) normal = -normal;  // surfaces are two-sided
     points.px[k] = position.x, points.py[k] = position.y, points.pz[k] = position.z;
@@ -123,14 +139,14 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
 
     glm::vec3 albedo = material.albedo;
     if constexpr (kTextures) {
-        if (material.texture >= 0 && !object.mesh.uvs.empty()) {
-            const auto& uvs = object.mesh.uvs;
+        if (look.texture) {
+            const glm::vec2* uvs = look.uvs;
             glm::vec2 uv = (1 - u - v) * uvs[tri.x] + u * uvs[tri.y] + v * uvs[tri.z];
             // Isotropic footprint: the pixel's width at this distance, widened by the geometric
             // mean of the stretch a slanted view causes along one axis.
             float cosine = std::max(std::abs(glm::dot(normal, direction)), 1e-3f);
-            float texels = footprint * apparent_distance * texel_density_[surface.index][primitive] / std::sqrt(cosine);
-            albedo = textures_[material.texture].sample(uv, std::log2(std::max(texels, 1e-8f)));
+            float texels = footprint * apparent_distance * look.texel_density[primitive] / std::sqrt(cosine);
+            albedo = look.texture->sample(uv, std::log2(std::max(texels, 1e-8f)));
         }
     }
     points.albedo_r[k] = albedo.x, points.albedo_g[k] = albedo.y, points.albedo_b[k] = albedo.z;

@@ -117,6 +117,18 @@ private:
     SkyMap sky_;
     std::vector<MipTexture> textures_;
     std::vector<std::vector<float>> texel_density_;  // per object, per triangle
+    // What shading needs of a solid, one lookup away from its Embree geometry id rather than a
+    // chain of them through the scene: a hit costs a few hundred instructions, and this saves tens.
+    struct SolidLook {
+        const Material* material = nullptr;  // null: not a solid (a portal or a region)
+        const glm::vec3* positions = nullptr;
+        const glm::uvec3* triangles = nullptr;
+        const glm::vec3* normals = nullptr;  // per triangle
+        const MipTexture* texture = nullptr;  // null: untextured
+        const glm::vec2* uvs = nullptr;       // with a texture
+        const float* texel_density = nullptr; // with a texture, per triangle
+    };
+    std::vector<SolidLook> solids_;  // by geometry id
     KernelFeatures features_;
 };
 
