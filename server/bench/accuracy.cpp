@@ -16,6 +16,7 @@
 #include "bench/svg_plot.h"
 #include "encode/jpeg.h"
 #include "image/compare.h"
+#include "net/frame_worker.h"
 #include "render/reference.h"
 #include "render/renderer.h"
 #include "scene/load.h"
@@ -30,18 +31,22 @@ struct Setting {
     enum class Kind {
         Frame,       // Renderer::render, then the JPEG: what the server sends while the view moves
         Scalar,      // the reference renderer at the interactive limits, in float or double
-        Refinement,  // the server's refinement, one sample per step, sent at powers of two
+        Refinement,  // the server's refinement, one sample per step, sent at powers of two and the
+                     // last, which goes at the final quality with full-resolution chroma
     };
     std::string knob, label;
     double value = 0;
     Kind kind = Kind::Frame;
     RenderSettings render;  // width, height and shading are the view's
-    int jpeg_quality = 80;
+    int jpeg_quality = 80;  // of every frame but the refinement's last
     Precision precision = Precision::Float;
     int samples = 1;        // Refinement: the step whose image is measured
 };
 
-std::vector<Setting> sweep_settings(const AccuracyOptions& options) {
+// The crossing limits tried; the scene's own is the default and left out.
+constexpr int kCrossingLimits[] = {2, 4, 8, 16, 32, 64, 256};
+
+std::vector<Setting> sweep_settings(const AccuracyOptions& options, int scene_crossing_limit) {
     Setting defaults{"default", "default", 0, Setting::Kind::Frame, {}, options.jpeg_quality};
     std::vector<Setting> settings{defaults};
     auto add = [&](std::string knob, std::string label, double value, auto&& turn) {
@@ -54,8 +59,10 @@ std::vector<Setting> sweep_settings(const AccuracyOptions& options) {
         add("resolution_scale", "scale " + std::to_string(scale).substr(0, 4), scale, [&](Setting& s) { s.render.resolution_scale = scale; });
     for (int spp : {2, 4, 8, 16})
         add("samples_per_pixel", std::to_string(spp) + " spp", spp, [&](Setting& s) { s.render.samples_per_pixel = spp; });
-    for (int depth : {2, 4, 8, 32, 64, 256})
-        add("crossing_limit", std::to_string(depth) + " crossings", depth, [&](Setting& s) { s.render.max_portal_depth = depth; });
+    for (int depth : kCrossingLimits)
+        if (depth != scene_crossing_limit)
+            add("crossing_limit", std::to_string(depth) + " crossings", depth, 
+                [&](Setting& s) { s.render.max_portal_depth = depth; });
     for (Precision precision : {Precision::Float, Precision::Double}) {
         bool is_double = precision == Precision::Double;
         add("transport", is_double ? "scalar double" : "scalar float", is_double ? 64 : 32, [&](Setting& s) {
@@ -88,17 +95,21 @@ struct Shown {
     std::vector<std::uint8_t> jpeg;  // what a viewer receives
 };
 
-// Renders and encodes one image under the setting.
+// Renders and encodes one image under the setting, as the server encodes its frames.
 Shown run_setting(const Setting& setting, const Renderer& renderer, const View& view, const AccuracyOptions& options,
                   JpegEncoder& encoder) {
     RenderSettings render = setting.render;
     render.width = options.width, render.height = options.height, render.shading = view.shading;
+    const FrameEncoding sent{setting.jpeg_quality, options.final_jpeg_quality, options.refine_samples};
+    // A frame rendered at once (at any samples per pixel) stands for a moving view's frame: the
+    // first step of a refinement.
+    constexpr int kMovingFrame = 1;
     Shown shown;
     std::vector<std::uint8_t>& jpeg = shown.jpeg;
     switch (setting.kind) {
         case Setting::Kind::Frame:
             shown.rendered = renderer.render(view.camera, render);
-            encoder.encode(shown.rendered, setting.jpeg_quality, jpeg);
+            encode_frame(encoder, shown.rendered, kMovingFrame, sent, jpeg);
             break;
         case Setting::Kind::Scalar: {
             ReferenceSettings scalar;
@@ -108,7 +119,7 @@ Shown run_setting(const Setting& setting, const Renderer& renderer, const View& 
             scalar.precision = setting.precision;
             scalar.exact_textures = false;
             shown.rendered = ReferenceRenderer(renderer).render(view.camera, scalar);
-            encoder.encode(shown.rendered, setting.jpeg_quality, jpeg);
+            encode_frame(encoder, shown.rendered, kMovingFrame, sent, jpeg);
             break;
         }
         case Setting::Kind::Refinement: {
@@ -117,9 +128,9 @@ Shown run_setting(const Setting& setting, const Renderer& renderer, const View& 
                 renderer.accumulate(view.camera, render, {}, total - 1, 1, sums);
                 shown.rendered = resolve(sums, total, render);
                 // As net/server.cpp does: every step is resolved, powers of two and the last are sent.
-                if ((total & (total - 1)) == 0 || total == setting.samples) {
+                if (sent.is_sent(total)) {
                     jpeg.clear();
-                    encoder.encode(shown.rendered, setting.jpeg_quality, jpeg);
+                    encode_frame(encoder, shown.rendered, total, sent, jpeg);
                 }
             }
             break;
@@ -199,7 +210,15 @@ double psnr_of(double mse) { return mse == 0 ? std::numeric_limits<double>::infi
 // nlohmann writes infinity as null; a PSNR of identical images is better said as a large number.
 double finite_db(double psnr_db) { return std::min(psnr_db, 999.0); }
 
-// What the server sends last: refined to --refine-samples at its own JPEG quality.
+std::string chroma_name(bool full_chroma) { return full_chroma ? "4:4:4" : "4:2:0"; }
+
+std::string db_text(double psnr_db) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f dB", finite_db(psnr_db));
+    return text;
+}
+
+// What the server sends last: refined to --refine-samples, at --final-jpeg-quality with 4:4:4 chroma.
 std::size_t converged_setting(const std::vector<Setting>& settings, const AccuracyOptions& options) {
     for (std::size_t s = 0; s < settings.size(); ++s)
         if (settings[s].kind == Setting::Kind::Refinement && settings[s].samples == options.refine_samples) return s;
@@ -240,12 +259,12 @@ int run_accuracy_bench(const AccuracyOptions& options) {
         if (!by_scene.contains(view.scene_path)) scene_order.push_back(view.scene_path);
         by_scene[view.scene_path].push_back(std::move(view));
     }
-    const std::vector<Setting> settings = sweep_settings(options);
     constexpr double kFrontSlack = 0.05;  // the issue's "on the front or within 5% of it"
     constexpr double kConvergedMinPsnr = 40;
     JpegEncoder encoder;
     nlohmann::json scenes_json = nlohmann::json::array();
-    bool all_converged = true;
+    double converged_worst = std::numeric_limits<double>::infinity();
+    std::string converged_worst_view;
     std::filesystem::create_directories(options.plots);
 
     for (const std::string& scene_path : scene_order) {
@@ -255,6 +274,7 @@ int run_accuracy_bench(const AccuracyOptions& options) {
             return 1;
         }
         Renderer renderer(scene.value());
+        const std::vector<Setting> settings = sweep_settings(options, scene->max_portal_depth);
         std::vector<View>& scene_views = by_scene[scene_path];
         std::vector<Image8> references;
         for (View& view : scene_views) {
@@ -336,34 +356,44 @@ int run_accuracy_bench(const AccuracyOptions& options) {
         for (std::size_t d = 0; d < distinct.size(); ++d) front[distinct_index[d]] = distinct_front[d];
         std::vector<std::size_t> beaters;
         for (std::size_t d : faster_and_as_accurate(points[0], distinct, kFrontSlack)) beaters.push_back(distinct_index[d]);
+        // The converged image, per view, as sent; and sent in other ways, for what the bound needs.
         const std::size_t converged = converged_setting(settings, options);
-        double converged_min = std::numeric_limits<double>::infinity(), converged_render_min = converged_min;
+        double converged_min = std::numeric_limits<double>::infinity(), converged_max = -converged_min;
+        double converged_render_min = converged_min;
+        std::size_t worst_view = 0;
+        nlohmann::json converged_by_view = nlohmann::json::object();
         for (std::size_t k = 0; k < v; ++k) {
-            converged_min = std::min(converged_min, errors[converged * v + k].psnr_db);
+            const double psnr = errors[converged * v + k].psnr_db;
+            converged_by_view[scene_views[k].name] = finite_db(psnr);
+            if (psnr < converged_min) converged_min = psnr, worst_view = k;
+            converged_max = std::max(converged_max, psnr);
             converged_render_min = std::min(converged_render_min, render_errors[converged * v + k].psnr_db);
         }
-        all_converged = all_converged && converged_min >= kConvergedMinPsnr;
-        // The converged images sent at higher JPEG qualities: what the last frame would need.
-        nlohmann::json converged_by_quality = nlohmann::json::object();
-        for (int quality : {options.jpeg_quality, 90, 95, 100}) {
+        const bool converged_ok = converged_min >= kConvergedMinPsnr;
+        if (converged_min < converged_worst) converged_worst = converged_min, converged_worst_view = id + "-" + scene_views[worst_view].name;
+        nlohmann::json converged_by_encoding = nlohmann::json::object();
+        const std::pair<int, bool> encodings[] = {{options.jpeg_quality, false}, {100, false}, {90, true}, {95, true},
+                                                  {98, true}, {options.final_jpeg_quality, true}};
+        for (auto [quality, full_chroma] : encodings) {
             double worst = std::numeric_limits<double>::infinity();
             for (std::size_t k = 0; k < v; ++k) {
                 std::vector<std::uint8_t> jpeg;
-                encoder.encode(converged_images[k], quality, jpeg);
+                encoder.encode(converged_images[k], quality, jpeg, full_chroma);
                 auto decoded = decode_image(jpeg);
                 auto difference = decoded ? compare_images(decoded.value(), references[k]) : Expected<ImageDifference>(Error{decoded.error()});
                 if (difference) worst = std::min(worst, difference->psnr_db);
             }
-            converged_by_quality[std::to_string(quality)] = finite_db(worst);
+            converged_by_encoding[chroma_name(full_chroma) + " q" + std::to_string(quality)] = finite_db(worst);
         }
 
         std::printf("%s (%zu views)\n  %-16s %10s %9s %8s %12s %7s %s\n", id.c_str(), v, "setting", "time", "PSNR", "bad",
                     "unencoded", "kB", "front");
         nlohmann::json settings_json = nlohmann::json::array();
-        ScatterPlot plot{id + ": time per image against error (" + std::to_string(options.width) + "x" +
-                             std::to_string(options.height) + ", " + std::to_string(v) + " views)",
-                         "time per image, ms (log scale; refinement: until that image)", "PSNR against the reference, dB",
-                         {}};
+        ScatterPlot plot;
+        plot.title = id + ": time per image against error (" + std::to_string(options.width) + "x" +
+                     std::to_string(options.height) + ", " + std::to_string(v) + " views)";
+        plot.x_label = "time per image, ms (log scale; refinement: until that image)";
+        plot.y_label = "PSNR against the reference, dB (of the mean squared error over the views)";
         for (std::size_t s = 0; s < n; ++s) {
             std::vector<double> kb(jpeg_kb.begin() + std::ptrdiff_t(s * v), jpeg_kb.begin() + std::ptrdiff_t(s * v + v));
             std::printf("  %-16s %8.2fms %7.2fdB %8.5f %10.2fdB %7.1f %s\n", settings[s].label.c_str(), points[s].time_ms,
@@ -389,27 +419,53 @@ int run_accuracy_bench(const AccuracyOptions& options) {
             if (!twin[s]) plot.points.push_back({points[s].time_ms, points[s].psnr_db, settings[s].label, front[s], s == 0});
         }
         nlohmann::json beaten_by = nlohmann::json::array();
-        for (std::size_t b : beaters) beaten_by.push_back(settings[b].label);
-        std::printf("  default %s; converged (%d samples, JPEG %d) at least %.2f dB in every view%s (unencoded %.2f dB)\n\n",
-                    front[0] ? "on the front" : beaters.empty() ? "within 5%% of the front" : "OFF the front",
-                    options.refine_samples, options.jpeg_quality, converged_min,
-                    converged_min >= kConvergedMinPsnr ? "" : ", BELOW 40 dB", converged_render_min);
+        std::string verdict = front[0] ? "on the front" : beaters.empty() ? "within 5% of the front" : "OFF the front, beaten by";
+        for (std::size_t b : beaters) {
+            beaten_by.push_back(settings[b].label);
+            verdict += (b == beaters.front() ? " " : ", ") + settings[b].label;
+        }
+        const std::string converged_as = settings[converged].label + ", sent as JPEG " +
+                                         std::to_string(options.final_jpeg_quality) + " " + chroma_name(true);
+        std::string converged_views;
+        for (std::size_t k = 0; k < v; ++k)
+            converged_views += (k ? ", " : "") + scene_views[k].name + " " + db_text(errors[converged * v + k].psnr_db);
+        const std::string bound_verdict = db_text(converged_min) + (converged_ok ? " >= " : " BELOW ") +
+                                          db_text(kConvergedMinPsnr);
+        std::printf("  default %s\n  converged (%s): %s; worst %s (unencoded worst %s)\n\n", verdict.c_str(),
+                    converged_as.c_str(), converged_views.c_str(), bound_verdict.c_str(), db_text(converged_render_min).c_str());
         std::fflush(stdout);
+
+        plot.levels.push_back({kConvergedMinPsnr, db_text(kConvergedMinPsnr) + ": bound on each view's converged image"});
+        plot.notes.push_back(std::string("default: ") + (beaters.empty() ? verdict : "OFF the front, beaten by"));
+        for (std::size_t b : beaters) plot.notes.push_back("  " + settings[b].label);
+        plot.notes.push_back("converged: " + settings[converged].label + ",");
+        plot.notes.push_back("sent as JPEG " + std::to_string(options.final_jpeg_quality) + " " + chroma_name(true) + ", per view:");
+        for (std::size_t k = 0; k < v; ++k)
+            plot.notes.push_back("  " + scene_views[k].name + " " + db_text(errors[converged * v + k].psnr_db));
+        plot.notes.push_back("worst " + bound_verdict);
+        std::ofstream(options.plots / (id + ".svg")) << svg_scatter(plot);
+
         scenes_json.push_back({{"scene", id},
                                {"views", [&] {
                                     nlohmann::json names = nlohmann::json::array();
                                     for (const View& view : scene_views) names.push_back(view.name);
                                     return names;
                                 }()},
+                               {"default_crossing_limit", scene->max_portal_depth},
                                {"settings", settings_json},
                                {"default_on_front", bool(front[0])},
                                {"default_within_5_percent", beaters.empty()},
                                {"default_beaten_by", beaten_by},
-                               {"converged_min_psnr_db", finite_db(converged_min)},
-                               {"converged_unencoded_min_psnr_db", finite_db(converged_render_min)},
-                               {"converged_min_psnr_db_by_jpeg_quality", converged_by_quality},
-                               {"converged_at_least_40_db", converged_min >= kConvergedMinPsnr}});
-        std::ofstream(options.plots / (id + ".svg")) << svg_scatter(plot);
+                               {"converged",
+                                {{"setting", settings[converged].label},
+                                 {"jpeg_quality", options.final_jpeg_quality},
+                                 {"chroma", chroma_name(true)},
+                                 {"psnr_db_by_view", converged_by_view},
+                                 {"min_psnr_db", finite_db(converged_min)},
+                                 {"max_psnr_db", finite_db(converged_max)},
+                                 {"unencoded_min_psnr_db", finite_db(converged_render_min)},
+                                 {"min_psnr_db_by_encoding", converged_by_encoding},
+                                 {"at_least_bound", converged_ok}}}});
     }
     nlohmann::json report = {
         {"date", utc_timestamp()},
@@ -422,21 +478,38 @@ int run_accuracy_bench(const AccuracyOptions& options) {
           {"transport", "double"},
           {"textures", "finest level, bilinear, box-filtered by the jittered samples"}}},
         {"defaults",
-         {{"resolution_scale", 1}, {"samples_per_pixel", 1}, {"crossing_limit", "the scene's (16)"}, {"transport", "float, packets"},
-          {"jpeg_quality", options.jpeg_quality}, {"refine_samples", options.refine_samples}}},
+         {{"resolution_scale", 1},
+          {"samples_per_pixel", 1},
+          {"crossing_limit", "the scene's max_portal_depth (default_crossing_limit of each scene)"},
+          {"transport", "float, packets"},
+          {"jpeg_quality", options.jpeg_quality},
+          {"jpeg_chroma", chroma_name(false)},
+          {"refine_samples", options.refine_samples},
+          {"final_jpeg_quality", options.final_jpeg_quality},
+          {"final_chroma", chroma_name(true)}}},
         {"repetitions", options.repetitions},
         {"time", "per image: render (and resolve) plus JPEG encoding, median of the interleaved repetitions per view, "
                  "mean over the views; refinement: every step up to that image"},
         {"error", "decoded JPEG against the reference PNG: PSNR of the mean squared error over the views, mean bad-pixel "
-                  "fraction (largest channel off by more than 8/255); unencoded: the rendered image before JPEG"},
+                  "fraction (largest channel off by more than 8/255); unencoded: the rendered image before JPEG. "
+                  "Frames are encoded as the server sends them: at jpeg_quality with 4:2:0 chroma, the refinement's "
+                  "last at final_jpeg_quality with 4:4:4"},
         {"front_rule", "on the front: no setting is as fast and as accurate and better in one; within 5%: no setting "
                        "takes at most 1/1.05 of the time with at least the PSNR. Settings that send the default's very "
                        "bytes in every view (same_image_as_default) are the default and take no part"},
-        {"all_converged_at_least_40_db", all_converged},
+        {"converged_rule", "each scene's converged.psnr_db_by_view: the refinement's last frame as sent, per view; every "
+                           "one must be at least converged_bound_db. min_psnr_db_by_encoding: the same image sent in "
+                           "other ways, worst view"},
+        {"converged_bound_db", kConvergedMinPsnr},
+        {"converged_min_psnr_db", finite_db(converged_worst)},
+        {"converged_worst_view", converged_worst_view},
+        {"all_converged_at_least_40_db", converged_worst >= kConvergedMinPsnr},
         {"scenes", scenes_json}};
     if (!options.out.parent_path().empty()) std::filesystem::create_directories(options.out.parent_path());
     std::ofstream(options.out) << report.dump(2) << "\n";
-    std::printf("wrote %s and %s/*.svg\n", options.out.c_str(), options.plots.c_str());
+    std::printf("converged image, worst of the %zu views: %s (%s)\nwrote %s and %s/*.svg\n", views->size(),
+                (db_text(converged_worst) + (converged_worst >= kConvergedMinPsnr ? " >= " : " BELOW ") + db_text(kConvergedMinPsnr)).c_str(),
+                converged_worst_view.c_str(), options.out.c_str(), options.plots.c_str());
     return 0;
 }
 

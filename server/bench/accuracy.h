@@ -3,8 +3,10 @@
 // progressive refinement steps) is swept one at a time from the server's defaults, for fixed views
 // of every scene; each setting's time per image (median of interleaved repetitions) is set against
 // its error (PSNR and bad-pixel fraction, image/compare.h) on the decoded JPEG a viewer would see,
-// measured against the reference (render/reference.h). Writes a JSON report and one SVG plot per
-// scene with the Pareto front marked and the default highlighted.
+// measured against the reference (render/reference.h). The converged image, the refinement's last
+// frame as the server sends it, is held to 40 dB in every view. Writes a JSON report and one SVG
+// plot per scene with the Pareto front marked, the default highlighted and the converged PSNR per
+// view.
 #pragma once
 
 #include <filesystem>
@@ -26,6 +28,7 @@ struct AccuracyOptions {
     int reference_samples = 128;
     int repetitions = 5;                                        // timed runs of every setting, round-robin
     int jpeg_quality = ServerConfig{}.jpeg_quality;             // the server's defaults
+    int final_jpeg_quality = ServerConfig{}.final_jpeg_quality;  // of the converged frame, 4:4:4
     int refine_samples = ServerConfig{}.refine_samples;
     std::string only;                                           // one scene (file stem), or empty: all
     bool fresh = false;                                         // render references again even if cached

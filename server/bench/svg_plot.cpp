@@ -43,6 +43,12 @@ std::vector<double> log_ticks(double lo, double hi) {
     return ticks;
 }
 
+// A level line across the plot, dashed in red; its label is placed by the caller.
+std::string level_line(double y, double plot_w) {
+    return "<line x1=\"" + number(kLeft) + "\" x2=\"" + number(kLeft + plot_w) + "\" y1=\"" + number(y) + "\" y2=\"" +
+           number(y) + "\" stroke=\"#d22\" stroke-dasharray=\"6 4\"/>\n";
+}
+
 std::string svg_header(const std::string& title) {
     std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + number(kWidth) + "\" height=\"" +
                       number(kHeight) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
@@ -62,6 +68,7 @@ std::string svg_scatter(const ScatterPlot& plot) {
         y_lo = std::min(y_lo, p.y), y_hi = std::max(y_hi, p.y);
     }
     if (x_hi == 0) x_lo = 1, x_hi = 10, y_lo = 0, y_hi = 1;
+    for (const LevelLine& level : plot.levels) y_lo = std::min(y_lo, level.y), y_hi = std::max(y_hi, level.y);
     // Some room around the points; a range of at least one unit so single points stay visible.
     x_lo /= 1.25, x_hi *= 1.25;
     y_lo = std::floor(y_lo - 1), y_hi = std::ceil(y_hi + 1);
@@ -90,6 +97,11 @@ std::string svg_scatter(const ScatterPlot& plot) {
     svg += "<text transform=\"translate(20 " + number(kTop + plot_h / 2) + ") rotate(-90)\" text-anchor=\"middle\">" +
            escaped(plot.y_label) + "</text>\n";
 
+    for (const LevelLine& level : plot.levels) {
+        svg += level_line(sy(level.y), plot_w);
+        svg += "<text x=\"" + number(kLeft + plot_w - 6) + "\" y=\"" + number(sy(level.y) - 5) +
+               "\" text-anchor=\"end\" font-size=\"11\" fill=\"#d22\">" + escaped(level.label) + "</text>\n";
+    }
     std::vector<const PlotPoint*> front;
     for (const PlotPoint& p : plot.points)
         if (p.marked && p.x > 0 && std::isfinite(p.y)) front.push_back(&p);
@@ -106,8 +118,11 @@ std::string svg_scatter(const ScatterPlot& plot) {
         const char* stroke = p.highlighted ? "#d22" : p.marked ? "#2a7" : "#555";
         svg += "<circle cx=\"" + x + "\" cy=\"" + y + "\" r=\"" + (p.highlighted ? "7" : "4") + "\" fill=\"" + fill +
                "\" stroke=\"" + stroke + "\" stroke-width=\"1.5\"/>\n";
-        svg += "<text x=\"" + number(sx(p.x) + 8) + "\" y=\"" + number(sy(p.y) - 6) + "\" font-size=\"10\"" +
-               (p.highlighted ? " font-weight=\"bold\" fill=\"#d22\"" : "") + ">" + escaped(p.label) + "</text>\n";
+        // Labels run right of their points, but for those near the right edge, which would run into the legend.
+        const bool near_right = sx(p.x) > kLeft + plot_w - 100;
+        svg += "<text x=\"" + number(sx(p.x) + (near_right ? -8 : 8)) + "\" y=\"" + number(sy(p.y) - 6) + "\" font-size=\"10\"" +
+               (near_right ? " text-anchor=\"end\"" : "") + (p.highlighted ? " font-weight=\"bold\" fill=\"#d22\"" : "") + ">" +
+               escaped(p.label) + "</text>\n";
     }
     // Legend, right of the plot.
     const double lx = kLeft + plot_w + 20;
@@ -117,6 +132,9 @@ std::string svg_scatter(const ScatterPlot& plot) {
            number(lx + 10) + "\" y=\"" + number(kTop + 34) + "\">default interactive</text>\n";
     svg += "<circle cx=\"" + number(lx) + "\" cy=\"" + number(kTop + 50) + "\" r=\"4\" fill=\"white\" stroke=\"#555\"/><text x=\"" +
            number(lx + 10) + "\" y=\"" + number(kTop + 54) + "\">other settings</text>\n";
+    for (std::size_t i = 0; i < plot.notes.size(); ++i)
+        svg += "<text x=\"" + number(lx - 6) + "\" y=\"" + number(kTop + 90 + 16 * double(i)) + "\" font-size=\"11\" xml:space=\"preserve\">" +
+               escaped(plot.notes[i]) + "</text>\n";
     svg += "</svg>\n";
     return svg;
 }
@@ -159,8 +177,7 @@ std::string svg_bars(const BarChart& chart) {
                escaped(chart.groups[g]) + "</text>\n";
     }
     for (const auto& line : chart.targets) {
-        svg += "<line x1=\"" + number(kLeft) + "\" x2=\"" + number(kLeft + plot_w) + "\" y1=\"" + number(sy(line.y)) +
-               "\" y2=\"" + number(sy(line.y)) + "\" stroke=\"#d22\" stroke-dasharray=\"6 4\"/>\n";
+        svg += level_line(sy(line.y), plot_w);
         svg += "<text x=\"" + number(kLeft + plot_w + 6) + "\" y=\"" + number(sy(line.y) + 4) + "\" fill=\"#d22\">" +
                escaped(line.label) + "</text>\n";
     }

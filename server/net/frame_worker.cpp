@@ -4,6 +4,12 @@
 
 namespace bolyai {
 
+bool encode_frame(JpegEncoder& encoder, const Image8& image, int samples, const FrameEncoding& encoding,
+                  std::vector<std::uint8_t>& out) {
+    const bool final = encoding.is_final(samples);
+    return encoder.encode(image, final ? encoding.final_jpeg_quality : encoding.jpeg_quality, out, final);
+}
+
 FrameWorker::FrameWorker(std::function<void(FrameResult)> deliver)
     : deliver_(std::move(deliver)), thread_([this] { run(); }) {}
 
@@ -59,14 +65,13 @@ void FrameWorker::run() {
         header.height = std::uint16_t(job.settings.height);
         header.samples = std::uint32_t(total);
         header.flags = std::uint16_t((job.first_sample > 0 ? protocol::kFlagRefined : 0) |
-                                     (total >= job.sample_limit ? protocol::kFlagFinal : 0));
+                                     (job.encoding.is_final(total) ? protocol::kFlagFinal : 0));
         if (!job.encode) {
             deliver_(std::move(result));
             continue;
         }
         result.message.resize(protocol::kFrameHeaderSize);
-        const bool final = total >= job.sample_limit;
-        if (!encoder_.encode(image, final ? job.final_jpeg_quality : job.jpeg_quality, result.message, final)) {
+        if (!encode_frame(encoder_, image, total, job.encoding, result.message)) {
             result.message.clear();  // delivered empty: the viewer is free for its next frame
             deliver_(std::move(result));
             continue;

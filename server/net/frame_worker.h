@@ -18,6 +18,24 @@
 
 namespace bolyai {
 
+// How frames are sent: every frame at jpeg_quality with chroma at half resolution (4:2:0), but the
+// last step of a refinement, which a still view keeps, at final_jpeg_quality with full-resolution
+// chroma (4:4:4).
+struct FrameEncoding {
+    int jpeg_quality = 80;
+    int final_jpeg_quality = 100;
+    int sample_limit = 1;  // the refinement is final when it reaches this many samples per pixel
+    bool is_final(int samples) const { return samples >= sample_limit; }
+    // Of a refinement's steps only these are sent: 1, 2, 4, 8, ... samples and the last.
+    bool is_sent(int samples) const { return (samples & (samples - 1)) == 0 || is_final(samples); }
+};
+
+// Appends the JPEG of an image of `samples` samples per pixel as it is sent; false if TurboJPEG
+// fails. The server and bench-accuracy both encode through this, so the sweep measures what a
+// viewer receives.
+bool encode_frame(JpegEncoder& encoder, const Image8& image, int samples, const FrameEncoding& encoding,
+                  std::vector<std::uint8_t>& out);
+
 struct FrameJob {
     int viewer = 0;
     std::uint64_t version = 0;  // of the viewer's view this frame shows
@@ -26,12 +44,10 @@ struct FrameJob {
     RenderSettings settings;
     std::vector<Avatar> avatars;
     int first_sample = 0, samples = 1;  // first_sample 0: a fresh image; more: refinement
-    int sample_limit = 1;                // the refinement is final when it reaches this
     std::shared_ptr<std::vector<glm::vec3>> sums;  // the viewer's accumulation, owned by its job
     protocol::FrameHeader header;        // input seq filled in; size, times, samples by the worker;
                                          // the id when the frame is sent
-    int jpeg_quality = 80;
-    int final_jpeg_quality = 100;        // for the last refinement step, with full-resolution chroma
+    FrameEncoding encoding;
     bool encode = true;                  // false: only accumulate (a refinement step not sent)
     // Set when the view changed under a refinement step: the step stops and is dropped.
     std::shared_ptr<std::atomic<bool>> abandon;

@@ -470,14 +470,11 @@ private:
         // one image's work; it is sent at 2, 4, 8, ... samples and at the limit.
         job.first_sample = fresh ? 0 : session.samples_accumulated;
         job.samples = 1;
-        job.sample_limit = config_.refine_samples;
-        int total = job.first_sample + 1;
-        job.encode = fresh || (total & (total - 1)) == 0 || total >= config_.refine_samples;
+        job.encoding = {config_.jpeg_quality, config_.final_jpeg_quality, config_.refine_samples};
+        job.encode = fresh || job.encoding.is_sent(job.first_sample + 1);
         if (fresh) session.sums = std::make_shared<std::vector<glm::vec3>>();  // the old one may still be in use
         job.sums = session.sums;
         job.header.last_input_seq = room.last_input_seq(viewer);
-        job.jpeg_quality = config_.jpeg_quality;
-        job.final_jpeg_quality = config_.final_jpeg_quality;
         session.abandon_refinement = fresh ? nullptr : std::make_shared<std::atomic<bool>>(false);
         job.abandon = session.abandon_refinement;
         session.job_pending = true;

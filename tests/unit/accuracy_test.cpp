@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/accuracy.h"
+#include "encode/jpeg.h"
 #include "image/compare.h"
 #include "render/colour.h"
 #include "render/reference.h"
@@ -192,17 +193,65 @@ TEST(AccuracyBench, TinySweepWritesAConsistentReport) {
     EXPECT_TRUE(by_label["2 crossings"]["same_image_as_default"].get<bool>());
     EXPECT_TRUE(by_label["256 crossings"]["same_image_as_default"].get<bool>());
     EXPECT_FALSE(by_label["JPEG 90"]["same_image_as_default"].get<bool>());
-    EXPECT_GE(scene["converged_min_psnr_db_by_jpeg_quality"]["95"].get<double>(), scene["converged_min_psnr_db"].get<double>());
+    // The scene's own crossing limit is the default, not swept again.
+    EXPECT_EQ(scene["default_crossing_limit"], 16);
+    EXPECT_FALSE(by_label.contains("16 crossings"));
     // Refinement adds the same samples a one-shot render takes: the same image before encoding.
     EXPECT_EQ(by_label["refined 16"]["unencoded_psnr_db"], by_label["16 spp"]["unencoded_psnr_db"]);
     // The scalar float path at the interactive limits renders what the packets render.
     EXPECT_NEAR(by_label["scalar float"]["unencoded_psnr_db"].get<double>(), by_label["default"]["unencoded_psnr_db"].get<double>(), 0.5);
     EXPECT_GT(by_label["16 spp"]["unencoded_psnr_db"].get<double>(), by_label["default"]["unencoded_psnr_db"].get<double>());
     EXPECT_GT(by_label["JPEG 95"]["psnr_db"].get<double>(), by_label["JPEG 50"]["psnr_db"].get<double>());
+
+    // What a viewer receives, encoded here as the server's defaults say: a moving view's frame at
+    // quality 80 with 4:2:0 chroma, the refinement's last frame at quality 100 with 4:4:4.
+    auto reference = read_image(std::filesystem::directory_iterator(options.cache)->path());
+    ASSERT_TRUE(reference.ok()) << reference.error();
+    Scene portal = load("scenes/thesis/2-simple-portal.json");
+    Renderer renderer(portal);
+    auto psnr_as_sent = [&](int samples, int quality, bool full_chroma) {
+        RenderSettings settings;
+        settings.width = 32, settings.height = 24, settings.samples_per_pixel = samples;
+        std::vector<std::uint8_t> jpeg;
+        JpegEncoder encoder;
+        EXPECT_TRUE(encoder.encode(renderer.render(camera_at(portal, {0, 0, -250}, 0, 0), settings), quality, jpeg, full_chroma));
+        auto decoded = decode_image(jpeg);
+        EXPECT_TRUE(decoded.ok()) << decoded.error();
+        return compare_images(decoded.value(), reference.value())->psnr_db;
+    };
+    EXPECT_EQ(options.jpeg_quality, 80);
+    EXPECT_EQ(options.final_jpeg_quality, 100);
+    EXPECT_EQ(options.refine_samples, 64);
+    EXPECT_DOUBLE_EQ(by_label["default"]["psnr_db"].get<double>(), psnr_as_sent(1, 80, false));
+    EXPECT_DOUBLE_EQ(by_label["refined 32"]["psnr_db"].get<double>(), psnr_as_sent(32, 80, false));
+    const double converged = psnr_as_sent(64, 100, true);
+    EXPECT_DOUBLE_EQ(by_label["refined 64"]["psnr_db"].get<double>(), converged);
+    EXPECT_GT(converged, psnr_as_sent(64, 80, false));  // the last frame is not sent like the others
+
+    // The converged image per view and its worst against the bound, in the scene and the report.
+    const auto& last = scene["converged"];
+    EXPECT_EQ(last["setting"], "refined 64");
+    EXPECT_EQ(last["jpeg_quality"], 100);
+    EXPECT_EQ(last["chroma"], "4:4:4");
+    EXPECT_DOUBLE_EQ(last["psnr_db_by_view"]["through"].get<double>(), converged);
+    EXPECT_DOUBLE_EQ(last["min_psnr_db"].get<double>(), converged);
+    EXPECT_DOUBLE_EQ(last["min_psnr_db_by_encoding"]["4:4:4 q100"].get<double>(), converged);
+    EXPECT_DOUBLE_EQ(last["min_psnr_db_by_encoding"]["4:2:0 q80"].get<double>(), psnr_as_sent(64, 80, false));
+    EXPECT_EQ(last["at_least_bound"].get<bool>(), converged >= 40);
+    EXPECT_EQ(report["converged_bound_db"], 40);
+    EXPECT_DOUBLE_EQ(report["converged_min_psnr_db"].get<double>(), converged);
+    EXPECT_EQ(report["converged_worst_view"], "2-simple-portal-through");
+    EXPECT_EQ(report["all_converged_at_least_40_db"].get<bool>(), converged >= 40);
+
     std::ifstream svg(options.plots / "2-simple-portal.svg");
     std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("<svg"), std::string::npos);
     EXPECT_NE(text.find(">default</text>"), std::string::npos);
+    EXPECT_NE(text.find(">40.00 dB: bound on each view's converged image</text>"), std::string::npos) << text;
+    EXPECT_NE(text.find("sent as JPEG 100 4:4:4, per view:"), std::string::npos);
+    char through[64];
+    std::snprintf(through, sizeof through, ">  through %.2f dB</text>", converged);
+    EXPECT_NE(text.find(through), std::string::npos) << through;
     std::filesystem::remove_all(dir);
 }
 
