@@ -69,11 +69,15 @@ bench: build
 
 # Run time against error: every quality knob swept from the server's defaults, for the fixed views
 # of tests/references/views.json, against reference renders cached in $(BUILD)/accuracy-references
-# (rendered again when the executable or a scene changes). Writes bench/accuracy.json and one plot
-# per scene in bench/accuracy/.
+# (rendered again when the scene file, the view or the reference settings change, or the revision
+# constant in server/bench/accuracy.cpp). Writes bench/accuracy.json and one plot per scene in
+# bench/accuracy/. SCENE=<file stem> sweeps that scene only and writes $(BUILD)/accuracy-<stem>.json
+# and $(BUILD)/accuracy-<stem>/, leaving the full run's report alone.
+SCENE ?=
+ACCURACY_OUT := $(if $(SCENE),$(BUILD)/accuracy-$(SCENE),bench/accuracy)
 bench-accuracy: build
-	$(BUILD)/bolyai bench-accuracy --views tests/references/views.json --out bench/accuracy.json \
-		--plots bench/accuracy --cache $(BUILD)/accuracy-references
+	$(BUILD)/bolyai bench-accuracy --views tests/references/views.json --out $(ACCURACY_OUT).json \
+		--plots $(ACCURACY_OUT) --cache $(BUILD)/accuracy-references $(if $(SCENE),--scene $(SCENE))
 
 # Rewrites the stored reference images from the current renderer. Only after looking at the
 # new images and deciding the change is right; see tests/references/README.md.
