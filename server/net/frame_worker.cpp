@@ -30,6 +30,21 @@ void FrameWorker::submit(FrameJob job) {
     wake_.notify_one();
 }
 
+void FrameWorker::recycle(std::vector<std::uint8_t> message) {
+    constexpr std::size_t kMaxSpares = 8;  // a few frames in flight per viewer, a few viewers
+    std::lock_guard lock(mutex_);
+    if (spare_messages_.size() < kMaxSpares) spare_messages_.push_back(std::move(message));
+}
+
+std::vector<std::uint8_t> FrameWorker::spare_message() {
+    std::lock_guard lock(mutex_);
+    if (spare_messages_.empty()) return {};
+    std::vector<std::uint8_t> message = std::move(spare_messages_.back());
+    spare_messages_.pop_back();
+    message.clear();
+    return message;
+}
+
 void FrameWorker::run() {
     using clock = std::chrono::steady_clock;
     for (;;) {
@@ -46,6 +61,9 @@ void FrameWorker::run() {
         bool finished = job.scene->renderer.accumulate(job.camera, job.settings, job.avatars, job.first_sample, job.samples,
                                                        *job.sums, job.abandon.get());
         if (!finished) {
+            // Let go of the viewer's buffer before the viewer hears of this frame: unshared, the
+            // server reuses it for the next image rather than touching new pages (server.cpp).
+            job.sums.reset();
             FrameResult result;
             result.viewer = job.viewer;
             result.abandoned = true;
@@ -53,7 +71,8 @@ void FrameWorker::run() {
             continue;
         }
         int total = job.first_sample + job.samples;
-        Image8 image = resolve(*job.sums, total, job.settings);
+        resolve_into(*job.sums, total, job.settings, image_);
+        job.sums.reset();  // as above
         auto rendered = clock::now();
 
         FrameResult result;
@@ -70,8 +89,9 @@ void FrameWorker::run() {
             deliver_(std::move(result));
             continue;
         }
+        result.message = spare_message();
         result.message.resize(protocol::kFrameHeaderSize);
-        if (!encode_frame(encoder_, image, total, job.encoding, result.message)) {
+        if (!encode_frame(encoder_, image_, total, job.encoding, result.message)) {
             result.message.clear();  // delivered empty: the viewer is free for its next frame
             deliver_(std::move(result));
             continue;

@@ -69,16 +69,22 @@ public:
     ~FrameWorker();
 
     void submit(FrameJob job);
+    // Hands back a sent frame's message, whose buffer a later frame reuses: allocated anew, a
+    // buffer this large comes as fresh pages from the kernel, each faulted in on first touch.
+    void recycle(std::vector<std::uint8_t> message);
 
 private:
     void run();
+    std::vector<std::uint8_t> spare_message();
 
     std::function<void(FrameResult)> deliver_;
     std::mutex mutex_;
     std::condition_variable wake_;
     std::deque<FrameJob> jobs_;
+    std::vector<std::vector<std::uint8_t>> spare_messages_;  // guarded by mutex_
     bool stopping_ = false;
     JpegEncoder encoder_;
+    Image8 image_;  // resolved into frame after frame
     std::thread thread_;
 };
 

@@ -472,7 +472,9 @@ private:
         job.samples = 1;
         job.encoding = {config_.jpeg_quality, config_.final_jpeg_quality, config_.refine_samples};
         job.encode = fresh || job.encoding.is_sent(job.first_sample + 1);
-        if (fresh) session.sums = std::make_shared<std::vector<glm::vec3>>();  // the old one may still be in use
+        // A fresh image starts from zero in the viewer's own buffer (the frame worker lets go of it
+        // before delivering), not in new pages faulted in one by one; anew only if still shared.
+        if (fresh && (!session.sums || session.sums.use_count() > 1)) session.sums = std::make_shared<std::vector<glm::vec3>>();
         job.sums = session.sums;
         job.header.last_input_seq = room.last_input_seq(viewer);
         session.abandon_refinement = fresh ? nullptr : std::make_shared<std::atomic<bool>>(false);
@@ -496,6 +498,7 @@ private:
             for (int i = 0; i < 4; ++i) result.message[8 + i] = std::uint8_t(id >> (8 * i));
             session.socket->send(std::string_view(reinterpret_cast<const char*>(result.message.data()), result.message.size()),
                                  uWS::OpCode::BINARY);
+            worker_.recycle(std::move(result.message));  // sent: the socket has its own copy
             session.frames_this_second++;
             session.render_ms = result.render_ms;
             session.encode_ms = result.encode_ms;

@@ -491,6 +491,12 @@ glm::ivec2 traced_size(const RenderSettings& settings) {
 }
 
 Image8 resolve(const std::vector<glm::vec3>& sums, int samples, const RenderSettings& settings) {
+    Image8 image;
+    resolve_into(sums, samples, settings, image);
+    return image;
+}
+
+void resolve_into(const std::vector<glm::vec3>& sums, int samples, const RenderSettings& settings, Image8& image) {
     const glm::ivec2 traced = traced_size(settings);
     thread_local std::vector<glm::vec3> upsampled;
     const std::vector<glm::vec3>* linear = &sums;
@@ -503,7 +509,8 @@ Image8 resolve(const std::vector<glm::vec3>& sums, int samples, const RenderSett
                                    STBIR_COLORSPACE_LINEAR, nullptr);
         linear = &upsampled;
     }
-    Image8 image(settings.width, settings.height, 3);
+    image.width = settings.width, image.height = settings.height, image.channels = 3;
+    image.pixels.resize(std::size_t(settings.width) * settings.height * 3);
     const float scale = 1.0f / float(std::max(1, samples));
     const std::size_t width = std::size_t(settings.width);
     ThreadPool::shared().parallel_for(std::size_t(settings.height), [&](std::size_t row, unsigned) {
@@ -513,7 +520,6 @@ Image8 resolve(const std::vector<glm::vec3>& sums, int samples, const RenderSett
             out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
         }
     });
-    return image;
 }
 
 Image8 Renderer::render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars) const {

@@ -46,6 +46,8 @@ glm::ivec2 traced_size(const RenderSettings& settings);
 // The average of accumulated sums (traced_size(settings) of them) as an sRGB image of the
 // settings' width x height, upsampled in linear light if traced smaller.
 Image8 resolve(const std::vector<glm::vec3>& sums, int samples, const RenderSettings& settings);
+// The same into an image kept from frame to frame: its pixels are reused, not allocated again.
+void resolve_into(const std::vector<glm::vec3>& sums, int samples, const RenderSettings& settings, Image8& image);
 
 class Renderer {
 public:
