@@ -228,6 +228,14 @@ std::string markdown_tables(const nlohmann::json& report) {
         const auto& memory = s["memory_four_viewers"];
         std::vector<double> fps = four["fps"];
         md += "\n| streaming measurement | value |\n|---|---|\n";
+        if (s.contains("machine_stalls")) {
+            const auto& stalls = s["machine_stalls"];
+            std::snprintf(line, sizeof line,
+                          "| this machine, server idle: one thread computing for %.0f s, stalls over 10 ms | %.1f per second, %.1f%% of the time, longest %.0f ms |\n",
+                          stalls["seconds"].get<double>(), stalls["stalls_per_second"].get<double>(),
+                          stalls["time_lost_percent"].get<double>(), stalls["longest_ms"].get<double>());
+            md += line;
+        }
         std::snprintf(line, sizeof line, "| input event sent -> first frame showing it, one viewer at 800x600 | p50 %.1f ms, p99 %.1f ms (%d samples) |\n",
                       latency["p50_ms"].get<double>(), latency["p99_ms"].get<double>(), latency["samples"].get<int>());
         md += line;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <numeric>
 #include <thread>
 
 #include "bench/percentile.h"
@@ -115,6 +116,33 @@ json idle(const ServerProcess& server, int viewers, double settle_limit_seconds,
     return {{"viewers", viewers}, {"frames_while_still", frames}, {"server_cpu_percent", cpu}};
 }
 
+// How often this machine takes the CPU away from a running thread: one thread computes in
+// chunks of about half a millisecond, with the server idle, and every chunk that took over 10 ms
+// was a stall. On a shared virtual machine the host does this, and any latency sample a stall
+// falls into is that much longer, whatever the server does.
+json measure_machine_stalls(double seconds) {
+    constexpr double kStallMs = 10;
+    std::vector<double> stalls_ms;
+    int chunks = 0;
+    volatile double sink = 0;
+    auto start = Clock::now();
+    while (seconds_since(start) < seconds) {
+        auto chunk_start = Clock::now();
+        for (int i = 0; i < 200000; ++i) sink = sink + i * 1e-9;  // about half a millisecond
+        double ms = seconds_since(chunk_start) * 1000;
+        ++chunks;
+        if (ms > kStallMs) stalls_ms.push_back(ms);
+    }
+    double elapsed = seconds_since(start);
+    double lost_ms = std::accumulate(stalls_ms.begin(), stalls_ms.end(), 0.0);
+    return {{"seconds", elapsed},
+            {"chunks", chunks},
+            {"stalls_over_10ms", stalls_ms.size()},
+            {"stalls_per_second", double(stalls_ms.size()) / elapsed},
+            {"time_lost_percent", lost_ms / (elapsed * 1000) * 100},
+            {"longest_ms", stalls_ms.empty() ? 0.0 : *std::max_element(stalls_ms.begin(), stalls_ms.end())}};
+}
+
 }  // namespace
 
 nlohmann::json run_stream_bench(const StreamBenchOptions& options) {
@@ -122,6 +150,13 @@ nlohmann::json run_stream_bench(const StreamBenchOptions& options) {
                          {"--scenes", options.scenes.string(), "--web", options.web.string(), "--max-width", "800",
                           "--max-height", "600", "--max-connections-per-address", "64"});
     json result;
+    std::printf("streaming: machine stalls ...\n");
+    std::fflush(stdout);
+    result["machine_stalls"] = measure_machine_stalls(10);
+    std::printf("  %.1f stalls over 10 ms per second, %.1f%% of the time, longest %.0f ms\n",
+                result["machine_stalls"]["stalls_per_second"].get<double>(),
+                result["machine_stalls"]["time_lost_percent"].get<double>(),
+                result["machine_stalls"]["longest_ms"].get<double>());
     std::printf("streaming: latency ...\n");
     std::fflush(stdout);
     result["latency_one_viewer_800x600"] = measure_latency(server, options.latency_samples);
