@@ -243,6 +243,11 @@ std::string markdown_tables(const nlohmann::json& report) {
                       *std::min_element(fps.begin(), fps.end()), *std::max_element(fps.begin(), fps.end()),
                       four["max_over_min"].get<double>());
         md += line;
+        if (four.contains("frame_render_ms_median")) {
+            std::snprintf(line, sizeof line, "| ... each of their frames, as the server timed it (median) | render %.1f ms, encode %.1f ms |\n",
+                          four["frame_render_ms_median"].get<double>(), four["frame_encode_ms_median"].get<double>());
+            md += line;
+        }
         std::snprintf(line, sizeof line, "| eight viewers standing still (after refinement) | %d frames sent, server CPU %.1f%% |\n",
                       idle["frames_while_still"].get<int>(), idle["server_cpu_percent"].get<double>());
         md += line;

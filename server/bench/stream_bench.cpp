@@ -49,6 +49,7 @@ json walk(const ServerProcess& server, int viewers, double seconds, const char* 
     std::vector<std::unique_ptr<Viewer>> clients;
     for (int v = 0; v < viewers; ++v) clients.push_back(std::make_unique<Viewer>(server.port(), room, 800, 600));
     std::vector<int> frames(viewers, 0);
+    std::vector<std::vector<double>> render_ms(viewers), encode_ms(viewers);  // as the server timed each frame
     std::atomic<bool> stop{false};
     std::vector<std::thread> threads;
     auto start = Clock::now();
@@ -58,7 +59,11 @@ json walk(const ServerProcess& server, int viewers, double seconds, const char* 
             viewer.input(json::array({{{"kind", "key"}, {"key", "w"}, {"down", true}}}));
             auto last_turn = Clock::now();
             while (!stop) {
-                if (viewer.frame(500)) ++frames[v];
+                if (auto header = viewer.frame(500)) {
+                    ++frames[v];
+                    render_ms[v].push_back(header->render_us / 1000.0);
+                    encode_ms[v].push_back(header->encode_us / 1000.0);
+                }
                 if (seconds_since(last_turn) > 0.05) {
                     viewer.input(json::array({{{"kind", "mouse"}, {"dx", 20}, {"dy", 0}}}));
                     last_turn = Clock::now();
@@ -82,7 +87,17 @@ json walk(const ServerProcess& server, int viewers, double seconds, const char* 
         lowest = std::min(lowest, f / elapsed);
         highest = std::max(highest, f / elapsed);
     }
-    json result = {{"viewers", viewers}, {"seconds", elapsed}, {"fps", fps}, {"max_over_min", lowest > 0 ? highest / lowest : 0}};
+    auto all = [](const std::vector<std::vector<double>>& per_viewer) {
+        std::vector<double> joined;
+        for (const auto& times : per_viewer) joined.insert(joined.end(), times.begin(), times.end());
+        return joined;
+    };
+    json result = {{"viewers", viewers},
+                   {"seconds", elapsed},
+                   {"fps", fps},
+                   {"max_over_min", lowest > 0 ? highest / lowest : 0},
+                   {"frame_render_ms_median", percentile(all(render_ms), 0.5)},
+                   {"frame_encode_ms_median", percentile(all(encode_ms), 0.5)}};
     if (track_memory) {
         result["rss_kib_after_first_minute"] = memory_after_first_minute;
         result["rss_kib_end"] = memory_end;
@@ -165,8 +180,10 @@ nlohmann::json run_stream_bench(const StreamBenchOptions& options) {
     std::printf("streaming: four viewers walking ...\n");
     std::fflush(stdout);
     result["four_viewers_800x600"] = walk(server, 4, options.walk_seconds, "bench-four", false);
-    std::printf("  fps %s, max/min %.2f\n", result["four_viewers_800x600"]["fps"].dump().c_str(),
-                result["four_viewers_800x600"]["max_over_min"].get<double>());
+    std::printf("  fps %s, max/min %.2f, a frame rendered in %.1f ms and encoded in %.1f ms (medians)\n",
+                result["four_viewers_800x600"]["fps"].dump().c_str(), result["four_viewers_800x600"]["max_over_min"].get<double>(),
+                result["four_viewers_800x600"]["frame_render_ms_median"].get<double>(),
+                result["four_viewers_800x600"]["frame_encode_ms_median"].get<double>());
     std::printf("streaming: eight idle viewers ...\n");
     std::fflush(stdout);
     result["eight_idle_viewers"] = idle(server, 8, 60, 5);

@@ -22,7 +22,7 @@ namespace {
 constexpr int kTileSize = 16;  // pixels; a task of 16 packets per grab of the shared counter
 constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 constexpr int kLanes = kPacketSide * kPacketSide;
-static_assert(kLanes == kHighlightLanes);
+static_assert(kLanes == kHighlightLanes && kLanes == kAvatarTestLanes);
 
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const MipTexture& texture) {
     const auto& tri = mesh.triangles[t];
@@ -366,7 +366,7 @@ bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
 template <bool kTextures, bool kSpecular, bool kElements>
 void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const {
     alignas(64) int valid[kLanes];
-    float dx[kLanes], dy[kLanes], dz[kLanes];
+    alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
     for (int i = 0; i < kLanes; ++i) {
         int x = bx + i % kPacketSide, y = by + i / kPacketSide;
         valid[i] = x < frame.width && y < frame.height ? -1 : 0;
@@ -428,11 +428,15 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 if (valid[i]) follow(i);
         } else {
             intersect_primary();
+            alignas(64) float t_max[kLanes];
+            alignas(64) int meets_avatar[kLanes] = {};
+            for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
+            if (!frame.avatars.empty()) avatars_before(frame.avatars, frame.origin, dx, dy, dz, t_max, meets_avatar);
             for (int i = 0; i < kLanes; ++i) {
                 if (!valid[i]) continue;
                 unsigned geometry = packet.hit.geomID[i];
-                float t = hit_distance(i);
-                bool simple = frame.avatars.empty() || !avatar_before(frame.avatars, frame.origin, direction(i), t);
+                float t = t_max[i];
+                bool simple = !meets_avatar[i];
                 if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
                     add(i, sky_.lookup(direction(i)));
                 } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
@@ -475,6 +479,8 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             if (end.kind == PathEnd::Kind::Solid)
                 add_solid_hit<kTextures>(points, i, end.geometry, end.primitive, end.u, end.v, end.direction,
                                          end.apparent_distance * end.scale, frame.footprint, frame.cached_shadows);
+            else if (end.kind == PathEnd::Kind::Avatar)  // shaded with the others: its shadow rays in their packets
+                add_avatar_hit(points, i, end, frame.avatars[end.avatar]);
             else
                 add(i, shade_end(end, frame.footprint, frame.shading, frame.avatars));
         }

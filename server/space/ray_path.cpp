@@ -69,8 +69,24 @@ std::optional<AvatarHit<T>> nearest_avatar(std::span<const Avatar> avatars, cons
 
 }  // namespace
 
-bool avatar_before(std::span<const Avatar> avatars, const glm::vec3& origin, const glm::vec3& direction, float t_max) {
-    return nearest_avatar(avatars, Segment<float>{origin, origin, direction}, t_max).has_value();
+void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
+                    const float* dz, const float* t_max, int* meets) {
+    constexpr int n = kAvatarTestLanes;
+    for (int k = 0; k < n; ++k) meets[k] = 0;
+    for (const Avatar& avatar : avatars) {
+        // nearest_avatar's test, with what the rays share (their origin) worked out once.
+        const glm::vec3 m = origin - avatar.centre;
+        const float c = glm::dot(m, m) - avatar.radius * avatar.radius;
+        #pragma omp simd
+        for (int k = 0; k < n; ++k) {
+            float a = dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k];
+            float b = m.x * dx[k] + m.y * dy[k] + m.z * dz[k];
+            float discriminant = b * b - a * c;
+            float t = (-b - std::sqrt(std::max(discriminant, 0.0f))) / a;
+            bool meets_it = !((c > 0) & (b > 0)) & (discriminant >= 0) & (t >= 0) & (t < t_max[k]);
+            meets[k] = meets_it ? -1 : meets[k];
+        }
+    }
 }
 
 int warped_region_at(const Scene& scene, const glm::vec3& point) {

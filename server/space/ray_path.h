@@ -66,8 +66,12 @@ using PathEnd = BasicPathEnd<float>;
 // overlap, so there is at most one).
 int warped_region_at(const Scene& scene, const glm::vec3& point);
 
-// Whether the ray origin + t*direction (t < t_max) meets one of the avatars.
-bool avatar_before(std::span<const Avatar> avatars, const glm::vec3& origin, const glm::vec3& direction, float t_max);
+// For a packet of rays from one origin (a camera's primary rays), sixteen at a time, in loops the
+// compiler vectorises: meets[k] is -1 where ray k, origin + t * (dx[k], dy[k], dz[k]) for
+// t < t_max[k], enters one of the avatars (from outside: seen from within, one is not drawn), else 0.
+inline constexpr int kAvatarTestLanes = 16;
+void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
+                    const float* dz, const float* t_max, int* meets);
 
 // One ray's path, step by step, so that many can be advanced together: ask it for its current
 // segment, find the segment's nearest hit (in 16-wide packets or one by one), hand the hit back.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -30,6 +31,39 @@ Scene with_material() {
     Scene scene;
     scene.materials.push_back({});
     return scene;
+}
+
+TEST(LightPath, PacketOfRaysMeetsAnAvatarWhereTheClosedFormSays) {
+    // A sphere of radius 1 ten units ahead: a ray meets it if it passes within 1 of the centre
+    // (10 x / sqrt(x^2 + 100) for direction (x, 0, -10)) and its hit at 9 lies before t_max.
+    const Avatar avatar{{0, 0, -10}, 1};
+    struct Ray {
+        glm::vec3 direction;
+        float t_max;
+        bool meets;
+    };
+    const float inf = std::numeric_limits<float>::infinity();
+    const Ray rays[kAvatarTestLanes] = {
+        {{0, 0, -1}, inf, true},     {{0, 0, -1}, 8.9f, false},    {{0, 0, -1}, 9.1f, true},
+        {{0.99f, 0, -10}, inf, true}, {{1.01f, 0, -10}, inf, false}, {{0, -0.99f, -10}, inf, true},
+        {{0, 1.01f, -10}, inf, false}, {{0, 0, 1}, inf, false},     {{1, 0, 0}, inf, false},
+        {{0.7f, 0.7f, -10}, inf, true}, {{0.72f, 0.72f, -10}, inf, false}, {{0, 0, -1}, 0, false},
+        {{0, 0, -1}, inf, true},     {{0, 0, -1}, inf, true},      {{0, 0, -1}, inf, true},
+        {{0, 0, -1}, inf, true}};
+    float dx[kAvatarTestLanes], dy[kAvatarTestLanes], dz[kAvatarTestLanes], t_max[kAvatarTestLanes];
+    for (int k = 0; k < kAvatarTestLanes; ++k) {
+        glm::vec3 d = glm::normalize(rays[k].direction);
+        dx[k] = d.x, dy[k] = d.y, dz[k] = d.z, t_max[k] = rays[k].t_max;
+    }
+    int meets[kAvatarTestLanes];
+    avatars_before(std::span(&avatar, 1), {0, 0, 0}, dx, dy, dz, t_max, meets);
+    for (int k = 0; k < kAvatarTestLanes; ++k) EXPECT_EQ(meets[k] != 0, rays[k].meets) << "ray " << k;
+
+    // From inside the sphere no ray meets it, and with no avatars none meets anything.
+    avatars_before(std::span(&avatar, 1), avatar.centre, dx, dy, dz, t_max, meets);
+    for (int k = 0; k < kAvatarTestLanes; ++k) EXPECT_EQ(meets[k], 0) << "ray " << k;
+    avatars_before({}, {0, 0, 0}, dx, dy, dz, t_max, meets);
+    for (int k = 0; k < kAvatarTestLanes; ++k) EXPECT_EQ(meets[k], 0) << "ray " << k;
 }
 
 TEST(LightPath, ThesisPortalShiftsTheRayByExitMinusCentre) {
