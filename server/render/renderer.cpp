@@ -60,14 +60,8 @@ glm::vec2 sample_position(int x, int y, int s) {
 Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cache_(scene, rays_), sky_(scene.sky) {
     textures_.reserve(scene.textures.size());
     for (const auto& texture : scene.textures) textures_.emplace_back(texture.image);
-    texel_density_.resize(scene.objects.size());
-    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
-        const SceneObject& object = scene.objects[o];
-        int texture = scene.materials[object.material].texture;
-        if (texture < 0 || object.mesh.uvs.empty()) continue;
-        for (std::size_t t = 0; t < object.mesh.triangles.size(); ++t)
-            texel_density_[o].push_back(triangle_texel_density(object.mesh, t, textures_[texture]));
-    }
+    features_.textures = false;
+    features_.specular = false;
     solids_.resize(rays_.geometry_count());
     for (unsigned geometry = 0; geometry < rays_.geometry_count(); ++geometry) {
         const Surface& surface = rays_.surface(geometry);
@@ -82,14 +76,10 @@ Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cach
         if (material.texture >= 0 && !object.mesh.uvs.empty()) {
             look.texture = &textures_[material.texture];
             look.uvs = object.mesh.uvs.data();
-            look.texel_density = texel_density_[surface.index].data();
+            for (std::size_t t = 0; t < object.mesh.triangles.size(); ++t)
+                look.texel_density.push_back(triangle_texel_density(object.mesh, t, *look.texture));
         }
-    }
-    features_.textures = false;
-    features_.specular = false;
-    for (const SceneObject& object : scene.objects) {
-        const Material& material = scene.materials[object.material];
-        features_.textures = features_.textures || (material.texture >= 0 && !object.mesh.uvs.empty());
+        features_.textures = features_.textures || look.texture;
         features_.specular = features_.specular || material.ks > 0;
     }
     features_.elements = !scene.portals.empty() ||
@@ -235,7 +225,7 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
         if constexpr (kSpecular) {
             if (!phong) continue;
             // R.V for the mirror direction R = 2 (N.L) N - L of the light about the normal; the
-            // power only where R.V is large enough for the highlight to count (see below).
+            // power only where the point is lit, has a highlight at all and R.V > 0.
             alignas(64) float r_dot_v[kLanes];
             alignas(64) int highlighted[kLanes];
             #pragma omp simd
@@ -429,9 +419,9 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         } else {
             intersect_primary();
             alignas(64) float t_max[kLanes];
-            alignas(64) int meets_avatar[kLanes] = {};
+            alignas(64) int meets_avatar[kLanes];
             for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
-            if (!frame.avatars.empty()) avatars_before(frame.avatars, frame.origin, dx, dy, dz, t_max, meets_avatar);
+            avatars_before(frame.avatars, frame.origin, dx, dy, dz, t_max, meets_avatar);
             for (int i = 0; i < kLanes; ++i) {
                 if (!valid[i]) continue;
                 unsigned geometry = packet.hit.geomID[i];

@@ -118,7 +118,6 @@ private:
     LightVisibilityCache light_cache_;
     SkyMap sky_;
     std::vector<MipTexture> textures_;
-    std::vector<std::vector<float>> texel_density_;  // per object, per triangle
     // What shading needs of a solid, one lookup away from its Embree geometry id rather than a
     // chain of them through the scene: a hit costs a few hundred instructions, and this saves tens.
     struct SolidLook {
@@ -128,7 +127,7 @@ private:
         const glm::vec3* normals = nullptr;  // per triangle
         const MipTexture* texture = nullptr;  // null: untextured
         const glm::vec2* uvs = nullptr;       // with a texture
-        const float* texel_density = nullptr; // with a texture, per triangle
+        std::vector<float> texel_density;     // with a texture: texels per unit of length, per triangle
     };
     std::vector<SolidLook> solids_;  // by geometry id
     KernelFeatures features_;
