@@ -329,7 +329,8 @@ bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
     KernelFeatures features{true, true, true};
     if (settings.specialised_kernel) {
         features = features_;
-        features.specular = features.specular && settings.shading == Shading::Phong;
+        // Avatars have a highlight of their own (add_avatar_hit) and are met only along light paths.
+        features.specular = (features.specular || !avatars.empty()) && settings.shading == Shading::Phong;
         features.elements = features.elements || !avatars.empty() || frame.eye_region >= 0;
     }
     const PacketKernel kernel = kernel_for(features);

@@ -148,6 +148,29 @@ TEST(Render, ImageOfALitFloorMatchesTheClosedForm) {
     EXPECT_EQ(image.at(0, 0)[1], linear_to_srgb8(0.5f));
 }
 
+TEST(Render, AnAvatarInAPacketIsShadedAsASingleRaySeesIt) {
+    // A red sphere between the camera and the floor, lit from above: the packet kernel shades its
+    // pixels with the floor's, the single-ray path one at a time, by the same law.
+    Scene scene = floor_scene({distant({0.3f, -1, 0.2f}, 1)});
+    Renderer renderer(scene);
+    Camera camera = looking_down_at_the_floor();
+    const Avatar avatar{{0, 6, 0}, 1.5f, {0.9f, 0.1f, 0.1f}};
+    RenderSettings settings;
+    settings.width = 41;  // odd: the middle pixel's centre is the camera's forward direction
+    settings.height = 31;
+    settings.shading = Shading::Phong;
+    Image8 image = renderer.render(camera, settings, std::span(&avatar, 1));
+    glm::vec3 forward = glm::mat3_cast(glm::quat(camera.orientation)) * glm::vec3(0, 0, -1);
+    glm::vec3 single = renderer.trace(glm::vec3(camera.position), forward, 0.01f, Shading::Phong, -1, -1, std::span(&avatar, 1));
+    const std::uint8_t* middle = image.at(20, 15);
+    EXPECT_EQ(middle[0], linear_to_srgb8(single.x));
+    EXPECT_EQ(middle[1], linear_to_srgb8(single.y));
+    EXPECT_EQ(middle[2], linear_to_srgb8(single.z));
+    EXPECT_GT(middle[0], 2 * middle[1]);  // red: the avatar, not the grey floor
+    const std::uint8_t* corner = image.at(0, 0);
+    EXPECT_EQ(corner[0], corner[1]);  // grey: the floor beside it
+}
+
 TEST(Render, AnAbandonedAccumulationStopsAndSaysSo) {
     Scene scene = floor_scene({distant({0, -1, 0}, 1)});
     Renderer renderer(scene);
