@@ -10,7 +10,7 @@
 #include <stb_image_resize.h>
 
 #include "render/colour.h"
-#include "render/highlight.h"
+#include "render/lane_math.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
 #include "space/ray_path.h"
@@ -22,7 +22,7 @@ namespace {
 constexpr int kTileSize = 16;  // pixels; a task of 16 packets per grab of the shared counter
 constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 constexpr int kLanes = kPacketSide * kPacketSide;
-static_assert(kLanes == kHighlightLanes && kLanes == kAvatarTestLanes);
+static_assert(kLanes == kMathLanes && kLanes == kAvatarTestLanes);
 
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const MipTexture& texture) {
     const auto& tri = mesh.triangles[t];
@@ -97,6 +97,10 @@ struct Renderer::ShadingPoints {
     alignas(64) float nx[kLanes] = {}, ny[kLanes] = {}, nz[kLanes] = {};  // unit normal on the side the viewer sees
     alignas(64) float vx[kLanes] = {}, vy[kLanes] = {}, vz[kLanes] = {};  // unit direction back towards the viewer
     alignas(64) float albedo_r[kLanes] = {}, albedo_g[kLanes] = {}, albedo_b[kLanes] = {};
+    // Textured points: where to look, and the pixel's footprint in texels of level 0. The
+    // texture replaces the albedo in sample_textures, all points at once.
+    const MipTexture* texture[kLanes] = {};
+    alignas(64) float texture_u[kLanes] = {}, texture_v[kLanes] = {}, footprint_texels[kLanes] = {};
     alignas(64) float ka[kLanes] = {}, kd[kLanes] = {}, ks[kLanes] = {}, ns[kLanes] = {};
     // Lights below LightVisibilityCache::kMaxLights, one bit each: seen for certain, or to be
     // traced. Lights beyond are always traced.
@@ -127,7 +131,7 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
     if (cached_shadows) cached = light_cache_.at(geometry, primitive, u, v, back);
     points.visible[k] = cached.visible, points.uncertain[k] = cached.uncertain;
 
-    glm::vec3 albedo = material.albedo;
+    points.albedo_r[k] = material.albedo.x, points.albedo_g[k] = material.albedo.y, points.albedo_b[k] = material.albedo.z;
     if constexpr (kTextures) {
         if (look.texture) {
             const glm::vec2* uvs = look.uvs;
@@ -135,11 +139,21 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
             // Isotropic footprint: the pixel's width at this distance, widened by the geometric
             // mean of the stretch a slanted view causes along one axis.
             float cosine = std::max(std::abs(glm::dot(normal, direction)), 1e-3f);
-            float texels = footprint * apparent_distance * look.texel_density[primitive] / std::sqrt(cosine);
-            albedo = look.texture->sample(uv, std::log2(std::max(texels, 1e-8f)));
+            points.texture[k] = look.texture;
+            points.texture_u[k] = uv.x, points.texture_v[k] = uv.y;
+            points.footprint_texels[k] = footprint * apparent_distance * look.texel_density[primitive] / std::sqrt(cosine);
         }
     }
-    points.albedo_r[k] = albedo.x, points.albedo_g[k] = albedo.y, points.albedo_b[k] = albedo.z;
+}
+
+void Renderer::sample_textures(ShadingPoints& points) const {
+    alignas(64) float level[kLanes];
+    mip_levels(points.footprint_texels, level);
+    for (int k = 0; k < points.count; ++k) {
+        if (!points.texture[k]) continue;
+        glm::vec3 albedo = points.texture[k]->sample({points.texture_u[k], points.texture_v[k]}, level[k]);
+        points.albedo_r[k] = albedo.x, points.albedo_g[k] = albedo.y, points.albedo_b[k] = albedo.z;
+    }
 }
 
 void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const {
@@ -282,6 +296,7 @@ glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shadi
                                 end.apparent_distance * end.scale, footprint, cached_shadows);
             break;
     }
+    sample_textures(point);
     glm::vec3 colour;
     shade_points<true>(point, shading, &colour);
     return colour;
@@ -357,18 +372,23 @@ bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
 template <bool kTextures, bool kSpecular, bool kElements>
 void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const {
     alignas(64) int valid[kLanes];
-    alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
+    alignas(64) float image_x[kLanes], image_y[kLanes];  // where in the image each ray passes
     for (int i = 0; i < kLanes; ++i) {
         int x = bx + i % kPacketSide, y = by + i / kPacketSide;
         valid[i] = x < frame.width && y < frame.height ? -1 : 0;
         glm::vec2 at = sample_position(x, y, sample);
-        glm::vec3 d = frame.to_world * camera_ray_direction(float(x) + at.x, float(y) + at.y, frame.width, frame.height,
-                                                             frame.tan_half_fov);
-        dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
+        image_x[i] = float(x) + at.x, image_y[i] = float(y) + at.y;
     }
+    alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
+    const glm::mat3& to_world = frame.to_world;
+    #pragma omp simd
     for (int i = 0; i < kLanes; ++i) {
-        float inverse_length = 1 / std::sqrt(dx[i] * dx[i] + dy[i] * dy[i] + dz[i] * dz[i]);  // as glm::normalize
-        dx[i] *= inverse_length, dy[i] *= inverse_length, dz[i] *= inverse_length;
+        glm::vec3 c = camera_ray_direction(image_x[i], image_y[i], frame.width, frame.height, frame.tan_half_fov);
+        float x = to_world[0].x * c.x + to_world[1].x * c.y + to_world[2].x * c.z;
+        float y = to_world[0].y * c.x + to_world[1].y * c.y + to_world[2].y * c.z;
+        float z = to_world[0].z * c.x + to_world[1].z * c.y + to_world[2].z * c.z;
+        float inverse_length = 1 / std::sqrt(x * x + y * y + z * z);  // as glm::normalize
+        dx[i] = x * inverse_length, dy[i] = y * inverse_length, dz[i] = z * inverse_length;
     }
     auto direction = [&](int i) { return glm::vec3(dx[i], dy[i], dz[i]); };
     auto add = [&](int lane, const glm::vec3& colour) {
@@ -477,6 +497,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         }
     }
     if (points.count == 0) return;
+    if constexpr (kTextures) sample_textures(points);
     glm::vec3 colours[kLanes];
     shade_points<kSpecular>(points, frame.shading, colours);
     for (int k = 0; k < points.count; ++k) add(points.lane[k], colours[k]);

@@ -106,6 +106,8 @@ private:
     template <bool kTextures>
     void add_solid_hit(ShadingPoints& points, int lane, unsigned geometry, unsigned primitive, float u, float v,
                        const glm::vec3& direction, float apparent_distance, float footprint, bool cached_shadows) const;
+    // Replaces the albedo of textured points by their textures' colours.
+    void sample_textures(ShadingPoints& points) const;
     void add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const;
     // Lambert or Phong with hard shadows for up to sixteen points at once, in linear RGB.
     template <bool kSpecular>

@@ -1,48 +1,73 @@
 #include "render/texture.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "render/colour.h"
 
 namespace bolyai {
+namespace {
+
+const std::array<float, 256>& srgb8_to_linear_table() {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(float(i) / 255.0f);
+        return t;
+    }();
+    return table;
+}
+
+std::uint32_t pack(const std::uint8_t* rgb) { return rgb[0] | std::uint32_t(rgb[1]) << 8 | std::uint32_t(rgb[2]) << 16; }
+
+std::uint8_t to_srgb8(float linear) { return std::uint8_t(std::lround(linear_to_srgb(linear) * 255.0f)); }
+
+// The level's texels with a border of one that repeats the opposite edge.
+std::vector<std::uint32_t> with_wrapped_border(int w, int h, const std::vector<std::uint32_t>& texels) {
+    std::vector<std::uint32_t> bordered(std::size_t(w + 2) * (h + 2));
+    for (int y = 0; y < h + 2; ++y)
+        for (int x = 0; x < w + 2; ++x)
+            bordered[std::size_t(y) * (w + 2) + x] = texels[std::size_t((y + h - 1) % h) * w + (x + w - 1) % w];
+    return bordered;
+}
+
+}  // namespace
 
 MipTexture::MipTexture(const Image8& srgb) {
-    Level base{srgb.width, srgb.height, std::vector<glm::vec3>(std::size_t(srgb.width) * srgb.height)};
-    for (int y = 0; y < srgb.height; ++y)
-        for (int x = 0; x < srgb.width; ++x) {
+    const auto& decode = srgb8_to_linear_table();
+    int width = srgb.width, height = srgb.height;
+    std::vector<std::uint32_t> packed(std::size_t(width) * height);
+    std::vector<glm::vec3> linear(packed.size());
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
             const std::uint8_t* p = srgb.at(x, y);
-            base.texels[std::size_t(y) * srgb.width + x] =
-                glm::vec3(srgb_to_linear(p[0] / 255.0f), srgb_to_linear(p[1] / 255.0f), srgb_to_linear(p[2] / 255.0f));
+            packed[std::size_t(y) * width + x] = pack(p);
+            linear[std::size_t(y) * width + x] = glm::vec3(decode[p[0]], decode[p[1]], decode[p[2]]);
         }
-    levels_.push_back(std::move(base));
-    // Box-filter down to 1x1; averaging in linear space keeps brightness right.
-    while (levels_.back().width > 1 || levels_.back().height > 1) {
-        const Level& fine = levels_.back();
-        Level coarse{std::max(1, fine.width / 2), std::max(1, fine.height / 2), {}};
-        coarse.texels.resize(std::size_t(coarse.width) * coarse.height);
-        for (int y = 0; y < coarse.height; ++y)
-            for (int x = 0; x < coarse.width; ++x) {
+    levels_.push_back({width, height, with_wrapped_border(width, height, packed)});
+    // Box-filter down to 1x1 in linear light, which keeps brightness right; each level is
+    // averaged from the finer one's unrounded values, so rounding does not accumulate.
+    while (width > 1 || height > 1) {
+        const int coarse_width = std::max(1, width / 2), coarse_height = std::max(1, height / 2);
+        std::vector<glm::vec3> coarse(std::size_t(coarse_width) * coarse_height);
+        packed.assign(coarse.size(), 0);
+        for (int y = 0; y < coarse_height; ++y)
+            for (int x = 0; x < coarse_width; ++x) {
                 glm::vec3 sum(0);
                 for (int dy = 0; dy < 2; ++dy)
                     for (int dx = 0; dx < 2; ++dx) {
-                        int fx = std::min(2 * x + dx, fine.width - 1), fy = std::min(2 * y + dy, fine.height - 1);
-                        sum += fine.texels[std::size_t(fy) * fine.width + fx];
+                        int fx = std::min(2 * x + dx, width - 1), fy = std::min(2 * y + dy, height - 1);
+                        sum += linear[std::size_t(fy) * width + fx];
                     }
-                coarse.texels[std::size_t(y) * coarse.width + x] = sum * 0.25f;
+                glm::vec3 average = sum * 0.25f;
+                coarse[std::size_t(y) * coarse_width + x] = average;
+                const std::uint8_t rgb[3] = {to_srgb8(average.x), to_srgb8(average.y), to_srgb8(average.z)};
+                packed[std::size_t(y) * coarse_width + x] = pack(rgb);
             }
-        levels_.push_back(std::move(coarse));
+        width = coarse_width, height = coarse_height;
+        linear = std::move(coarse);
+        levels_.push_back({width, height, with_wrapped_border(width, height, packed)});
     }
-    for (Level& level : levels_) level = with_wrapped_border(level);
-}
-
-MipTexture::Level MipTexture::with_wrapped_border(const Level& level) {
-    const int w = level.width, h = level.height;
-    Level bordered{w, h, std::vector<glm::vec3>(std::size_t(w + 2) * (h + 2))};
-    for (int y = 0; y < h + 2; ++y)
-        for (int x = 0; x < w + 2; ++x)
-            bordered.texels[std::size_t(y) * (w + 2) + x] = level.texels[std::size_t((y + h - 1) % h) * w + (x + w - 1) % w];
-    return bordered;
 }
 
 glm::vec3 MipTexture::bilinear(const Level& level, glm::vec2 uv) const {
@@ -52,8 +77,10 @@ glm::vec3 MipTexture::bilinear(const Level& level, glm::vec2 uv) const {
     float fx = uv.x * float(level.width) + 0.5f, fy = uv.y * float(level.height) + 0.5f;
     int x0 = std::min(int(fx), level.width), y0 = std::min(int(fy), level.height);
     float tx = fx - float(x0), ty = fy - float(y0);
-    const glm::vec3* row = &level.texels[std::size_t(y0) * stride + x0];
-    return glm::mix(glm::mix(row[0], row[1], tx), glm::mix(row[stride], row[stride + 1], tx), ty);
+    const std::uint32_t* row = &level.texels[std::size_t(y0) * stride + x0];
+    const auto& decode = srgb8_to_linear_table();
+    auto texel = [&](std::uint32_t t) { return glm::vec3(decode[t & 0xff], decode[t >> 8 & 0xff], decode[t >> 16 & 0xff]); };
+    return glm::mix(glm::mix(texel(row[0]), texel(row[1]), tx), glm::mix(texel(row[stride]), texel(row[stride + 1]), tx), ty);
 }
 
 glm::vec3 MipTexture::sample(glm::vec2 uv, float lod) const {

@@ -1,0 +1,71 @@
+// Trilinear texture sampling against values worked out by hand from the texels.
+#include <gtest/gtest.h>
+
+#include "render/colour.h"
+#include "render/texture.h"
+
+namespace bolyai {
+namespace {
+
+// A 4x2 image whose texels are all different: sRGB (40 x + 10, 100 y + 20, 7 (x + 4 y)).
+Image8 gradient() {
+    Image8 image(4, 2, 3);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 4; ++x) {
+            std::uint8_t* p = image.at(x, y);
+            p[0] = std::uint8_t(40 * x + 10), p[1] = std::uint8_t(100 * y + 20), p[2] = std::uint8_t(7 * (x + 4 * y));
+        }
+    return image;
+}
+
+glm::vec3 decoded(const Image8& image, int x, int y) {
+    const std::uint8_t* p = image.at(x, y);
+    return {srgb_to_linear(p[0] / 255.0f), srgb_to_linear(p[1] / 255.0f), srgb_to_linear(p[2] / 255.0f)};
+}
+
+void expect_near(glm::vec3 actual, glm::vec3 expected, float tolerance) {
+    EXPECT_NEAR(actual.x, expected.x, tolerance);
+    EXPECT_NEAR(actual.y, expected.y, tolerance);
+    EXPECT_NEAR(actual.z, expected.z, tolerance);
+}
+
+TEST(Texture, TexelCentresOfTheFinestLevelAreTheImageDecodedExactly) {
+    Image8 image = gradient();
+    MipTexture texture(image);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 4; ++x) {
+            glm::vec3 colour = texture.sample({(x + 0.5f) / 4, (y + 0.5f) / 2}, 0);
+            EXPECT_EQ(colour, decoded(image, x, y)) << x << "," << y;
+        }
+}
+
+TEST(Texture, BilinearBetweenTexelsAndAcrossTheWrappedEdge) {
+    Image8 image = gradient();
+    MipTexture texture(image);
+    // Halfway between texels (1, 0) and (2, 0), and a quarter of the way from row 0 to row 1.
+    glm::vec3 row0 = (decoded(image, 1, 0) + decoded(image, 2, 0)) * 0.5f;
+    glm::vec3 row1 = (decoded(image, 1, 1) + decoded(image, 2, 1)) * 0.5f;
+    expect_near(texture.sample({0.5f, 0.25f + 0.25f * 0.5f}, 0), row0 * 0.75f + row1 * 0.25f, 1e-6f);
+    // u = 0 lies halfway between the last column and the first: the texture repeats.
+    expect_near(texture.sample({0.0f, 0.25f}, 0), (decoded(image, 3, 0) + decoded(image, 0, 0)) * 0.5f, 1e-6f);
+    expect_near(texture.sample({3.0f, 0.25f}, 0), texture.sample({0.0f, 0.25f}, 0), 1e-6f);
+    expect_near(texture.sample({-0.875f, 1.25f}, 0), decoded(image, 0, 0), 1e-6f);
+}
+
+TEST(Texture, CoarseLevelsAverageInLinearLightToTheNearestSrgbLevel) {
+    // Black and white in a checker: every coarser level is the linear average, 0.5, which is
+    // sRGB 187.5 and stored as the nearest level, 188; not the sRGB average 127.5.
+    Image8 checker(2, 2, 3);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 2; ++x) std::fill_n(checker.at(x, y), 3, std::uint8_t((x + y) % 2 ? 255 : 0));
+    MipTexture texture(checker);
+    const float stored = srgb_to_linear(188 / 255.0f);
+    expect_near(texture.sample({0.3f, 0.6f}, 1), glm::vec3(stored), 1e-6f);
+    expect_near(texture.sample({0.3f, 0.6f}, 7), glm::vec3(stored), 1e-6f);  // beyond the coarsest: the coarsest
+    EXPECT_NEAR(stored, 0.5f, 0.003f);  // half an sRGB step here is 0.0029 in linear light
+    // Between the levels, blended linearly: at a texel centre of level 0 (black), a quarter of the way up.
+    expect_near(texture.sample({0.25f, 0.25f}, 0.25f), glm::vec3(0.25f * stored), 1e-6f);
+}
+
+}  // namespace
+}  // namespace bolyai
