@@ -57,9 +57,8 @@ void FrameWorker::run() {
             jobs_.pop_front();
         }
         auto start = clock::now();
-        if (job.first_sample == 0) job.sums->clear();
-        bool finished = job.scene->renderer.accumulate(job.camera, job.settings, job.avatars, job.first_sample, job.samples,
-                                                       *job.sums, job.abandon.get());
+        bool finished = job.scene->renderer.render_into(job.camera, job.settings, job.avatars, job.first_sample,
+                                                        job.samples, *job.sums, image_, job.abandon.get());
         if (!finished) {
             // Let go of the viewer's buffer before the viewer hears of this frame: unshared, the
             // server reuses it for the next image rather than touching new pages (server.cpp).
@@ -71,7 +70,6 @@ void FrameWorker::run() {
             continue;
         }
         int total = job.first_sample + job.samples;
-        resolve_into(*job.sums, total, job.settings, image_);
         job.sums.reset();  // as above
         auto rendered = clock::now();
 

@@ -472,8 +472,8 @@ private:
         job.samples = 1;
         job.encoding = {config_.jpeg_quality, config_.final_jpeg_quality, config_.refine_samples};
         job.encode = fresh || job.encoding.is_sent(job.first_sample + 1);
-        // A fresh image starts from zero in the viewer's own buffer (the frame worker lets go of it
-        // before delivering), not in new pages faulted in one by one; anew only if still shared.
+        // A fresh image is written over the viewer's own buffer (the frame worker lets go of it
+        // before delivering), not into new pages faulted in one by one; anew only if still shared.
         if (fresh && (!session.sums || session.sums.use_count() > 1)) session.sums = std::make_shared<std::vector<glm::vec3>>();
         job.sums = session.sums;
         job.header.last_input_seq = room.last_input_seq(viewer);

@@ -325,6 +325,25 @@ Renderer::PacketKernel Renderer::kernel_for(const KernelFeatures& f) const {
 bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                           int first_sample, int samples, std::vector<glm::vec3>& sums,
                           const std::atomic<bool>* abandon) const {
+    return trace_tiles(camera, settings, avatars, first_sample, samples, sums, abandon, nullptr);
+}
+
+bool Renderer::render_into(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                           int first_sample, int samples, std::vector<glm::vec3>& sums, Image8& image,
+                           const std::atomic<bool>* abandon) const {
+    if (traced_size(settings) != glm::ivec2(settings.width, settings.height)) {
+        if (!accumulate(camera, settings, avatars, first_sample, samples, sums, abandon)) return false;
+        resolve_into(sums, first_sample + samples, settings, image);
+        return true;
+    }
+    image.width = settings.width, image.height = settings.height, image.channels = 3;
+    image.pixels.resize(std::size_t(settings.width) * settings.height * 3);
+    return trace_tiles(camera, settings, avatars, first_sample, samples, sums, abandon, &image);
+}
+
+bool Renderer::trace_tiles(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                           int first_sample, int samples, std::vector<glm::vec3>& sums,
+                           const std::atomic<bool>* abandon, Image8* image) const {
     const glm::ivec2 size = traced_size(settings);
     const int width = size.x, height = size.y;
     Frame frame;
@@ -351,7 +370,7 @@ bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
     const PacketKernel kernel = kernel_for(features);
 
     const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
-    sums.resize(std::size_t(width) * height, glm::vec3(0));
+    sums.resize(std::size_t(width) * height);
     // Sample s of a pixel filters textures over 1/(s+1) of its area: n samples spread evenly
     // cover the pixel in cells of about that size, so the average of many samples converges to
     // the box filter over the pixel instead of blurring the first sample's mip level once more.
@@ -362,9 +381,19 @@ bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
     ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
         if (abandon && abandon->load(std::memory_order_relaxed)) return;
         int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
-        for (int by = y0; by < std::min(y0 + kTileSize, height); by += kPacketSide)
-            for (int bx = x0; bx < std::min(x0 + kTileSize, width); bx += kPacketSide)
+        const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
+        for (int by = y0; by < y1; by += kPacketSide)
+            for (int bx = x0; bx < x1; bx += kPacketSide)
                 for (int k = 0; k < samples; ++k) (this->*kernel)(sample_frames[k], bx, by, first_sample + k, sums);
+        if (!image) return;
+        // The tile's sums were just written: still in cache.
+        const float scale = 1.0f / float(std::max(1, first_sample + samples));
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                glm::vec3 colour = sums[std::size_t(y) * width + x] * scale;
+                std::uint8_t* out = image->at(x, y);
+                out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
+            }
     });
     return !(abandon && abandon->load());
 }
@@ -393,7 +422,8 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     auto direction = [&](int i) { return glm::vec3(dx[i], dy[i], dz[i]); };
     auto add = [&](int lane, const glm::vec3& colour) {
         int x = bx + lane % kPacketSide, y = by + lane / kPacketSide;
-        sums[std::size_t(y) * frame.width + x] += colour;
+        glm::vec3& sum = sums[std::size_t(y) * frame.width + x];
+        sum = sample == 0 ? colour : sum + colour;  // every lane is added once per sample
     };
     ShadingPoints points;
 
@@ -542,11 +572,9 @@ void resolve_into(const std::vector<glm::vec3>& sums, int samples, const RenderS
 
 Image8 Renderer::render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars) const {
     thread_local std::vector<glm::vec3> sums;  // kept, so that a frame allocates nothing but its image
-    const glm::ivec2 traced = traced_size(settings);
-    sums.assign(std::size_t(traced.x) * traced.y, glm::vec3(0));
-    int samples = std::max(1, settings.samples_per_pixel);
-    accumulate(camera, settings, avatars, 0, samples, sums);
-    return resolve(sums, samples, settings);
+    Image8 image;
+    render_into(camera, settings, avatars, 0, std::max(1, settings.samples_per_pixel), sums, image);
+    return image;
 }
 
 }  // namespace bolyai

@@ -188,5 +188,31 @@ TEST(Render, AnAbandonedAccumulationStopsAndSaysSo) {
     EXPECT_EQ(untouched[0], glm::vec3(0));  // no tile was traced
 }
 
+TEST(Render, RenderIntoWritesWhatResolvingTheSumsGivesOverStaleSums) {
+    Scene scene = floor_scene({distant({0.3f, -1, 0.2f}, 1)});
+    Renderer renderer(scene);
+    Camera camera = looking_down_at_the_floor();
+    for (double scale : {1.0, 0.5}) {
+        RenderSettings settings;
+        settings.width = 64;
+        settings.height = 48;
+        settings.resolution_scale = scale;
+        std::vector<glm::vec3> sums;
+        ASSERT_TRUE(renderer.accumulate(camera, settings, {}, 0, 3, sums));
+        Image8 resolved = resolve(sums, 3, settings);
+        // Sums of another picture, of the right size: sample 0 writes over them.
+        std::vector<glm::vec3> stale(sums.size(), glm::vec3(7));
+        Image8 image;
+        ASSERT_TRUE(renderer.render_into(camera, settings, {}, 0, 3, stale, image));
+        EXPECT_EQ(image.width, 64);
+        EXPECT_EQ(image.height, 48);
+        EXPECT_EQ(image.pixels, resolved.pixels) << "scale " << scale;
+        // Refinement goes on from where the sums are.
+        ASSERT_TRUE(renderer.accumulate(camera, settings, {}, 3, 2, sums));
+        ASSERT_TRUE(renderer.render_into(camera, settings, {}, 3, 2, stale, image));
+        EXPECT_EQ(image.pixels, resolve(sums, 5, settings).pixels) << "scale " << scale;
+    }
+}
+
 }  // namespace
 }  // namespace bolyai
