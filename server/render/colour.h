@@ -23,14 +23,17 @@ inline float linear_to_srgb(float c) {
 // Through a table: a pow per channel per pixel costs more than the rest of writing the image.
 // 16384 steps are fine enough that only values within a hair of a rounding boundary can land
 // one 8-bit level off the exact curve.
-inline std::uint8_t linear_to_srgb8(float c) {
-    constexpr int kSteps = 16383;
-    static const std::array<std::uint8_t, kSteps + 1> table = [] {
-        std::array<std::uint8_t, kSteps + 1> t{};
-        for (int i = 0; i <= kSteps; ++i) t[i] = std::uint8_t(linear_to_srgb(float(i) / kSteps) * 255 + 0.5f);
+inline constexpr int kSrgbTableSteps = 16383;
+inline const std::array<std::uint8_t, kSrgbTableSteps + 1>& linear_to_srgb8_table() {
+    static const std::array<std::uint8_t, kSrgbTableSteps + 1> table = [] {
+        std::array<std::uint8_t, kSrgbTableSteps + 1> t{};
+        for (int i = 0; i <= kSrgbTableSteps; ++i) t[i] = std::uint8_t(linear_to_srgb(float(i) / kSrgbTableSteps) * 255 + 0.5f);
         return t;
     }();
-    return table[int(std::clamp(c, 0.0f, 1.0f) * kSteps + 0.5f)];
+    return table;
 }
+// min and max rather than std::clamp: they compile to two instructions, without branches, and vectorise.
+inline int linear_to_srgb8_index(float c) { return int(std::max(0.0f, std::min(c, 1.0f)) * kSrgbTableSteps + 0.5f); }
+inline std::uint8_t linear_to_srgb8(float c) { return linear_to_srgb8_table()[linear_to_srgb8_index(c)]; }
 
 }  // namespace bolyai

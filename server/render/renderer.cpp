@@ -54,6 +54,22 @@ glm::vec2 sample_position(int x, int y, int s) {
     return {u - std::floor(u), v - std::floor(v)};
 }
 
+// The average of n pixels' sums of samples each, as sRGB bytes: the table's indices in a loop
+// that vectorises, then the lookups.
+void write_srgb(const glm::vec3* sums, int n, int samples, std::uint8_t* out) {
+    const float scale = 1.0f / float(std::max(1, samples));
+    const float* linear = &sums[0].x;
+    const std::uint8_t* table = linear_to_srgb8_table().data();
+    constexpr int kBatch = 3 * kTileSize;
+    alignas(64) int index[kBatch];
+    for (int first = 0; first < 3 * n; first += kBatch) {
+        const int count = std::min(kBatch, 3 * n - first);
+        #pragma omp simd
+        for (int c = 0; c < count; ++c) index[c] = linear_to_srgb8_index(linear[first + c] * scale);
+        for (int c = 0; c < count; ++c) out[first + c] = table[index[c]];
+    }
+}
+
 }  // namespace
 
 
@@ -322,28 +338,17 @@ Renderer::PacketKernel Renderer::kernel_for(const KernelFeatures& f) const {
     return kKernels[f.textures][f.specular][f.elements];
 }
 
-bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
-                          int first_sample, int samples, std::vector<glm::vec3>& sums,
-                          const std::atomic<bool>* abandon) const {
-    return trace_tiles(camera, settings, avatars, first_sample, samples, sums, abandon, nullptr);
-}
-
 bool Renderer::render_into(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                            int first_sample, int samples, std::vector<glm::vec3>& sums, Image8& image,
                            const std::atomic<bool>* abandon) const {
-    if (traced_size(settings) != glm::ivec2(settings.width, settings.height)) {
-        if (!accumulate(camera, settings, avatars, first_sample, samples, sums, abandon)) return false;
-        resolve_into(sums, first_sample + samples, settings, image);
-        return true;
-    }
-    image.width = settings.width, image.height = settings.height, image.channels = 3;
-    image.pixels.resize(std::size_t(settings.width) * settings.height * 3);
-    return trace_tiles(camera, settings, avatars, first_sample, samples, sums, abandon, &image);
+    if (!accumulate(camera, settings, avatars, first_sample, samples, sums, abandon)) return false;
+    resolve_into(sums, first_sample + samples, settings, image);
+    return true;
 }
 
-bool Renderer::trace_tiles(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
-                           int first_sample, int samples, std::vector<glm::vec3>& sums,
-                           const std::atomic<bool>* abandon, Image8* image) const {
+bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                          int first_sample, int samples, std::vector<glm::vec3>& sums,
+                          const std::atomic<bool>* abandon) const {
     const glm::ivec2 size = traced_size(settings);
     const int width = size.x, height = size.y;
     Frame frame;
@@ -385,15 +390,6 @@ bool Renderer::trace_tiles(const Camera& camera, const RenderSettings& settings,
         for (int by = y0; by < y1; by += kPacketSide)
             for (int bx = x0; bx < x1; bx += kPacketSide)
                 for (int k = 0; k < samples; ++k) (this->*kernel)(sample_frames[k], bx, by, first_sample + k, sums);
-        if (!image) return;
-        // The tile's sums were just written: still in cache.
-        const float scale = 1.0f / float(std::max(1, first_sample + samples));
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                glm::vec3 colour = sums[std::size_t(y) * width + x] * scale;
-                std::uint8_t* out = image->at(x, y);
-                out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
-            }
     });
     return !(abandon && abandon->load());
 }
@@ -559,14 +555,9 @@ void resolve_into(const std::vector<glm::vec3>& sums, int samples, const RenderS
     }
     image.width = settings.width, image.height = settings.height, image.channels = 3;
     image.pixels.resize(std::size_t(settings.width) * settings.height * 3);
-    const float scale = 1.0f / float(std::max(1, samples));
     const std::size_t width = std::size_t(settings.width);
     ThreadPool::shared().parallel_for(std::size_t(settings.height), [&](std::size_t row, unsigned) {
-        for (std::size_t p = row * width; p < (row + 1) * width; ++p) {
-            glm::vec3 colour = (*linear)[p] * scale;
-            std::uint8_t* out = &image.pixels[p * 3];
-            out[0] = linear_to_srgb8(colour.x), out[1] = linear_to_srgb8(colour.y), out[2] = linear_to_srgb8(colour.z);
-        }
+        write_srgb(&(*linear)[row * width], int(width), samples, &image.pixels[row * width * 3]);
     });
 }
 

@@ -62,10 +62,8 @@ public:
     bool accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                     int first_sample, int samples, std::vector<glm::vec3>& sums,
                     const std::atomic<bool>* abandon = nullptr) const;
-    // accumulate, then the average of all first_sample + samples samples as an sRGB image of the
-    // settings' size, the same as resolve_into gives. Traced at full size, each packet writes its
-    // pixels as soon as it has traced them, while they are still in cache: no second pass over
-    // the sums. Returns false, as accumulate, once abandoned (the image is then of no use).
+    // accumulate, then resolve_into the image: the average of all first_sample + samples samples.
+    // Returns false, as accumulate, once abandoned (the image is then of no use).
     bool render_into(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                      int first_sample, int samples, std::vector<glm::vec3>& sums, Image8& image,
                      const std::atomic<bool>* abandon = nullptr) const;
@@ -105,11 +103,6 @@ private:
         bool cached_shadows;
         std::span<const Avatar> avatars;
     };
-    // Traces every tile; with an image, writes each packet's average of first_sample + samples
-    // samples into it as sRGB (which needs the traced size to be the image's).
-    bool trace_tiles(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
-                     int first_sample, int samples, std::vector<glm::vec3>& sums, const std::atomic<bool>* abandon,
-                     Image8* image) const;
     template <bool kTextures, bool kSpecular, bool kElements>
     void trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const;
     using PacketKernel = void (Renderer::*)(const Frame&, int, int, int, std::vector<glm::vec3>&) const;
