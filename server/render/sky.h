@@ -2,10 +2,10 @@
 #pragma once
 
 #include <array>
-#include <vector>
 
 #include <glm/glm.hpp>
 
+#include "render/texture.h"
 #include "scene/scene.h"
 
 namespace bolyai {
@@ -16,15 +16,11 @@ public:
     glm::vec3 lookup(const glm::vec3& direction) const;
 
 private:
-    struct Face {
-        int size = 0;
-        // Linear RGB, (size + 2)^2: a border of one texel repeats the edge, so that bilinear
-        // lookups clamp to the face without a test.
-        std::vector<glm::vec3> texels;
-    };
     bool uniform_ = true;
     glm::vec3 colour_{0};
-    std::array<Face, 6> faces_;  // cube_cross_face order
+    // In cube_cross_face order; each bordered by its own edge, so that lookups clamp to the face
+    // (the neighbouring cells of the cross are other faces).
+    std::array<TexelGrid, 6> faces_;
 };
 
 }  // namespace bolyai

@@ -18,39 +18,44 @@ const std::array<float, 256>& srgb8_to_linear_table() {
     return table;
 }
 
-std::uint32_t pack(const std::uint8_t* rgb) { return rgb[0] | std::uint32_t(rgb[1]) << 8 | std::uint32_t(rgb[2]) << 16; }
-
 std::uint8_t to_srgb8(float linear) { return std::uint8_t(std::lround(linear_to_srgb(linear) * 255.0f)); }
 
-// The level's texels with a border of one that repeats the opposite edge.
-std::vector<std::uint32_t> with_wrapped_border(int w, int h, const std::vector<std::uint32_t>& texels) {
-    std::vector<std::uint32_t> bordered(std::size_t(w + 2) * (h + 2));
-    for (int y = 0; y < h + 2; ++y)
-        for (int x = 0; x < w + 2; ++x)
-            bordered[std::size_t(y) * (w + 2) + x] = texels[std::size_t((y + h - 1) % h) * w + (x + w - 1) % w];
-    return bordered;
+// A level of w x h texels, its border repeating the opposite edges.
+template <typename TexelAt>
+TexelGrid wrapped(int w, int h, TexelAt texel) {
+    return TexelGrid(w, h, [&](int x, int y) { return texel((x + w) % w, (y + h) % h); });
 }
 
 }  // namespace
 
+glm::vec3 TexelGrid::bilinear(float x, float y) const {
+    // Bordered coordinates: the texel below is at least 0, the one above at most n + 1.
+    const int stride = width_ + 2;
+    float fx = x + 0.5f, fy = y + 0.5f;
+    int x0 = std::min(int(fx), width_), y0 = std::min(int(fy), height_);
+    float tx = fx - float(x0), ty = fy - float(y0);
+    const std::uint32_t* row = &texels_[std::size_t(y0) * stride + x0];
+    const auto& decode = srgb8_to_linear_table();
+    auto texel = [&](std::uint32_t t) { return glm::vec3(decode[t & 0xff], decode[t >> 8 & 0xff], decode[t >> 16 & 0xff]); };
+    return glm::mix(glm::mix(texel(row[0]), texel(row[1]), tx), glm::mix(texel(row[stride]), texel(row[stride + 1]), tx), ty);
+}
+
 MipTexture::MipTexture(const Image8& srgb) {
     const auto& decode = srgb8_to_linear_table();
     int width = srgb.width, height = srgb.height;
-    std::vector<std::uint32_t> packed(std::size_t(width) * height);
-    std::vector<glm::vec3> linear(packed.size());
+    levels_.push_back(wrapped(width, height, [&](int x, int y) { return srgb.at(x, y); }));
+    std::vector<glm::vec3> linear(std::size_t(width) * height);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             const std::uint8_t* p = srgb.at(x, y);
-            packed[std::size_t(y) * width + x] = pack(p);
             linear[std::size_t(y) * width + x] = glm::vec3(decode[p[0]], decode[p[1]], decode[p[2]]);
         }
-    levels_.push_back({width, height, with_wrapped_border(width, height, packed)});
     // Box-filter down to 1x1 in linear light, which keeps brightness right; each level is
     // averaged from the finer one's unrounded values, so rounding does not accumulate.
     while (width > 1 || height > 1) {
         const int coarse_width = std::max(1, width / 2), coarse_height = std::max(1, height / 2);
         std::vector<glm::vec3> coarse(std::size_t(coarse_width) * coarse_height);
-        packed.assign(coarse.size(), 0);
+        std::vector<std::array<std::uint8_t, 3>> rounded(coarse.size());
         for (int y = 0; y < coarse_height; ++y)
             for (int x = 0; x < coarse_width; ++x) {
                 glm::vec3 sum(0);
@@ -61,26 +66,17 @@ MipTexture::MipTexture(const Image8& srgb) {
                     }
                 glm::vec3 average = sum * 0.25f;
                 coarse[std::size_t(y) * coarse_width + x] = average;
-                const std::uint8_t rgb[3] = {to_srgb8(average.x), to_srgb8(average.y), to_srgb8(average.z)};
-                packed[std::size_t(y) * coarse_width + x] = pack(rgb);
+                rounded[std::size_t(y) * coarse_width + x] = {to_srgb8(average.x), to_srgb8(average.y), to_srgb8(average.z)};
             }
         width = coarse_width, height = coarse_height;
         linear = std::move(coarse);
-        levels_.push_back({width, height, with_wrapped_border(width, height, packed)});
+        levels_.push_back(wrapped(width, height, [&](int x, int y) { return rounded[std::size_t(y) * width + x].data(); }));
     }
 }
 
-glm::vec3 MipTexture::bilinear(const Level& level, glm::vec2 uv) const {
-    // uv is in [0, 1) (sample() wraps it), so the texel below is at least -1 and the one above
-    // at most n: bordered texels 0 .. n + 1, no wrapping to do.
-    const int stride = level.width + 2;
-    float fx = uv.x * float(level.width) + 0.5f, fy = uv.y * float(level.height) + 0.5f;
-    int x0 = std::min(int(fx), level.width), y0 = std::min(int(fy), level.height);
-    float tx = fx - float(x0), ty = fy - float(y0);
-    const std::uint32_t* row = &level.texels[std::size_t(y0) * stride + x0];
-    const auto& decode = srgb8_to_linear_table();
-    auto texel = [&](std::uint32_t t) { return glm::vec3(decode[t & 0xff], decode[t >> 8 & 0xff], decode[t >> 16 & 0xff]); };
-    return glm::mix(glm::mix(texel(row[0]), texel(row[1]), tx), glm::mix(texel(row[stride]), texel(row[stride + 1]), tx), ty);
+glm::vec3 MipTexture::bilinear(const TexelGrid& level, glm::vec2 uv) const {
+    // uv is in [0, 1) (sample() wraps it).
+    return level.bilinear(uv.x * float(level.width()), uv.y * float(level.height()));
 }
 
 glm::vec3 MipTexture::sample(glm::vec2 uv, float lod) const {

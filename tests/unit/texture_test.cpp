@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "render/colour.h"
+#include "render/sky.h"
 #include "render/texture.h"
 
 namespace bolyai {
@@ -65,6 +66,28 @@ TEST(Texture, CoarseLevelsAverageInLinearLightToTheNearestSrgbLevel) {
     EXPECT_NEAR(stored, 0.5f, 0.003f);  // half an sRGB step here is 0.0029 in linear light
     // Between the levels, blended linearly: at a texel centre of level 0 (black), a quarter of the way up.
     expect_near(texture.sample({0.25f, 0.25f}, 0.25f), glm::vec3(0.25f * stored), 1e-6f);
+}
+
+TEST(Sky, EachDirectionSeesItsFaceOfTheCrossAndNoneBleedsIntoAnother) {
+    // A 4x3 cross of 8x8 faces, each one grey level, the cells outside the cross white.
+    const int n = 8;
+    const int cell[6][2] = {{0, 1}, {1, 1}, {2, 1}, {3, 1}, {1, 0}, {1, 2}};  // left, front, right, back, top, bottom
+    Sky sky;
+    sky.kind = SkyKind::CubeCross;
+    sky.cube_cross = Image8(4 * n, 3 * n, 3);
+    std::fill(sky.cube_cross.pixels.begin(), sky.cube_cross.pixels.end(), std::uint8_t(255));
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) std::fill_n(sky.cube_cross.at(cell[f][0] * n + x, cell[f][1] * n + y), 3, std::uint8_t(30 * f));
+    SkyMap map(sky);
+    auto grey = [](int f) { return glm::vec3(srgb_to_linear(30.0f * float(f) / 255.0f)); };
+    const glm::vec3 directions[6] = {{-1, 0, 0}, {0, 0, -1}, {1, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, -1, 0}};
+    for (int f = 0; f < 6; ++f) {
+        EXPECT_EQ(map.lookup(directions[f]), grey(f)) << "face " << f;
+        // Towards a corner of the face, where bilinear reaches past its last texel: still its own.
+        glm::vec3 slanted = directions[f] * 1.0f + glm::vec3(0.999f) * (glm::vec3(1) - glm::abs(directions[f]));
+        EXPECT_EQ(map.lookup(glm::normalize(slanted)), grey(f)) << "face " << f;
+    }
 }
 
 }  // namespace
