@@ -60,7 +60,7 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
             jobs.push_back({g, t});
         }
     }
-    corners_.assign(corners, 0);
+    for (auto& side : corners_) side.assign(corners, 0);
 
     ThreadPool::shared().parallel_for(jobs.size(), [&](std::size_t job, unsigned) {
         const Surface& surface = rays.surface(jobs[job].geometry);
@@ -97,7 +97,7 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
                     rtcOccluded16(valid, rays.handle(), &context, &shadows);
                     for (unsigned k = 0; k < lanes; ++k)
                         if (valid[k] && shadows.tfar[k] >= 0)  // -inf when occluded
-                            corners_[grid.first + first + k] |= std::uint16_t(1u << (side * 8 + l));
+                            corners_[side][grid.first + first + k] |= std::uint8_t(1u << l);
                 }
             }
         }

@@ -9,6 +9,7 @@
 // cache never needs to be invalidated.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -39,17 +40,15 @@ public:
         const Grid& grid = grids_[geometry][primitive];
         unsigned i = std::min(unsigned(u * float(grid.cells_u)), grid.cells_u - 1);
         unsigned j = std::min(unsigned(v * float(grid.cells_v)), grid.cells_v - 1);
-        const std::uint16_t* row = &corners_[grid.first + std::size_t(j) * (grid.cells_u + 1) + i];
-        const std::uint16_t* next_row = row + grid.cells_u + 1;
-        unsigned all = row[0] & row[1] & next_row[0] & next_row[1];
-        unsigned any = row[0] | row[1] | next_row[0] | next_row[1];
-        unsigned shift = back ? 8 : 0;
-        auto visible = std::uint8_t(all >> shift), seen_somewhere = std::uint8_t(any >> shift);
+        const std::uint8_t* row = &corners_[back][grid.first + std::size_t(j) * (grid.cells_u + 1) + i];
+        const std::uint8_t* next_row = row + grid.cells_u + 1;
+        auto visible = std::uint8_t(row[0] & row[1] & next_row[0] & next_row[1]);
+        auto seen_somewhere = std::uint8_t(row[0] | row[1] | next_row[0] | next_row[1]);
         return {visible, std::uint8_t(seen_somewhere & ~visible)};
     }
 
     float cell_size() const { return cell_size_; }
-    std::size_t corner_count() const { return corners_.size(); }
+    std::size_t corner_count() const { return corners_[0].size(); }
 
 private:
     struct Grid {
@@ -58,8 +57,10 @@ private:
     };
 
     std::vector<std::vector<Grid>> grids_;  // per Embree geometry, per triangle; empty: not an object
-    // Per corner: bit l set when light l is seen from the front side, bit 8 + l from the back.
-    std::vector<std::uint16_t> corners_;
+    // Per side (front, back), per corner: bit l set when light l is seen from that side. The
+    // sides apart, a lookup reads a byte per corner from half the memory: a surface is mostly
+    // seen from one side.
+    std::array<std::vector<std::uint8_t>, 2> corners_;
     std::uint8_t all_lights_ = 0;
     float cell_size_ = 0;
 };
