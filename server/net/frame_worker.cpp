@@ -11,15 +11,19 @@ bool encode_frame(JpegEncoder& encoder, const Image8& image, int samples, const 
 }
 
 FrameWorker::FrameWorker(std::function<void(FrameResult)> deliver)
-    : deliver_(std::move(deliver)), thread_([this] { run(); }) {}
+    : deliver_(std::move(deliver)), spare_images_(2), render_thread_([this] { render_frames(); }),
+      encode_thread_([this] { encode_frames(); }) {}
 
 FrameWorker::~FrameWorker() {
     {
         std::lock_guard lock(mutex_);
         stopping_ = true;
     }
-    wake_.notify_all();
-    thread_.join();
+    job_due_.notify_all();
+    frame_rendered_.notify_all();
+    image_free_.notify_all();
+    render_thread_.join();
+    encode_thread_.join();
 }
 
 void FrameWorker::submit(FrameJob job) {
@@ -27,7 +31,7 @@ void FrameWorker::submit(FrameJob job) {
         std::lock_guard lock(mutex_);
         jobs_.push_back(std::move(job));
     }
-    wake_.notify_one();
+    job_due_.notify_one();
 }
 
 void FrameWorker::recycle(std::vector<std::uint8_t> message) {
@@ -45,65 +49,90 @@ std::vector<std::uint8_t> FrameWorker::spare_message() {
     return message;
 }
 
-void FrameWorker::run() {
+void FrameWorker::render_frames() {
     using clock = std::chrono::steady_clock;
     for (;;) {
-        FrameJob job;
+        Rendered frame;
         {
             std::unique_lock lock(mutex_);
-            wake_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
+            job_due_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
+            image_free_.wait(lock, [&] { return stopping_ || !spare_images_.empty(); });
             if (stopping_) return;
-            job = std::move(jobs_.front());
+            frame.job = std::move(jobs_.front());
             jobs_.pop_front();
+            frame.image = std::move(spare_images_.back());
+            spare_images_.pop_back();
         }
+        FrameJob& job = frame.job;
         auto start = clock::now();
-        bool finished = job.scene->renderer.render_into(job.camera, job.settings, job.avatars, job.first_sample,
-                                                        job.samples, *job.sums, image_, job.abandon.get());
-        if (!finished) {
-            // Let go of the viewer's buffer before the viewer hears of this frame: unshared, the
-            // server reuses it for the next image rather than touching new pages (server.cpp).
-            job.sums.reset();
-            FrameResult result;
-            result.viewer = job.viewer;
-            result.abandoned = true;
-            deliver_(std::move(result));
-            continue;
+        frame.finished = job.scene->renderer.render_into(job.camera, job.settings, job.avatars, job.first_sample,
+                                                         job.samples, *job.sums, frame.image, job.abandon.get());
+        frame.render_time = std::chrono::duration_cast<std::chrono::microseconds>(clock::now() - start);
+        // Let go of the viewer's buffer before the viewer hears of this frame: unshared, the
+        // server reuses it for the next image rather than touching new pages (server.cpp).
+        job.sums.reset();
+        {
+            std::lock_guard lock(mutex_);
+            rendered_.push_back(std::move(frame));
         }
-        int total = job.first_sample + job.samples;
-        job.sums.reset();  // as above
-        auto rendered = clock::now();
+        frame_rendered_.notify_one();
+    }
+}
 
-        FrameResult result;
-        result.viewer = job.viewer;
-        result.version = job.version;
-        result.samples = total;
-        protocol::FrameHeader& header = job.header;
-        header.width = std::uint16_t(job.settings.width);
-        header.height = std::uint16_t(job.settings.height);
-        header.samples = std::uint32_t(total);
-        header.flags = std::uint16_t((job.first_sample > 0 ? protocol::kFlagRefined : 0) |
-                                     (job.encoding.is_final(total) ? protocol::kFlagFinal : 0));
-        if (!job.encode) {
-            deliver_(std::move(result));
-            continue;
+void FrameWorker::encode_frames() {
+    for (;;) {
+        Rendered frame;
+        {
+            std::unique_lock lock(mutex_);
+            frame_rendered_.wait(lock, [&] { return stopping_ || !rendered_.empty(); });
+            if (stopping_) return;
+            frame = std::move(rendered_.front());
+            rendered_.pop_front();
         }
-        result.message = spare_message();
-        result.message.resize(protocol::kFrameHeaderSize);
-        if (!encode_frame(encoder_, image_, total, job.encoding, result.message)) {
-            result.message.clear();  // delivered empty: the viewer is free for its next frame
-            deliver_(std::move(result));
-            continue;
+        FrameResult result = encode(frame);
+        {
+            std::lock_guard lock(mutex_);
+            spare_images_.push_back(std::move(frame.image));
         }
-        auto encoded = clock::now();
-        using us = std::chrono::microseconds;
-        header.render_us = std::uint32_t(std::chrono::duration_cast<us>(rendered - start).count());
-        header.encode_us = std::uint32_t(std::chrono::duration_cast<us>(encoded - rendered).count());
-        auto bytes = protocol::encode_frame_header(header);
-        std::copy(bytes.begin(), bytes.end(), result.message.begin());
-        result.render_ms = header.render_us / 1000.0;
-        result.encode_ms = header.encode_us / 1000.0;
+        image_free_.notify_one();
         deliver_(std::move(result));
     }
+}
+
+FrameResult FrameWorker::encode(Rendered& frame) {
+    using clock = std::chrono::steady_clock;
+    FrameJob& job = frame.job;
+    FrameResult result;
+    result.viewer = job.viewer;
+    if (!frame.finished) {
+        result.abandoned = true;
+        return result;
+    }
+    int total = job.first_sample + job.samples;
+    result.version = job.version;
+    result.samples = total;
+    protocol::FrameHeader& header = job.header;
+    header.width = std::uint16_t(job.settings.width);
+    header.height = std::uint16_t(job.settings.height);
+    header.samples = std::uint32_t(total);
+    header.flags = std::uint16_t((job.first_sample > 0 ? protocol::kFlagRefined : 0) |
+                                 (job.encoding.is_final(total) ? protocol::kFlagFinal : 0));
+    if (!job.encode) return result;
+    auto start = clock::now();
+    result.message = spare_message();
+    result.message.resize(protocol::kFrameHeaderSize);
+    if (!encode_frame(encoder_, frame.image, total, job.encoding, result.message)) {
+        result.message.clear();  // delivered empty: the viewer is free for its next frame
+        return result;
+    }
+    using us = std::chrono::microseconds;
+    header.render_us = std::uint32_t(frame.render_time.count());
+    header.encode_us = std::uint32_t(std::chrono::duration_cast<us>(clock::now() - start).count());
+    auto bytes = protocol::encode_frame_header(header);
+    std::copy(bytes.begin(), bytes.end(), result.message.begin());
+    result.render_ms = header.render_us / 1000.0;
+    result.encode_ms = header.encode_us / 1000.0;
+    return result;
 }
 
 }  // namespace bolyai

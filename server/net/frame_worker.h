@@ -1,8 +1,11 @@
 // Renders and encodes frames off the network thread: one job at a time, each spread over all
-// cores by the renderer, so viewers are served in the order their frames became due.
+// cores by the renderer, so viewers are served in the order their frames became due. Encoding
+// (one core's work) runs on a thread of its own, alongside the next frame's render, so that with
+// several viewers the other core is not left idle while a frame is encoded.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -74,18 +77,29 @@ public:
     void recycle(std::vector<std::uint8_t> message);
 
 private:
-    void run();
+    // A job whose image is rendered (or abandoned), waiting for the encoder.
+    struct Rendered {
+        FrameJob job;
+        bool finished = false;
+        Image8 image;
+        std::chrono::microseconds render_time{0};
+    };
+    void render_frames();
+    void encode_frames();
+    FrameResult encode(Rendered& frame);
     std::vector<std::uint8_t> spare_message();
 
     std::function<void(FrameResult)> deliver_;
-    std::mutex mutex_;
-    std::condition_variable wake_;
+    std::mutex mutex_;  // guards what follows, up to the encoder
+    std::condition_variable job_due_, frame_rendered_, image_free_;
     std::deque<FrameJob> jobs_;
-    std::vector<std::vector<std::uint8_t>> spare_messages_;  // guarded by mutex_
+    std::deque<Rendered> rendered_;
+    // Images reused frame after frame: one being rendered while one is encoded.
+    std::vector<Image8> spare_images_;
+    std::vector<std::vector<std::uint8_t>> spare_messages_;
     bool stopping_ = false;
-    JpegEncoder encoder_;
-    Image8 image_;  // resolved into frame after frame
-    std::thread thread_;
+    JpegEncoder encoder_;  // the encoding thread's
+    std::thread render_thread_, encode_thread_;
 };
 
 }  // namespace bolyai
