@@ -3,22 +3,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include "render/colour.h"
 
 namespace bolyai {
 namespace {
 
-const std::array<float, 256>& srgb8_to_linear_table() {
-    static const std::array<float, 256> table = [] {
-        std::array<float, 256> t{};
-        for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(float(i) / 255.0f);
-        return t;
-    }();
-    return table;
-}
+constexpr float kUnorm16 = 65535.0f;
 
-std::uint8_t to_srgb8(float linear) { return std::uint8_t(std::lround(linear_to_srgb(linear) * 255.0f)); }
+// Four channels at a time, in GCC's vector extensions: one conversion instruction for a texel
+// where the target has it (SSE4.1), plain code where it has not.
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+using Unorm4 = std::uint16_t __attribute__((vector_size(8)));
 
 // A level of w x h texels, its border repeating the opposite edges.
 template <typename TexelAt>
@@ -28,34 +26,50 @@ TexelGrid wrapped(int w, int h, TexelAt texel) {
 
 }  // namespace
 
+glm::vec3 TexelGrid::decoded(const std::uint8_t* srgb) {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(float(i) / 255.0f);
+        return t;
+    }();
+    return {table[srgb[0]], table[srgb[1]], table[srgb[2]]};
+}
+
+TexelGrid::Texel TexelGrid::quantised(const glm::vec3& linear) {
+    auto channel = [](float c) { return std::uint16_t(std::lround(std::clamp(c, 0.0f, 1.0f) * kUnorm16)); };
+    return {channel(linear.x), channel(linear.y), channel(linear.z), 0};
+}
+
 glm::vec3 TexelGrid::bilinear(float x, float y) const {
     // Bordered coordinates: the texel below is at least 0, the one above at most n + 1.
     const int stride = width_ + 2;
     float fx = x + 0.5f, fy = y + 0.5f;
     int x0 = std::min(int(fx), width_), y0 = std::min(int(fy), height_);
     float tx = fx - float(x0), ty = fy - float(y0);
-    const std::uint32_t* row = &texels_[std::size_t(y0) * stride + x0];
-    const auto& decode = srgb8_to_linear_table();
-    auto texel = [&](std::uint32_t t) { return glm::vec3(decode[t & 0xff], decode[t >> 8 & 0xff], decode[t >> 16 & 0xff]); };
-    return glm::mix(glm::mix(texel(row[0]), texel(row[1]), tx), glm::mix(texel(row[stride]), texel(row[stride + 1]), tx), ty);
+    const Texel* row = &texels_[std::size_t(y0) * stride + x0];
+    auto texel = [](const Texel* t) {
+        Unorm4 unorm;
+        std::memcpy(&unorm, t, sizeof unorm);
+        // Through 32-bit integers: GCC converts 16-bit lanes to float one at a time.
+        return __builtin_convertvector(__builtin_convertvector(unorm, Int4), Float4);
+    };
+    auto mix = [](Float4 a, Float4 b, float t) { return a * (1 - t) + b * t; };
+    Float4 colour = mix(mix(texel(row), texel(row + 1), tx), mix(texel(row + stride), texel(row + stride + 1), tx), ty);
+    colour *= 1 / kUnorm16;
+    return {colour[0], colour[1], colour[2]};
 }
 
 MipTexture::MipTexture(const Image8& srgb) {
-    const auto& decode = srgb8_to_linear_table();
     int width = srgb.width, height = srgb.height;
-    levels_.push_back(wrapped(width, height, [&](int x, int y) { return srgb.at(x, y); }));
     std::vector<glm::vec3> linear(std::size_t(width) * height);
     for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const std::uint8_t* p = srgb.at(x, y);
-            linear[std::size_t(y) * width + x] = glm::vec3(decode[p[0]], decode[p[1]], decode[p[2]]);
-        }
+        for (int x = 0; x < width; ++x) linear[std::size_t(y) * width + x] = TexelGrid::decoded(srgb.at(x, y));
+    levels_.push_back(wrapped(width, height, [&](int x, int y) { return linear[std::size_t(y) * width + x]; }));
     // Box-filter down to 1x1 in linear light, which keeps brightness right; each level is
     // averaged from the finer one's unrounded values, so rounding does not accumulate.
     while (width > 1 || height > 1) {
         const int coarse_width = std::max(1, width / 2), coarse_height = std::max(1, height / 2);
         std::vector<glm::vec3> coarse(std::size_t(coarse_width) * coarse_height);
-        std::vector<std::array<std::uint8_t, 3>> rounded(coarse.size());
         for (int y = 0; y < coarse_height; ++y)
             for (int x = 0; x < coarse_width; ++x) {
                 glm::vec3 sum(0);
@@ -64,13 +78,11 @@ MipTexture::MipTexture(const Image8& srgb) {
                         int fx = std::min(2 * x + dx, width - 1), fy = std::min(2 * y + dy, height - 1);
                         sum += linear[std::size_t(fy) * width + fx];
                     }
-                glm::vec3 average = sum * 0.25f;
-                coarse[std::size_t(y) * coarse_width + x] = average;
-                rounded[std::size_t(y) * coarse_width + x] = {to_srgb8(average.x), to_srgb8(average.y), to_srgb8(average.z)};
+                coarse[std::size_t(y) * coarse_width + x] = sum * 0.25f;
             }
         width = coarse_width, height = coarse_height;
         linear = std::move(coarse);
-        levels_.push_back(wrapped(width, height, [&](int x, int y) { return rounded[std::size_t(y) * width + x].data(); }));
+        levels_.push_back(wrapped(width, height, [&](int x, int y) { return linear[std::size_t(y) * width + x]; }));
     }
 }
 

@@ -2,11 +2,10 @@
 // textures (trilinear over mip levels: bilinear within a level, blended between the two levels
 // that bracket the footprint). The sky's cube faces are texel grids too (render/sky.h).
 //
-// Texels are stored as 8-bit sRGB, four bytes each, and decoded through a table: a third of
-// the memory of linear floats. Texel fetches are the renderer's worst cache misses, so the
-// smaller texels pay for their decoding several times over. A texture's level 0 is the image
-// itself, bit for bit; coarser levels are averaged in linear light and rounded to the nearest
-// sRGB level, finer than the 8-bit output can show.
+// Texels are stored as linear light in 16 bits per channel (steps of 1/65535, some twenty to
+// the darkest step of 8-bit sRGB), eight bytes each: two thirds of the memory of linear floats,
+// and converted four channels at once by one vector instruction. Texel fetches are the
+// renderer's worst cache misses after Embree's own.
 #pragma once
 
 #include <cstdint>
@@ -24,12 +23,13 @@ namespace bolyai {
 class TexelGrid {
 public:
     TexelGrid() = default;
-    // texel(x, y), for x in -1 .. width and y in -1 .. height, is the sRGB colour of that texel.
+    // texel(x, y), for x in -1 .. width and y in -1 .. height, is the linear colour of that
+    // texel, each channel within 0 .. 1.
     template <typename TexelAt>
     TexelGrid(int width, int height, TexelAt texel) : width_(width), height_(height) {
         texels_.resize(std::size_t(width + 2) * (height + 2));
         for (int y = -1; y <= height; ++y)
-            for (int x = -1; x <= width; ++x) texels_[std::size_t(y + 1) * (width + 2) + (x + 1)] = pack(texel(x, y));
+            for (int x = -1; x <= width; ++x) texels_[std::size_t(y + 1) * (width + 2) + (x + 1)] = quantised(texel(x, y));
     }
     int width() const { return width_; }
     int height() const { return height_; }
@@ -37,12 +37,17 @@ public:
     // corner (texel i's centre at i + 0.5); x in [-0.5, width + 0.5], y likewise.
     glm::vec3 bilinear(float x, float y) const;
 
+    // The colour of an 8-bit sRGB texel, in linear light.
+    static glm::vec3 decoded(const std::uint8_t* srgb);
+
 private:
-    static std::uint32_t pack(const std::uint8_t* rgb) {
-        return rgb[0] | std::uint32_t(rgb[1]) << 8 | std::uint32_t(rgb[2]) << 16;
-    }
+    struct Texel {
+        std::uint16_t r, g, b, unused;
+    };
+    static Texel quantised(const glm::vec3& linear);
+
     int width_ = 0, height_ = 0;
-    std::vector<std::uint32_t> texels_;  // R, G, B in the low three bytes
+    std::vector<Texel> texels_;
 };
 
 class MipTexture {

@@ -30,13 +30,16 @@ void expect_near(glm::vec3 actual, glm::vec3 expected, float tolerance) {
     EXPECT_NEAR(actual.z, expected.z, tolerance);
 }
 
-TEST(Texture, TexelCentresOfTheFinestLevelAreTheImageDecodedExactly) {
+// Texels keep linear light to the nearest 1/65535.
+constexpr float kQuantum = 0.5f / 65535 + 1e-7f;
+
+TEST(Texture, TexelCentresOfTheFinestLevelAreTheImageDecoded) {
     Image8 image = gradient();
     MipTexture texture(image);
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 4; ++x) {
-            glm::vec3 colour = texture.sample({(x + 0.5f) / 4, (y + 0.5f) / 2}, 0);
-            EXPECT_EQ(colour, decoded(image, x, y)) << x << "," << y;
+            SCOPED_TRACE(testing::Message() << x << "," << y);
+            expect_near(texture.sample({(x + 0.5f) / 4, (y + 0.5f) / 2}, 0), decoded(image, x, y), kQuantum);
         }
 }
 
@@ -46,26 +49,24 @@ TEST(Texture, BilinearBetweenTexelsAndAcrossTheWrappedEdge) {
     // Halfway between texels (1, 0) and (2, 0), and a quarter of the way from row 0 to row 1.
     glm::vec3 row0 = (decoded(image, 1, 0) + decoded(image, 2, 0)) * 0.5f;
     glm::vec3 row1 = (decoded(image, 1, 1) + decoded(image, 2, 1)) * 0.5f;
-    expect_near(texture.sample({0.5f, 0.25f + 0.25f * 0.5f}, 0), row0 * 0.75f + row1 * 0.25f, 1e-6f);
+    expect_near(texture.sample({0.5f, 0.25f + 0.25f * 0.5f}, 0), row0 * 0.75f + row1 * 0.25f, 2 * kQuantum);
     // u = 0 lies halfway between the last column and the first: the texture repeats.
-    expect_near(texture.sample({0.0f, 0.25f}, 0), (decoded(image, 3, 0) + decoded(image, 0, 0)) * 0.5f, 1e-6f);
-    expect_near(texture.sample({3.0f, 0.25f}, 0), texture.sample({0.0f, 0.25f}, 0), 1e-6f);
-    expect_near(texture.sample({-0.875f, 1.25f}, 0), decoded(image, 0, 0), 1e-6f);
+    expect_near(texture.sample({0.0f, 0.25f}, 0), (decoded(image, 3, 0) + decoded(image, 0, 0)) * 0.5f, 2 * kQuantum);
+    expect_near(texture.sample({3.0f, 0.25f}, 0), texture.sample({0.0f, 0.25f}, 0), 2 * kQuantum);
+    expect_near(texture.sample({-0.875f, 1.25f}, 0), decoded(image, 0, 0), 2 * kQuantum);
 }
 
-TEST(Texture, CoarseLevelsAverageInLinearLightToTheNearestSrgbLevel) {
-    // Black and white in a checker: every coarser level is the linear average, 0.5, which is
-    // sRGB 187.5 and stored as the nearest level, 188; not the sRGB average 127.5.
+TEST(Texture, CoarseLevelsAverageInLinearLight) {
+    // Black and white in a checker: every coarser level is the linear average, 0.5 (sRGB 188),
+    // not the sRGB average 127.5 (0.21 in linear light).
     Image8 checker(2, 2, 3);
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 2; ++x) std::fill_n(checker.at(x, y), 3, std::uint8_t((x + y) % 2 ? 255 : 0));
     MipTexture texture(checker);
-    const float stored = srgb_to_linear(188 / 255.0f);
-    expect_near(texture.sample({0.3f, 0.6f}, 1), glm::vec3(stored), 1e-6f);
-    expect_near(texture.sample({0.3f, 0.6f}, 7), glm::vec3(stored), 1e-6f);  // beyond the coarsest: the coarsest
-    EXPECT_NEAR(stored, 0.5f, 0.003f);  // half an sRGB step here is 0.0029 in linear light
+    expect_near(texture.sample({0.3f, 0.6f}, 1), glm::vec3(0.5f), kQuantum);
+    expect_near(texture.sample({0.3f, 0.6f}, 7), glm::vec3(0.5f), kQuantum);  // beyond the coarsest: the coarsest
     // Between the levels, blended linearly: at a texel centre of level 0 (black), a quarter of the way up.
-    expect_near(texture.sample({0.25f, 0.25f}, 0.25f), glm::vec3(0.25f * stored), 1e-6f);
+    expect_near(texture.sample({0.25f, 0.25f}, 0.25f), glm::vec3(0.25f * 0.5f), kQuantum);
 }
 
 TEST(Sky, EachDirectionSeesItsFaceOfTheCrossAndNoneBleedsIntoAnother) {
@@ -83,10 +84,11 @@ TEST(Sky, EachDirectionSeesItsFaceOfTheCrossAndNoneBleedsIntoAnother) {
     auto grey = [](int f) { return glm::vec3(srgb_to_linear(30.0f * float(f) / 255.0f)); };
     const glm::vec3 directions[6] = {{-1, 0, 0}, {0, 0, -1}, {1, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, -1, 0}};
     for (int f = 0; f < 6; ++f) {
-        EXPECT_EQ(map.lookup(directions[f]), grey(f)) << "face " << f;
+        SCOPED_TRACE(testing::Message() << "face " << f);
+        expect_near(map.lookup(directions[f]), grey(f), kQuantum);
         // Towards a corner of the face, where bilinear reaches past its last texel: still its own.
         glm::vec3 slanted = directions[f] * 1.0f + glm::vec3(0.999f) * (glm::vec3(1) - glm::abs(directions[f]));
-        EXPECT_EQ(map.lookup(glm::normalize(slanted)), grey(f)) << "face " << f;
+        expect_near(map.lookup(glm::normalize(slanted)), grey(f), kQuantum);
     }
 }
 
