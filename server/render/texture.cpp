@@ -10,13 +10,13 @@
 namespace bolyai {
 namespace {
 
-constexpr float kUnorm16 = 65535.0f;
-
 // Four channels at a time, in GCC's vector extensions: one conversion instruction for a texel
 // where the target has it (SSE4.1), plain code where it has not.
-using Float4 = float __attribute__((vector_size(16)));
+using Float4 = TexelGrid::Float4;
 using Int4 = std::int32_t __attribute__((vector_size(16)));
 using Unorm4 = std::uint16_t __attribute__((vector_size(8)));
+
+Float4 mix(Float4 a, Float4 b, float t) { return a * (1 - t) + b * t; }
 
 // A level of w x h texels, its border repeating the opposite edges.
 template <typename TexelAt>
@@ -36,11 +36,11 @@ glm::vec3 TexelGrid::decoded(const std::uint8_t* srgb) {
 }
 
 TexelGrid::Texel TexelGrid::quantised(const glm::vec3& linear) {
-    auto channel = [](float c) { return std::uint16_t(std::lround(std::clamp(c, 0.0f, 1.0f) * kUnorm16)); };
+    auto channel = [](float c) { return std::uint16_t(std::lround(std::clamp(c, 0.0f, 1.0f) * TexelGrid::kUnorm)); };
     return {channel(linear.x), channel(linear.y), channel(linear.z), 0};
 }
 
-glm::vec3 TexelGrid::bilinear(float x, float y) const {
+TexelGrid::Float4 TexelGrid::bilinear_unorm(float x, float y) const {
     // Bordered coordinates: the texel below is at least 0, the one above at most n + 1.
     const int stride = width_ + 2;
     float fx = x + 0.5f, fy = y + 0.5f;
@@ -53,10 +53,7 @@ glm::vec3 TexelGrid::bilinear(float x, float y) const {
         // Through 32-bit integers: GCC converts 16-bit lanes to float one at a time.
         return __builtin_convertvector(__builtin_convertvector(unorm, Int4), Float4);
     };
-    auto mix = [](Float4 a, Float4 b, float t) { return a * (1 - t) + b * t; };
-    Float4 colour = mix(mix(texel(row), texel(row + 1), tx), mix(texel(row + stride), texel(row + stride + 1), tx), ty);
-    colour *= 1 / kUnorm16;
-    return {colour[0], colour[1], colour[2]};
+    return mix(mix(texel(row), texel(row + 1), tx), mix(texel(row + stride), texel(row + stride + 1), tx), ty);
 }
 
 MipTexture::MipTexture(const Image8& srgb) {
@@ -86,9 +83,9 @@ MipTexture::MipTexture(const Image8& srgb) {
     }
 }
 
-glm::vec3 MipTexture::bilinear(const TexelGrid& level, glm::vec2 uv) const {
+TexelGrid::Float4 MipTexture::bilinear(const TexelGrid& level, glm::vec2 uv) const {
     // uv is in [0, 1) (sample() wraps it).
-    return level.bilinear(uv.x * float(level.width()), uv.y * float(level.height()));
+    return level.bilinear_unorm(uv.x * float(level.width()), uv.y * float(level.height()));
 }
 
 glm::vec3 MipTexture::sample(glm::vec2 uv, float lod) const {
@@ -98,9 +95,9 @@ glm::vec3 MipTexture::sample(glm::vec2 uv, float lod) const {
     lod = std::clamp(lod, 0.0f, max_lod);
     int fine = int(lod);
     float blend = lod - fine;
-    glm::vec3 colour = bilinear(levels_[fine], uv);
-    if (blend > 0 && fine + 1 < int(levels_.size())) colour = glm::mix(colour, bilinear(levels_[fine + 1], uv), blend);
-    return colour;
+    Float4 colour = bilinear(levels_[fine], uv);
+    if (blend > 0 && fine + 1 < int(levels_.size())) colour = mix(colour, bilinear(levels_[fine + 1], uv), blend);
+    return TexelGrid::linear(colour);
 }
 
 }  // namespace bolyai

@@ -35,7 +35,17 @@ public:
     int height() const { return height_; }
     // Bilinear between the centres of the texels around (x, y), in texels from the grid's
     // corner (texel i's centre at i + 0.5); x in [-0.5, width + 0.5], y likewise.
-    glm::vec3 bilinear(float x, float y) const;
+    glm::vec3 bilinear(float x, float y) const { return linear(bilinear_unorm(x, y)); }
+
+    // The same in four lanes (GCC's vector extensions; the fourth unused), in units of the
+    // stored 1/65535, for blending levels before converting once.
+    using Float4 = float __attribute__((vector_size(16)));
+    Float4 bilinear_unorm(float x, float y) const;
+    static constexpr float kUnorm = 65535.0f;  // a channel's stored value for 1
+    static glm::vec3 linear(Float4 unorm) {
+        unorm *= 1 / kUnorm;
+        return {unorm[0], unorm[1], unorm[2]};
+    }
 
     // The colour of an 8-bit sRGB texel, in linear light.
     static glm::vec3 decoded(const std::uint8_t* srgb);
@@ -60,7 +70,7 @@ public:
     glm::vec3 sample(glm::vec2 uv, float lod) const;
 
 private:
-    glm::vec3 bilinear(const TexelGrid& level, glm::vec2 uv) const;
+    TexelGrid::Float4 bilinear(const TexelGrid& level, glm::vec2 uv) const;
 
     std::vector<TexelGrid> levels_;  // bordered by the opposite edges: the texture repeats
 };
