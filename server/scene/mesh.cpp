@@ -154,16 +154,22 @@ Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& 
             return Error{where + ": vertex " + std::to_string(v + 1) + " has a non-finite coordinate"};
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& tri = mesh.triangles[t];
+        auto at = [&] {
+            int line = t < mesh.source_lines.size() ? mesh.source_lines[t] : 0;
+            return line > 0 ? where + ":" + std::to_string(line) : where + ": triangle " + std::to_string(t + 1);
+        };
+        // Texture lookups turn a coordinate into an index: a non-finite one would point anywhere.
+        if (!mesh.uvs.empty())
+            for (unsigned corner : {tri.x, tri.y, tri.z})
+                if (!std::isfinite(mesh.uvs[corner].x) || !std::isfinite(mesh.uvs[corner].y))
+                    return Error{at() + ": a texture coordinate is not finite; expected finite numbers"};
         glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x];
         glm::vec3 e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
         float longest = std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
         // Relative to the longest edge: a sliver whose area is at float rounding level has no
         // usable normal, whatever the scene's scale.
-        if (glm::length(glm::cross(e1, e2)) <= 1e-6f * longest * longest) {
-            int line = t < mesh.source_lines.size() ? mesh.source_lines[t] : 0;
-            std::string at = line > 0 ? where + ":" + std::to_string(line) : where + ": triangle " + std::to_string(t + 1);
-            return Error{at + ": degenerate triangle (zero area); expected three distinct, non-collinear corners"};
-        }
+        if (glm::length(glm::cross(e1, e2)) <= 1e-6f * longest * longest)
+            return Error{at() + ": degenerate triangle (zero area); expected three distinct, non-collinear corners"};
     }
     return {};
 }

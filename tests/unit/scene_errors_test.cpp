@@ -106,6 +106,12 @@ TEST_F(SceneErrors, DegenerateTriangleInObjNamesTheLine) {
     EXPECT_CONTAINS(error, "sliver.obj:7: degenerate triangle (zero area)");
 }
 
+TEST_F(SceneErrors, NonFiniteTextureCoordinateInObjNamesTheLine) {
+    write("wild.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1e999 0\nvt 0 1\nf 1/1 2/2 3/3\n");
+    std::string error = load_error("", R"([{"mesh": {"obj": "wild.obj"}, "material": "grey"}])");
+    EXPECT_CONTAINS(error, "wild.obj:7: a texture coordinate is not finite");
+}
+
 TEST_F(SceneErrors, ObjIndexOutOfRange) {
     write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
     EXPECT_CONTAINS(load_error("", R"([{"mesh": {"obj": "bad.obj"}, "material": "grey"}])"), "bad.obj:4: vertex index out of range");
