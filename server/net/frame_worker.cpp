@@ -65,8 +65,12 @@ void FrameWorker::render_frames() {
         }
         FrameJob& job = frame.job;
         auto start = clock::now();
-        frame.finished = job.scene->renderer.render_into(job.camera, job.settings, job.avatars, job.first_sample,
-                                                         job.samples, *job.sums, frame.image, job.abandon.get());
+        // A refinement step that is not sent only accumulates: its image would never be looked at.
+        const Renderer& renderer = job.scene->renderer;
+        frame.finished = job.encode ? renderer.render_into(job.camera, job.settings, job.avatars, job.first_sample,
+                                                           job.samples, *job.sums, frame.image, job.abandon.get())
+                                    : renderer.accumulate(job.camera, job.settings, job.avatars, job.first_sample,
+                                                          job.samples, *job.sums, job.abandon.get());
         frame.render_time = std::chrono::duration_cast<std::chrono::microseconds>(clock::now() - start);
         // Let go of the viewer's buffer before the viewer hears of this frame: unshared, the
         // server reuses it for the next image rather than touching new pages (server.cpp).

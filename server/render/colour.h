@@ -20,6 +20,16 @@ inline float linear_to_srgb(float c) {
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
 }
 
+// An 8-bit sRGB colour (three bytes) in linear light, through a table of the 256 levels.
+inline glm::vec3 srgb8_to_linear(const std::uint8_t* rgb) {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(float(i) / 255.0f);
+        return t;
+    }();
+    return {table[rgb[0]], table[rgb[1]], table[rgb[2]]};
+}
+
 // Through a table: a pow per channel per pixel costs more than the rest of writing the image.
 // 16384 steps are fine enough that only values within a hair of a rounding boundary can land
 // one 8-bit level off the exact curve.

@@ -24,8 +24,8 @@ SkyMap::SkyMap(const Sky& sky) {
     const int size = sky.cube_cross.width / 4;
     for (int f = 0; f < 6; ++f)
         faces_[f] = TexelGrid(size, size, [&](int x, int y) {
-            return TexelGrid::decoded(sky.cube_cross.at(kCell[f][0] * size + std::clamp(x, 0, size - 1),
-                                                        kCell[f][1] * size + std::clamp(y, 0, size - 1)));
+            return srgb8_to_linear(sky.cube_cross.at(kCell[f][0] * size + std::clamp(x, 0, size - 1),
+                                                     kCell[f][1] * size + std::clamp(y, 0, size - 1)));
         });
 }
 

@@ -1,7 +1,6 @@
 #include "render/texture.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -25,15 +24,6 @@ TexelGrid wrapped(int w, int h, TexelAt texel) {
 }
 
 }  // namespace
-
-glm::vec3 TexelGrid::decoded(const std::uint8_t* srgb) {
-    static const std::array<float, 256> table = [] {
-        std::array<float, 256> t{};
-        for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(float(i) / 255.0f);
-        return t;
-    }();
-    return {table[srgb[0]], table[srgb[1]], table[srgb[2]]};
-}
 
 TexelGrid::Texel TexelGrid::quantised(const glm::vec3& linear) {
     auto channel = [](float c) { return std::uint16_t(std::lround(std::clamp(c, 0.0f, 1.0f) * TexelGrid::kUnorm)); };
@@ -60,7 +50,7 @@ MipTexture::MipTexture(const Image8& srgb) {
     int width = srgb.width, height = srgb.height;
     std::vector<glm::vec3> linear(std::size_t(width) * height);
     for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) linear[std::size_t(y) * width + x] = TexelGrid::decoded(srgb.at(x, y));
+        for (int x = 0; x < width; ++x) linear[std::size_t(y) * width + x] = srgb8_to_linear(srgb.at(x, y));
     levels_.push_back(wrapped(width, height, [&](int x, int y) { return linear[std::size_t(y) * width + x]; }));
     // Box-filter down to 1x1 in linear light, which keeps brightness right; each level is
     // averaged from the finer one's unrounded values, so rounding does not accumulate.

@@ -4,7 +4,7 @@
 //
 // Texels are stored as linear light in 16 bits per channel (steps of 1/65535, some twenty to
 // the darkest step of 8-bit sRGB), eight bytes each: two thirds of the memory of linear floats,
-// and converted four channels at once by one vector instruction. Texel fetches are the
+// and converted four channels at once by a few vector instructions. Texel fetches are the
 // renderer's worst cache misses after Embree's own.
 #pragma once
 
@@ -46,9 +46,6 @@ public:
         unorm *= 1 / kUnorm;
         return {unorm[0], unorm[1], unorm[2]};
     }
-
-    // The colour of an 8-bit sRGB texel, in linear light.
-    static glm::vec3 decoded(const std::uint8_t* srgb);
 
 private:
     struct Texel {
