@@ -2,18 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "render/colour.h"
 
 namespace bolyai {
 namespace {
 
-// Four channels at a time, in GCC's vector extensions: one conversion instruction for a texel
-// where the target has it (SSE4.1), plain code where it has not.
+// Four channels at a time, in GCC's vector extensions: a few vector instructions for a texel
+// where the target has them (AVX2's per-lane shifts), plain code where it has not.
 using Float4 = TexelGrid::Float4;
 using Int4 = std::int32_t __attribute__((vector_size(16)));
-using Unorm4 = std::uint16_t __attribute__((vector_size(8)));
 
 Float4 mix(Float4 a, Float4 b, float t) { return a * (1 - t) + b * t; }
 
@@ -26,11 +24,11 @@ TexelGrid wrapped(int w, int h, TexelAt texel) {
 }  // namespace
 
 TexelGrid::Texel TexelGrid::quantised(const glm::vec3& linear) {
-    auto channel = [](float c) { return std::uint16_t(std::lround(std::clamp(c, 0.0f, 1.0f) * TexelGrid::kUnorm)); };
-    return {channel(linear.x), channel(linear.y), channel(linear.z), 0};
+    auto root = [](float c) { return Texel(std::lround(std::sqrt(std::clamp(c, 0.0f, 1.0f)) * float(kRootSteps))); };
+    return root(linear.x) | root(linear.y) << 10 | root(linear.z) << 20;
 }
 
-TexelGrid::Float4 TexelGrid::bilinear_unorm(float x, float y) const {
+TexelGrid::Float4 TexelGrid::bilinear_unscaled(float x, float y) const {
     // Bordered coordinates: the texel below is at least 0, the one above at most n + 1.
     const int stride = width_ + 2;
     float fx = x + 0.5f, fy = y + 0.5f;
@@ -38,10 +36,9 @@ TexelGrid::Float4 TexelGrid::bilinear_unorm(float x, float y) const {
     float tx = fx - float(x0), ty = fy - float(y0);
     const Texel* row = &texels_[std::size_t(y0) * stride + x0];
     auto texel = [](const Texel* t) {
-        Unorm4 unorm;
-        std::memcpy(&unorm, t, sizeof unorm);
-        // Through 32-bit integers: GCC converts 16-bit lanes to float one at a time.
-        return __builtin_convertvector(__builtin_convertvector(unorm, Int4), Float4);
+        const Int4 roots = (Int4{} + std::int32_t(*t)) >> Int4{0, 10, 20, 30} & kRootSteps;
+        const Float4 root = __builtin_convertvector(roots, Float4);
+        return root * root;
     };
     return mix(mix(texel(row), texel(row + 1), tx), mix(texel(row + stride), texel(row + stride + 1), tx), ty);
 }
@@ -75,7 +72,7 @@ MipTexture::MipTexture(const Image8& srgb) {
 
 TexelGrid::Float4 MipTexture::bilinear(const TexelGrid& level, glm::vec2 uv) const {
     // uv is in [0, 1) (sample() wraps it).
-    return level.bilinear_unorm(uv.x * float(level.width()), uv.y * float(level.height()));
+    return level.bilinear_unscaled(uv.x * float(level.width()), uv.y * float(level.height()));
 }
 
 glm::vec3 MipTexture::sample(glm::vec2 uv, float lod) const {

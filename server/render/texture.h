@@ -2,10 +2,11 @@
 // textures (trilinear over mip levels: bilinear within a level, blended between the two levels
 // that bracket the footprint). The sky's cube faces are texel grids too (render/sky.h).
 //
-// Texels are stored as linear light in 16 bits per channel (steps of 1/65535, some twenty to
-// the darkest step of 8-bit sRGB), eight bytes each: two thirds of the memory of linear floats,
-// and converted four channels at once by a few vector instructions. Texel fetches are the
-// renderer's worst cache misses after Embree's own.
+// Texels are stored as the square root of linear light, 10 bits per channel in 32 bits: finer
+// than 8-bit sRGB at every level (the darkest step of the root is a 1000th of 8-bit sRGB's), so
+// 8-bit images lose nothing, in half the memory of 16-bit linear channels. Texel fetches are the
+// renderer's worst cache misses after Embree's own; decoding is a shift, a conversion and a
+// square, four channels at once.
 #pragma once
 
 #include <cstdint>
@@ -35,22 +36,21 @@ public:
     int height() const { return height_; }
     // Bilinear between the centres of the texels around (x, y), in texels from the grid's
     // corner (texel i's centre at i + 0.5); x in [-0.5, width + 0.5], y likewise.
-    glm::vec3 bilinear(float x, float y) const { return linear(bilinear_unorm(x, y)); }
+    glm::vec3 bilinear(float x, float y) const { return linear(bilinear_unscaled(x, y)); }
 
-    // The same in four lanes (GCC's vector extensions; the fourth unused), in units of the
-    // stored 1/65535, for blending levels before converting once.
+    // The same in four lanes (GCC's vector extensions; the fourth unused), in units of kUnit,
+    // for blending levels before scaling once.
     using Float4 = float __attribute__((vector_size(16)));
-    Float4 bilinear_unorm(float x, float y) const;
-    static constexpr float kUnorm = 65535.0f;  // a channel's stored value for 1
-    static glm::vec3 linear(Float4 unorm) {
-        unorm *= 1 / kUnorm;
-        return {unorm[0], unorm[1], unorm[2]};
+    Float4 bilinear_unscaled(float x, float y) const;
+    static constexpr int kRootSteps = 1023;  // a channel's stored root for 1
+    static constexpr float kUnit = float(kRootSteps * kRootSteps);  // its square: a decoded 1
+    static glm::vec3 linear(Float4 unscaled) {
+        unscaled *= 1 / kUnit;
+        return {unscaled[0], unscaled[1], unscaled[2]};
     }
 
 private:
-    struct Texel {
-        std::uint16_t r, g, b, unused;
-    };
+    using Texel = std::uint32_t;  // roots of red, green, blue in bits 0-9, 10-19, 20-29
     static Texel quantised(const glm::vec3& linear);
 
     int width_ = 0, height_ = 0;

@@ -30,8 +30,9 @@ void expect_near(glm::vec3 actual, glm::vec3 expected, float tolerance) {
     EXPECT_NEAR(actual.z, expected.z, tolerance);
 }
 
-// Texels keep linear light to the nearest 1/65535.
-constexpr float kQuantum = 0.5f / 65535 + 1e-7f;
+// Texels keep the root of linear light to the nearest 1/1023: linear light within twice the
+// root's half step (the derivative of the square is at most 2).
+constexpr float kQuantum = 2 * 0.5f / 1023 + 1e-7f;
 
 TEST(Texture, TexelCentresOfTheFinestLevelAreTheImageDecoded) {
     Image8 image = gradient();
