@@ -105,22 +105,32 @@ Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cach
 
 // Up to sixteen surface points waiting to be shaded, one array per quantity. The loops over them
 // run over all sixteen lanes, so that each compiles to a few vector instructions: lanes past
-// count hold zeros (a zero normal faces no light), and what they compute is never used.
+// count are zeroed before shading (a zero normal faces no light), and what they compute is never
+// used. Left uninitialised until then: most packets fill every lane, and clearing 1.3 kB for
+// each of them cost more than shading some.
 struct Renderer::ShadingPoints {
     int count = 0;
-    int lane[kLanes] = {};  // the packet lane each point came from
-    alignas(64) float px[kLanes] = {}, py[kLanes] = {}, pz[kLanes] = {};  // position, from the triangle's own coordinates
-    alignas(64) float nx[kLanes] = {}, ny[kLanes] = {}, nz[kLanes] = {};  // unit normal on the side the viewer sees
-    alignas(64) float vx[kLanes] = {}, vy[kLanes] = {}, vz[kLanes] = {};  // unit direction back towards the viewer
-    alignas(64) float albedo_r[kLanes] = {}, albedo_g[kLanes] = {}, albedo_b[kLanes] = {};
+    int lane[kLanes];  // the packet lane each point came from
+    alignas(64) float px[kLanes], py[kLanes], pz[kLanes];  // position, from the triangle's own coordinates
+    alignas(64) float nx[kLanes], ny[kLanes], nz[kLanes];  // unit normal on the side the viewer sees
+    alignas(64) float vx[kLanes], vy[kLanes], vz[kLanes];  // unit direction back towards the viewer
+    alignas(64) float albedo_r[kLanes], albedo_g[kLanes], albedo_b[kLanes];
     // Textured points: where to look, and the pixel's footprint in texels of level 0. The
-    // texture replaces the albedo in sample_textures, all points at once.
-    const MipTexture* texture[kLanes] = {};
-    alignas(64) float texture_u[kLanes] = {}, texture_v[kLanes] = {}, footprint_texels[kLanes] = {};
-    alignas(64) float ka[kLanes] = {}, kd[kLanes] = {}, ks[kLanes] = {}, ns[kLanes] = {};
+    // texture (null: untextured) replaces the albedo in sample_textures, all points at once.
+    const MipTexture* texture[kLanes];
+    alignas(64) float texture_u[kLanes], texture_v[kLanes], footprint_texels[kLanes];
+    alignas(64) float ka[kLanes], kd[kLanes], ks[kLanes], ns[kLanes];
     // Lights below LightVisibilityCache::kMaxLights, one bit each: seen for certain, or to be
     // traced. Lights beyond are always traced.
-    alignas(64) std::uint8_t visible[kLanes] = {}, uncertain[kLanes] = {};
+    alignas(64) std::uint8_t visible[kLanes], uncertain[kLanes];
+
+    void zero_unused_lanes() {
+        for (int k = count; k < kLanes; ++k) {
+            px[k] = py[k] = pz[k] = nx[k] = ny[k] = nz[k] = vx[k] = vy[k] = vz[k] = 0;
+            albedo_r[k] = albedo_g[k] = albedo_b[k] = footprint_texels[k] = ka[k] = kd[k] = ks[k] = ns[k] = 0;
+            visible[k] = uncertain[k] = 0;
+        }
+    }
 };
 
 template <bool kTextures>
@@ -148,6 +158,7 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
     points.visible[k] = cached.visible, points.uncertain[k] = cached.uncertain;
 
     points.albedo_r[k] = material.albedo.x, points.albedo_g[k] = material.albedo.y, points.albedo_b[k] = material.albedo.z;
+    points.texture[k] = nullptr, points.footprint_texels[k] = 0;
     if constexpr (kTextures) {
         if (look.texture) {
             const glm::vec2* uvs = look.uvs;
@@ -182,6 +193,7 @@ void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& en
     points.albedo_r[k] = avatar.colour.x, points.albedo_g[k] = avatar.colour.y, points.albedo_b[k] = avatar.colour.z;
     points.ka[k] = 1, points.kd[k] = 0.9f, points.ks[k] = 0.4f, points.ns[k] = 30;
     points.visible[k] = 0, points.uncertain[k] = 0xff;  // avatars move: not in the cache
+    points.texture[k] = nullptr, points.footprint_texels[k] = 0;
 }
 
 template <bool kSpecular>
@@ -312,6 +324,7 @@ glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shadi
                                 end.apparent_distance * end.scale, footprint, cached_shadows);
             break;
     }
+    point.zero_unused_lanes();
     sample_textures(point);
     glm::vec3 colour;
     shade_points<true>(point, shading, &colour);
@@ -523,6 +536,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         }
     }
     if (points.count == 0) return;
+    points.zero_unused_lanes();
     if constexpr (kTextures) sample_textures(points);
     glm::vec3 colours[kLanes];
     shade_points<kSpecular>(points, frame.shading, colours);
