@@ -2,11 +2,11 @@
 // textures (trilinear over mip levels: bilinear within a level, blended between the two levels
 // that bracket the footprint). The sky's cube faces are texel grids too (render/sky.h).
 //
-// Texels are stored as the square root of linear light, 10 bits per channel in 32 bits: finer
-// than 8-bit sRGB at every level (the darkest step of the root is a 1000th of 8-bit sRGB's), so
-// 8-bit images lose nothing, in half the memory of 16-bit linear channels. Texel fetches are the
-// renderer's worst cache misses after Embree's own; decoding is a shift, a conversion and a
-// square, four channels at once.
+// Texels are stored as the square root of linear light, 10 bits per channel in 32 bits, in half
+// the memory of 16-bit linear channels. That is finer than 8-bit sRGB at every level: the darkest
+// step of the root is a 300th of 8-bit sRGB's, and all 256 levels of an 8-bit image stay apart
+// (tests/unit/texture_test.cpp). Texel fetches are the renderer's worst cache misses after
+// Embree's own; decoding is a shift, a conversion and a square, four channels at once.
 #pragma once
 
 #include <cstdint>

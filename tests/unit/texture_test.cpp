@@ -44,6 +44,21 @@ TEST(Texture, TexelCentresOfTheFinestLevelAreTheImageDecoded) {
         }
 }
 
+TEST(Texture, EveryLevelOfAn8BitImageStaysApart) {
+    // All 256 greys in a row: their texels decode in strictly increasing order, each near its level.
+    Image8 image(256, 1, 3);
+    for (int x = 0; x < 256; ++x) std::fill_n(image.at(x, 0), 3, std::uint8_t(x));
+    MipTexture texture(image);
+    float previous = -1;
+    for (int x = 0; x < 256; ++x) {
+        SCOPED_TRACE(testing::Message() << "grey " << x);
+        glm::vec3 grey = texture.sample({(x + 0.5f) / 256, 0.5f}, 0);
+        expect_near(grey, decoded(image, x, 0), kQuantum);
+        EXPECT_GT(grey.x, previous);
+        previous = grey.x;
+    }
+}
+
 TEST(Texture, BilinearBetweenTexelsAndAcrossTheWrappedEdge) {
     Image8 image = gradient();
     MipTexture texture(image);
