@@ -11,8 +11,12 @@
 
 namespace bolyai {
 
-Expected<Image8> decode_image(std::span<const std::uint8_t> bytes) {
+Expected<Image8> decode_image(std::span<const std::uint8_t> bytes, const ImageLimits& limits) {
     int width = 0, height = 0, channels = 0;
+    if (stbi_info_from_memory(bytes.data(), int(bytes.size()), &width, &height, &channels) &&
+        (std::max(width, height) > limits.max_side || std::size_t(width) * std::size_t(height) > limits.max_pixels))
+        return Error{"the image is " + std::to_string(width) + "x" + std::to_string(height) + " pixels; expected at most " +
+                     std::to_string(limits.max_side) + " a side and " + std::to_string(limits.max_pixels) + " in all"};
     std::unique_ptr<stbi_uc, void (*)(void*)> data(
         stbi_load_from_memory(bytes.data(), int(bytes.size()), &width, &height, &channels, 3), stbi_image_free);
     if (!data) return Error{std::string("cannot decode the image (") + stbi_failure_reason() + "); expected PNG or JPEG"};
@@ -21,11 +25,11 @@ Expected<Image8> decode_image(std::span<const std::uint8_t> bytes) {
     return image;
 }
 
-Expected<Image8> read_image(const std::filesystem::path& path) {
+Expected<Image8> read_image(const std::filesystem::path& path, const ImageLimits& limits) {
     std::ifstream file(path, std::ios::binary);
     std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
     if (!file && !file.eof()) return Error{path.string() + ": cannot read the file"};
-    auto image = decode_image(bytes);
+    auto image = decode_image(bytes, limits);
     if (!image) return Error{path.string() + ": " + image.error()};
     return image;
 }

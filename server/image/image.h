@@ -24,10 +24,16 @@ struct Image8 {
     const std::uint8_t* at(int x, int y) const { return &pixels[(std::size_t(y) * width + x) * channels]; }
 };
 
+// What an image may measure before it is decoded: a file's header can claim sizes whose pixels
+// would not fit in memory.
+struct ImageLimits {
+    int max_side = 1 << 16;
+    std::size_t max_pixels = std::size_t(1) << 28;
+};
 // PNG or JPEG, by content. Always returns 3 channels.
-Expected<Image8> read_image(const std::filesystem::path& path);
+Expected<Image8> read_image(const std::filesystem::path& path, const ImageLimits& limits = {});
 // A PNG or JPEG file's bytes, decoded (what a viewer sees of a frame). Always returns 3 channels.
-Expected<Image8> decode_image(std::span<const std::uint8_t> bytes);
+Expected<Image8> decode_image(std::span<const std::uint8_t> bytes, const ImageLimits& limits = {});
 // Format by extension: .png, .jpg/.jpeg (quality 1..100).
 Expected<void> write_image(const std::filesystem::path& path, const Image8& image, int jpeg_quality = 90);
 

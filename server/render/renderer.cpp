@@ -24,12 +24,12 @@ constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 constexpr int kLanes = kPacketSide * kPacketSide;
 static_assert(kLanes == kMathLanes && kLanes == kAvatarTestLanes);
 
-float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const MipTexture& texture) {
+float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const TextureSet& textures, int texture) {
     const auto& tri = mesh.triangles[t];
     glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
     glm::vec2 t1 = mesh.uvs[tri.y] - mesh.uvs[tri.x], t2 = mesh.uvs[tri.z] - mesh.uvs[tri.x];
     float world_area = glm::length(glm::cross(e1, e2));
-    float texel_area = std::abs(t1.x * t2.y - t1.y * t2.x) * float(texture.width()) * float(texture.height());
+    float texel_area = std::abs(t1.x * t2.y - t1.y * t2.x) * float(textures.width(texture)) * float(textures.height(texture));
     return world_area > 0 ? std::sqrt(texel_area / world_area) : 0;
 }
 
@@ -74,8 +74,7 @@ void write_srgb(const glm::vec3* sums, int n, int samples, std::uint8_t* out) {
 
 
 Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cache_(scene, rays_), sky_(scene.sky) {
-    textures_.reserve(scene.textures.size());
-    for (const auto& texture : scene.textures) textures_.emplace_back(texture.image);
+    for (const auto& texture : scene.textures) textures_.add(texture.image);
     features_.textures = false;
     features_.specular = false;
     solids_.resize(rays_.geometry_count());
@@ -90,12 +89,12 @@ Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cach
         look.triangles = object.mesh.triangles.data();
         look.normals = surface.normals.data();
         if (material.texture >= 0 && !object.mesh.uvs.empty()) {
-            look.texture = &textures_[material.texture];
+            look.texture = material.texture;
             look.uvs = object.mesh.uvs.data();
             for (std::size_t t = 0; t < object.mesh.triangles.size(); ++t)
-                look.texel_density.push_back(triangle_texel_density(object.mesh, t, *look.texture));
+                look.texel_density.push_back(triangle_texel_density(object.mesh, t, textures_, look.texture));
         }
-        features_.textures = features_.textures || look.texture;
+        features_.textures = features_.textures || look.texture >= 0;
         features_.specular = features_.specular || material.ks > 0;
     }
     features_.elements = !scene.portals.empty() ||
@@ -116,8 +115,8 @@ struct Renderer::ShadingPoints {
     alignas(64) float vx[kLanes], vy[kLanes], vz[kLanes];  // unit direction back towards the viewer
     alignas(64) float albedo_r[kLanes], albedo_g[kLanes], albedo_b[kLanes];
     // Textured points: where to look, and the pixel's footprint in texels of level 0. The
-    // texture (null: untextured) replaces the albedo in sample_textures, all points at once.
-    const MipTexture* texture[kLanes];
+    // texture (-1: untextured) replaces the albedo in sample_textures, all points at once.
+    alignas(64) int texture[kLanes];
     alignas(64) float texture_u[kLanes], texture_v[kLanes], footprint_texels[kLanes];
     alignas(64) float ka[kLanes], kd[kLanes], ks[kLanes], ns[kLanes];
     // Lights below LightVisibilityCache::kMaxLights, one bit each: seen for certain, or to be
@@ -129,6 +128,7 @@ struct Renderer::ShadingPoints {
             px[k] = py[k] = pz[k] = nx[k] = ny[k] = nz[k] = vx[k] = vy[k] = vz[k] = 0;
             albedo_r[k] = albedo_g[k] = albedo_b[k] = footprint_texels[k] = ka[k] = kd[k] = ks[k] = ns[k] = 0;
             visible[k] = uncertain[k] = 0;
+            texture[k] = -1;
         }
     }
 };
@@ -158,9 +158,9 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
     points.visible[k] = cached.visible, points.uncertain[k] = cached.uncertain;
 
     points.albedo_r[k] = material.albedo.x, points.albedo_g[k] = material.albedo.y, points.albedo_b[k] = material.albedo.z;
-    points.texture[k] = nullptr, points.footprint_texels[k] = 0;
+    points.texture[k] = -1, points.footprint_texels[k] = 0;
     if constexpr (kTextures) {
-        if (look.texture) {
+        if (look.texture >= 0) {
             const glm::vec2* uvs = look.uvs;
             glm::vec2 uv = (1 - u - v) * uvs[tri.x] + u * uvs[tri.y] + v * uvs[tri.z];
             // Isotropic footprint: the pixel's width at this distance, widened by the geometric
@@ -176,11 +176,8 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
 void Renderer::sample_textures(ShadingPoints& points) const {
     alignas(64) float level[kLanes];
     mip_levels(points.footprint_texels, level);
-    for (int k = 0; k < points.count; ++k) {
-        if (!points.texture[k]) continue;
-        glm::vec3 albedo = points.texture[k]->sample({points.texture_u[k], points.texture_v[k]}, level[k]);
-        points.albedo_r[k] = albedo.x, points.albedo_g[k] = albedo.y, points.albedo_b[k] = albedo.z;
-    }
+    textures_.sample(points.texture, points.texture_u, points.texture_v, level, points.albedo_r, points.albedo_g,
+                     points.albedo_b);
 }
 
 void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const {
@@ -193,7 +190,7 @@ void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& en
     points.albedo_r[k] = avatar.colour.x, points.albedo_g[k] = avatar.colour.y, points.albedo_b[k] = avatar.colour.z;
     points.ka[k] = 1, points.kd[k] = 0.9f, points.ks[k] = 0.4f, points.ns[k] = 30;
     points.visible[k] = 0, points.uncertain[k] = 0xff;  // avatars move: not in the cache
-    points.texture[k] = nullptr, points.footprint_texels[k] = 0;
+    points.texture[k] = -1, points.footprint_texels[k] = 0;
 }
 
 template <bool kSpecular>

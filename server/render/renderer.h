@@ -125,7 +125,7 @@ private:
     RayScene rays_;
     LightVisibilityCache light_cache_;
     SkyMap sky_;
-    std::vector<MipTexture> textures_;
+    TextureSet textures_;
     // What shading needs of a solid, one lookup away from its Embree geometry id rather than a
     // chain of them through the scene: a hit costs a few hundred instructions, and this saves tens.
     struct SolidLook {
@@ -133,7 +133,7 @@ private:
         const glm::vec3* positions = nullptr;
         const glm::uvec3* triangles = nullptr;
         const glm::vec3* normals = nullptr;  // per triangle
-        const MipTexture* texture = nullptr;  // null: untextured
+        int texture = -1;                      // in textures_; -1: untextured
         const glm::vec2* uvs = nullptr;       // with a texture
         std::vector<float> texel_density;     // with a texture: texels per unit of length, per triangle
     };

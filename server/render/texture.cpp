@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "render/colour.h"
 
@@ -43,12 +44,19 @@ TexelGrid::Float4 TexelGrid::bilinear_unscaled(float x, float y) const {
     return mix(mix(texel(row), texel(row + 1), tx), mix(texel(row + stride), texel(row + stride + 1), tx), ty);
 }
 
-MipTexture::MipTexture(const Image8& srgb) {
+int TextureSet::add(const Image8& srgb) {
+    auto add_level = [&](const TexelGrid& level) {
+        level_start_.push_back(std::int32_t(texels_.size()));
+        level_width_.push_back(level.width());
+        level_height_.push_back(level.height());
+        texels_.insert(texels_.end(), level.bordered_texels().begin(), level.bordered_texels().end());
+    };
+    first_level_.push_back(std::int32_t(level_start_.size()));
     int width = srgb.width, height = srgb.height;
     std::vector<glm::vec3> linear(std::size_t(width) * height);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) linear[std::size_t(y) * width + x] = srgb8_to_linear(srgb.at(x, y));
-    levels_.push_back(wrapped(width, height, [&](int x, int y) { return linear[std::size_t(y) * width + x]; }));
+    add_level(wrapped(width, height, [&](int x, int y) { return linear[std::size_t(y) * width + x]; }));
     // Box-filter down to 1x1 in linear light, which keeps brightness right; each level is
     // averaged from the finer one's unrounded values, so rounding does not accumulate.
     while (width > 1 || height > 1) {
@@ -66,25 +74,81 @@ MipTexture::MipTexture(const Image8& srgb) {
             }
         width = coarse_width, height = coarse_height;
         linear = std::move(coarse);
-        levels_.push_back(wrapped(width, height, [&](int x, int y) { return linear[std::size_t(y) * width + x]; }));
+        add_level(wrapped(width, height, [&](int x, int y) { return linear[std::size_t(y) * width + x]; }));
+    }
+    level_count_.push_back(std::int32_t(level_start_.size()) - first_level_.back());
+    if (texels_.size() > kMaxTexels) throw std::length_error("textures: more texels than 32-bit gathers can index");
+    return int(first_level_.size()) - 1;
+}
+
+void TextureSet::sample(const int* __restrict texture, const float* __restrict u, const float* __restrict v,
+                        const float* __restrict lod, float* __restrict red, float* __restrict green,
+                        float* __restrict blue) const {
+    if (first_level_.empty()) return;
+    // Each loop runs over all lanes, without branches, so that it compiles to vector
+    // instructions and gathers. Lanes without a texture sample texture 0 at (0, 0), unused.
+    // min and max rather than std::clamp: they vectorise, and max(0, NaN) is 0, so that no
+    // coordinate, however bad, indexes outside the texels.
+    alignas(64) std::int32_t level[2][kLanes];
+    alignas(64) float blend[kLanes], s[kLanes], t[kLanes];
+    for (int k = 0; k < kLanes; ++k) {
+        const bool textured = texture[k] >= 0;
+        const int index = textured ? texture[k] : 0;
+        const std::int32_t coarsest = level_count_[index] - 1;
+        const float at = std::min(std::max(0.0f, textured ? lod[k] : 0), float(coarsest));
+        const std::int32_t finer = std::int32_t(at);
+        level[0][k] = first_level_[index] + finer;
+        level[1][k] = first_level_[index] + std::min(finer + 1, coarsest);
+        blend[k] = at - float(finer);
+        // Keep the coordinates small, so that float precision is not lost far from the origin.
+        s[k] = textured ? u[k] - std::floor(u[k]) : 0;
+        t[k] = textured ? v[k] - std::floor(v[k]) : 0;
+    }
+    alignas(64) float colour[2][3][kLanes];
+    const std::uint32_t* __restrict texels = texels_.data();
+    for (int fine_or_coarse = 0; fine_or_coarse < 2; ++fine_or_coarse) {
+        for (int k = 0; k < kLanes; ++k) {
+            const std::int32_t l = level[fine_or_coarse][k];
+            const std::int32_t width = level_width_[l], height = level_height_[l];
+            // Bordered coordinates, as in TexelGrid::bilinear_unscaled: s in [0, 1] puts the texel
+            // below at 0 .. width, the one above at most in the border, width + 1.
+            const float fx = std::min(std::max(0.0f, s[k] * float(width) + 0.5f), float(width) + 0.5f);
+            const float fy = std::min(std::max(0.0f, t[k] * float(height) + 0.5f), float(height) + 0.5f);
+            const std::int32_t x0 = std::int32_t(fx), y0 = std::int32_t(fy);
+            const float tx = fx - float(x0), ty = fy - float(y0);
+            const std::int32_t stride = width + 2, first = level_start_[l] + y0 * stride + x0;
+            const std::uint32_t corners[4] = {texels[first], texels[first + 1], texels[first + stride],
+                                              texels[first + stride + 1]};
+            for (int c = 0; c < 3; ++c) {
+                float channel[4];
+                for (int i = 0; i < 4; ++i) {
+                    const float root = float(std::int32_t(corners[i] >> (10 * c) & TexelGrid::kRootSteps));
+                    channel[i] = root * root;
+                }
+                const float above = channel[0] + (channel[1] - channel[0]) * tx;
+                const float below = channel[2] + (channel[3] - channel[2]) * tx;
+                colour[fine_or_coarse][c][k] = above + (below - above) * ty;
+            }
+        }
+    }
+    for (int k = 0; k < kLanes; ++k) {
+        constexpr float kScale = 1 / TexelGrid::kUnit;
+        const bool textured = texture[k] >= 0;
+        auto trilinear = [&](int c) { return kScale * (colour[0][c][k] + (colour[1][c][k] - colour[0][c][k]) * blend[k]); };
+        red[k] = textured ? trilinear(0) : red[k];
+        green[k] = textured ? trilinear(1) : green[k];
+        blue[k] = textured ? trilinear(2) : blue[k];
     }
 }
 
-TexelGrid::Float4 MipTexture::bilinear(const TexelGrid& level, glm::vec2 uv) const {
-    // uv is in [0, 1) (sample() wraps it).
-    return level.bilinear_unscaled(uv.x * float(level.width()), uv.y * float(level.height()));
-}
-
-glm::vec3 MipTexture::sample(glm::vec2 uv, float lod) const {
-    // Keep uv small so float precision is not lost far from the origin of texture space.
-    uv -= glm::floor(uv);
-    float max_lod = float(levels_.size() - 1);
-    lod = std::clamp(lod, 0.0f, max_lod);
-    int fine = int(lod);
-    float blend = lod - fine;
-    Float4 colour = bilinear(levels_[fine], uv);
-    if (blend > 0 && fine + 1 < int(levels_.size())) colour = mix(colour, bilinear(levels_[fine + 1], uv), blend);
-    return TexelGrid::linear(colour);
+glm::vec3 TextureSet::sample(int texture, glm::vec2 uv, float lod) const {
+    alignas(64) int textures[kLanes];
+    alignas(64) float u[kLanes] = {uv.x}, v[kLanes] = {uv.y}, lods[kLanes] = {lod};
+    alignas(64) float red[kLanes] = {}, green[kLanes] = {}, blue[kLanes] = {};
+    std::fill_n(textures, kLanes, -1);
+    textures[0] = texture;
+    sample(textures, u, v, lods, red, green, blue);
+    return {red[0], green[0], blue[0]};
 }
 
 }  // namespace bolyai

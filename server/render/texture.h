@@ -1,6 +1,6 @@
 // Colour images prepared for rendering, sampled in linear light: texel grids (bilinear), and
-// textures (trilinear over mip levels: bilinear within a level, blended between the two levels
-// that bracket the footprint). The sky's cube faces are texel grids too (render/sky.h).
+// sets of textures (trilinear over mip levels: bilinear within a level, blended between the two
+// levels that bracket the footprint). The sky's cube faces are texel grids too (render/sky.h).
 //
 // Texels are stored as the square root of linear light, 10 bits per channel in 32 bits, in half
 // the memory of 16-bit linear channels. That is finer than 8-bit sRGB at every level: the darkest
@@ -49,27 +49,47 @@ public:
         return {unscaled[0], unscaled[1], unscaled[2]};
     }
 
-private:
     using Texel = std::uint32_t;  // roots of red, green, blue in bits 0-9, 10-19, 20-29
+    // Row by row from texel (-1, -1), (width + 2) to a row.
+    const std::vector<Texel>& bordered_texels() const { return texels_; }
+
+private:
     static Texel quantised(const glm::vec3& linear);
 
     int width_ = 0, height_ = 0;
     std::vector<Texel> texels_;
 };
 
-class MipTexture {
+// A scene's textures, each repeating, mip-mapped in linear light and sampled trilinearly. All their
+// levels share one array of texels, so that sixteen shading points sample their own textures at
+// once, in vector loops that gather texels from one base.
+class TextureSet {
 public:
-    explicit MipTexture(const Image8& srgb);
+    static constexpr int kLanes = 16;
+    // Texels in all levels of all textures, borders included: indices into them must fit the
+    // 32 bits of a vector gather. Scenes stay far below (the loader's image limit).
+    static constexpr std::size_t kMaxTexels = std::size_t(1) << 31;
 
-    int width() const { return levels_[0].width(); }
-    int height() const { return levels_[0].height(); }
-    // uv wraps (repeat); lod 0 is full resolution, each step halves it.
-    glm::vec3 sample(glm::vec2 uv, float lod) const;
+    // Adds a texture and returns its index.
+    int add(const Image8& srgb);
+    int width(int texture) const { return level_width_[first_level_[texture]]; }
+    int height(int texture) const { return level_height_[first_level_[texture]]; }
+
+    // Lane k samples texture[k] at (u[k], v[k]) (wrapping) and level of detail lod[k] (0 is full
+    // resolution, each step halves it) into red[k], green[k], blue[k]. Lanes whose texture is
+    // negative keep their colour.
+    void sample(const int* texture, const float* u, const float* v, const float* lod, float* red, float* green,
+                float* blue) const;
+    // One point's sample, through the same loops.
+    glm::vec3 sample(int texture, glm::vec2 uv, float lod) const;
 
 private:
-    TexelGrid::Float4 bilinear(const TexelGrid& level, glm::vec2 uv) const;
-
-    std::vector<TexelGrid> levels_;  // bordered by the opposite edges: the texture repeats
+    // Per texture, its finest level and how many levels it has; per level, where its bordered
+    // texels start and its size without the border. Arrays of numbers rather than of structures:
+    // the lanes gather them.
+    std::vector<std::int32_t> first_level_, level_count_;
+    std::vector<std::int32_t> level_start_, level_width_, level_height_;
+    std::vector<TexelGrid::Texel> texels_;
 };
 
 }  // namespace bolyai

@@ -17,6 +17,14 @@ namespace {
 
 using nlohmann::json;
 
+// Images are checked against these before they are decoded. A texture of 4096 x 4096 pixels,
+// its mip levels and borders hold some 22 million texels, and 64 of them stay below the 2^31
+// that the renderer's texel gathers can index (render/texture.h).
+constexpr ImageLimits kTextureLimits{16384, std::size_t(1) << 24};
+constexpr std::size_t kMaxTextures = 64;
+// A cross of six faces of at most 4096 x 4096.
+constexpr ImageLimits kCubeCrossLimits{4 * 4096, 12 * (std::size_t(1) << 24)};
+
 // Thrown inside the loader only; load_scene turns it into an Error value.
 struct SceneError {
     std::string message;
@@ -251,7 +259,7 @@ private:
         }
         scene_.sky.kind = SkyKind::CubeCross;
         if (node.has("cube_cross")) {
-            auto image = read_image(resolve(node["cube_cross"]));
+            auto image = read_image(resolve(node["cube_cross"]), kCubeCrossLimits);
             if (!image) node["cube_cross"].fail(image.error());
             if (image->width % 4 != 0 || image->height % 3 != 0 || image->width / 4 != image->height / 3)
                 node["cube_cross"].fail("expected a 4:3 cross layout image (width/4 == height/3), got " +
@@ -267,6 +275,8 @@ private:
 
     void read_textures(const Node& node) {
         node.raw().is_object() ? void() : node.fail("expected an object of named textures");
+        if (node.raw().size() > kMaxTextures)
+            node.fail("expected at most " + std::to_string(kMaxTextures) + " textures, got " + std::to_string(node.raw().size()));
         for (const auto& item : node.raw().items()) {
             Node texture = node[item.key()];
             texture.object({"file", "procedural", "size", "seed"});
@@ -274,7 +284,7 @@ private:
             TextureImage loaded{item.key(), {}};
             if (texture.has("file")) {
                 if (texture.has("size") || texture.has("seed")) texture.fail("'size' and 'seed' apply to procedural textures only");
-                auto image = read_image(resolve(texture["file"]));
+                auto image = read_image(resolve(texture["file"]), kTextureLimits);
                 if (!image) texture["file"].fail(image.error());
                 loaded.image = std::move(image.value());
             } else {

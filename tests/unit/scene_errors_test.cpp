@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "image/image.h"
 #include "scene/load.h"
 
 namespace bolyai {
@@ -110,6 +111,28 @@ TEST_F(SceneErrors, NonFiniteTextureCoordinateInObjNamesTheLine) {
     write("wild.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1e999 0\nvt 0 1\nf 1/1 2/2 3/3\n");
     std::string error = load_error("", R"([{"mesh": {"obj": "wild.obj"}, "material": "grey"}])");
     EXPECT_CONTAINS(error, "wild.obj:7: a texture coordinate is not finite");
+}
+
+TEST_F(SceneErrors, TooManyTextures) {
+    std::string textures;
+    for (int i = 0; i < 65; ++i) textures += (i ? ", " : "") + ("\"t" + std::to_string(i) + "\": {\"procedural\": \"checker\", \"size\": 8}");
+    EXPECT_CONTAINS(load_error(", \"textures\": {" + textures + "}"), "at /textures: expected at most 64 textures, got 65");
+}
+
+TEST_F(SceneErrors, TextureTooLargeIsRefusedBeforeItIsDecoded) {
+    // Only a PNG's signature and header, claiming 4097 x 4097 pixels: no pixel data to decode,
+    // so the size itself must be what is refused.
+    const unsigned char header[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                    0, 0, 0x10, 0x01, 0, 0, 0x10, 0x01, 8, 2, 0, 0, 0, 0, 0, 0, 0};
+    std::ofstream(dir_ / "huge.png", std::ios::binary).write(reinterpret_cast<const char*>(header), sizeof header);
+    std::string error = load_error(R"(, "textures": {"huge": {"file": "huge.png"}})");
+    EXPECT_CONTAINS(error, "at /textures/huge/file:");
+    EXPECT_CONTAINS(error, "huge.png: the image is 4097x4097 pixels; expected at most 16384 a side and 16777216 in all");
+}
+
+TEST_F(SceneErrors, TextureWiderThanTheLimit) {
+    ASSERT_TRUE(write_image(dir_ / "wide.png", Image8(16385, 1, 3)).ok());
+    EXPECT_CONTAINS(load_error(R"(, "textures": {"wide": {"file": "wide.png"}})"), "the image is 16385x1 pixels");
 }
 
 TEST_F(SceneErrors, ObjIndexOutOfRange) {

@@ -1,6 +1,9 @@
 // Trilinear texture sampling against values worked out by hand from the texels.
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <vector>
+
 #include "render/colour.h"
 #include "render/sky.h"
 #include "render/texture.h"
@@ -30,13 +33,21 @@ void expect_near(glm::vec3 actual, glm::vec3 expected, float tolerance) {
     EXPECT_NEAR(actual.z, expected.z, tolerance);
 }
 
+// One texture in a set of its own, sampled a point at a time.
+struct Texture {
+    explicit Texture(const Image8& image) : index(set.add(image)) {}
+    glm::vec3 sample(glm::vec2 uv, float lod) const { return set.sample(index, uv, lod); }
+    TextureSet set;
+    int index;
+};
+
 // Texels keep the root of linear light to the nearest 1/1023: linear light within twice the
 // root's half step (the derivative of the square is at most 2).
 constexpr float kQuantum = 2 * 0.5f / 1023 + 1e-7f;
 
 TEST(Texture, TexelCentresOfTheFinestLevelAreTheImageDecoded) {
     Image8 image = gradient();
-    MipTexture texture(image);
+    Texture texture(image);
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 4; ++x) {
             SCOPED_TRACE(testing::Message() << x << "," << y);
@@ -48,7 +59,7 @@ TEST(Texture, EveryLevelOfAn8BitImageStaysApart) {
     // All 256 greys in a row: their texels decode in strictly increasing order, each near its level.
     Image8 image(256, 1, 3);
     for (int x = 0; x < 256; ++x) std::fill_n(image.at(x, 0), 3, std::uint8_t(x));
-    MipTexture texture(image);
+    Texture texture(image);
     float previous = -1;
     for (int x = 0; x < 256; ++x) {
         SCOPED_TRACE(testing::Message() << "grey " << x);
@@ -61,7 +72,7 @@ TEST(Texture, EveryLevelOfAn8BitImageStaysApart) {
 
 TEST(Texture, BilinearBetweenTexelsAndAcrossTheWrappedEdge) {
     Image8 image = gradient();
-    MipTexture texture(image);
+    Texture texture(image);
     // Halfway between texels (1, 0) and (2, 0), and a quarter of the way from row 0 to row 1.
     glm::vec3 row0 = (decoded(image, 1, 0) + decoded(image, 2, 0)) * 0.5f;
     glm::vec3 row1 = (decoded(image, 1, 1) + decoded(image, 2, 1)) * 0.5f;
@@ -69,6 +80,9 @@ TEST(Texture, BilinearBetweenTexelsAndAcrossTheWrappedEdge) {
     // u = 0 lies halfway between the last column and the first: the texture repeats.
     expect_near(texture.sample({0.0f, 0.25f}, 0), (decoded(image, 3, 0) + decoded(image, 0, 0)) * 0.5f, 2 * kQuantum);
     expect_near(texture.sample({3.0f, 0.25f}, 0), texture.sample({0.0f, 0.25f}, 0), 2 * kQuantum);
+    // And from the other side: a quarter of the way from the last column's centre to the first's.
+    expect_near(texture.sample({3.75f / 4, 0.25f}, 0), decoded(image, 3, 0) * 0.75f + decoded(image, 0, 0) * 0.25f,
+                2 * kQuantum);
     expect_near(texture.sample({-0.875f, 1.25f}, 0), decoded(image, 0, 0), 2 * kQuantum);
 }
 
@@ -78,11 +92,52 @@ TEST(Texture, CoarseLevelsAverageInLinearLight) {
     Image8 checker(2, 2, 3);
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 2; ++x) std::fill_n(checker.at(x, y), 3, std::uint8_t((x + y) % 2 ? 255 : 0));
-    MipTexture texture(checker);
+    Texture texture(checker);
     expect_near(texture.sample({0.3f, 0.6f}, 1), glm::vec3(0.5f), kQuantum);
     expect_near(texture.sample({0.3f, 0.6f}, 7), glm::vec3(0.5f), kQuantum);  // beyond the coarsest: the coarsest
     // Between the levels, blended linearly: at a texel centre of level 0 (black), a quarter of the way up.
     expect_near(texture.sample({0.25f, 0.25f}, 0.25f), glm::vec3(0.25f * 0.5f), kQuantum);
+}
+
+TEST(Texture, SixteenLanesSampleTheirOwnTexturesAndLanesWithoutOneKeepTheirColour) {
+    // Three textures of different sizes in one set, each lane with its own texture, place and level.
+    Image8 noise(16, 8, 3);
+    for (std::size_t i = 0; i < noise.pixels.size(); ++i) noise.pixels[i] = std::uint8_t(i * 37 % 251);
+    const Image8 images[3] = {gradient(), noise, Image8(1, 1, 3)};
+    TextureSet set;
+    std::vector<Texture> alone;
+    for (const Image8& image : images) {
+        set.add(image);
+        alone.emplace_back(image);
+    }
+    constexpr int n = TextureSet::kLanes;
+    alignas(64) int texture[n];
+    alignas(64) float u[n], v[n], lod[n], red[n], green[n], blue[n];
+    for (int k = 0; k < n; ++k) {
+        texture[k] = k % 4 == 3 ? -1 : k % 4;
+        u[k] = 0.37f * float(k) - 2, v[k] = 1.3f - 0.21f * float(k), lod[k] = 0.3f * float(k) - 1;
+        red[k] = green[k] = blue[k] = float(k);
+    }
+    set.sample(texture, u, v, lod, red, green, blue);
+    for (int k = 0; k < n; ++k) {
+        SCOPED_TRACE(testing::Message() << "lane " << k);
+        glm::vec3 expected = texture[k] < 0 ? glm::vec3(float(k)) : alone[texture[k]].sample({u[k], v[k]}, lod[k]);
+        EXPECT_EQ(glm::vec3(red[k], green[k], blue[k]), expected);
+    }
+}
+
+TEST(Texture, NonFiniteCoordinatesSampleInsideTheTexture) {
+    // A broken mesh or camera must not read outside the texels: the sample is some texel's colour.
+    Texture texture(gradient());
+    const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                         -std::numeric_limits<float>::infinity(), 1e30f, -1e30f};
+    for (float x : bad) {
+        SCOPED_TRACE(testing::Message() << x);
+        for (glm::vec3 colour : {texture.sample({x, 0.5f}, 0), texture.sample({0.5f, x}, 0), texture.sample({0.5f, 0.5f}, x)}) {
+            EXPECT_GE(std::min({colour.x, colour.y, colour.z}), 0.0f);
+            EXPECT_LE(std::max({colour.x, colour.y, colour.z}), 1.0f);
+        }
+    }
 }
 
 TEST(Sky, EachDirectionSeesItsFaceOfTheCrossAndNoneBleedsIntoAnother) {
