@@ -485,33 +485,6 @@ void cube_cross_direction(int face_index, float u, float v, float dir[3]) {
     dir[0] = x, dir[1] = y, dir[2] = z;
 }
 
-int cube_cross_face(const float dir[3], float& u, float& v) {
-    float ax = std::abs(dir[0]), ay = std::abs(dir[1]), az = std::abs(dir[2]);
-    int face;
-    float across, down, major;  // face coordinates before the divide by the major component
-    if (ax >= ay && ax >= az && ax > 0) {
-        face = dir[0] < 0 ? kLeft : kRight;
-        across = dir[0] < 0 ? -dir[2] : dir[2];
-        down = -dir[1];
-        major = ax;
-    } else if (ay >= az && ay > 0) {
-        face = dir[1] > 0 ? kTop : kBottom;
-        across = dir[0];
-        down = dir[1] > 0 ? -dir[2] : dir[2];
-        major = ay;
-    } else if (az > 0) {
-        face = dir[2] < 0 ? kFront : kBack;
-        across = dir[2] < 0 ? dir[0] : -dir[0];
-        down = -dir[1];
-        major = az;
-    } else {  // zero (or NaN): any face will do, and front is the view's default
-        u = v = 0.5f;
-        return kFront;
-    }
-    u = (across / major + 1) / 2;
-    v = (down / major + 1) / 2;
-    return face;
-}
 
 Image8 generate_star_sky(int face_size, std::uint32_t seed) {
     if (face_size <= 0) return {};

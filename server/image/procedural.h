@@ -2,6 +2,7 @@
 // and its starry sky cube map, generated from a seed because the originals are not available.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string_view>
 
@@ -44,8 +45,26 @@ Image8 generate_texture(ProceduralTexture kind, int size, std::uint32_t seed);
 // The (unnormalised, major component +-1) direction through (u, v) of a face.
 void cube_cross_direction(int face_index, float u, float v, float dir[3]);
 // The face a direction points into and its (u, v) there; ties between equal components go to
-// x, then y. The zero vector maps to the centre of front.
-int cube_cross_face(const float dir[3], float& u, float& v);
+// x, then y. The zero vector (or NaN) maps to the centre of front. Selects, not branches, and
+// inline: a loop over many directions compiles to vector instructions (render/sky.h).
+inline int cube_cross_face(const float dir[3], float& u, float& v) {
+    const float x = dir[0], y = dir[1], z = dir[2];
+    const float ax = std::abs(x), ay = std::abs(y), az = std::abs(z);
+    // Flags as ints joined by & and |, and the face as a sum of products (exactly one flag
+    // holds): the forms GCC 12 turns into vector selects rather than branches.
+    const int on_x = (ax >= ay) & (ax >= az) & (ax > 0);
+    const int on_y = !on_x & (ay >= az) & (ay > 0);
+    const int on_z = !on_x & !on_y & (az > 0);
+    const int on_none = !on_x & !on_y & !on_z;
+    // The face's coordinates before the divide by the major component.
+    const float major = on_x ? ax : on_y ? ay : on_z ? az : 1.0f;
+    const float across = on_x ? (x < 0 ? -z : z) : on_y ? x : on_z ? (z < 0 ? x : -x) : 0.0f;
+    const float down = on_y ? (y > 0 ? -z : z) : (on_x | on_z) ? -y : 0.0f;
+    u = (across / major + 1) / 2;
+    v = (down / major + 1) / 2;
+    // Faces left, front, right, back, top, bottom: 0 .. 5, as the cross lays them out.
+    return on_x * (x < 0 ? 0 : 2) + on_y * (y > 0 ? 4 : 5) + on_z * (z < 0 ? 1 : 3) + on_none * 1;
+}
 
 // A starry night sky cube map in the cross layout: an image (4 * face_size) x (3 * face_size),
 // unused cells black. Stars are placed by direction, so faces join seamlessly at the cube's

@@ -22,7 +22,7 @@ namespace {
 constexpr int kTileSize = 16;  // pixels; a task of 16 packets per grab of the shared counter
 constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 constexpr int kLanes = kPacketSide * kPacketSide;
-static_assert(kLanes == kMathLanes && kLanes == kAvatarTestLanes);
+static_assert(kLanes == kMathLanes && kLanes == kAvatarTestLanes && kLanes == TextureSet::kLanes && kLanes == SkyMap::kLanes);
 
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const TextureSet& textures, int texture) {
     const auto& tri = mesh.triangles[t];
@@ -130,6 +130,19 @@ struct Renderer::ShadingPoints {
             visible[k] = uncertain[k] = 0;
             texture[k] = -1;
         }
+    }
+};
+
+// A packet's rays that leave the scene, looked up in the sky together once the packet is traced.
+struct Renderer::SkyRays {
+    int count = 0;
+    int lane[kLanes];
+    alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
+
+    void add(int packet_lane, const glm::vec3& direction) {
+        lane[count] = packet_lane;
+        dx[count] = direction.x, dy[count] = direction.y, dz[count] = direction.z;
+        ++count;
     }
 };
 
@@ -432,6 +445,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         sum = sample == 0 ? colour : sum + colour;  // every lane is added once per sample
     };
     ShadingPoints points;
+    SkyRays sky;
 
     RTCIntersectContext coherent;
     rtcInitIntersectContext(&coherent);
@@ -453,7 +467,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         for (int i = 0; i < kLanes; ++i) {
             if (!valid[i]) continue;
             if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID)
-                add(i, sky_.lookup(direction(i)));
+                sky.add(i, direction(i));
             else
                 add_solid_hit<kTextures>(points, i, packet.hit.geomID[i], packet.hit.primID[i], packet.hit.u[i],
                                          packet.hit.v[i], direction(i), packet.ray.tfar[i], frame.footprint, frame.cached_shadows);
@@ -485,7 +499,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 float t = t_max[i];
                 bool simple = !meets_avatar[i];
                 if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
-                    add(i, sky_.lookup(direction(i)));
+                    sky.add(i, direction(i));
                 } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
                     add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
                                              direction(i), t, frame.footprint, frame.cached_shadows);
@@ -528,9 +542,20 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                                          end.apparent_distance * end.scale, frame.footprint, frame.cached_shadows);
             else if (end.kind == PathEnd::Kind::Avatar)  // shaded with the others: its shadow rays in their packets
                 add_avatar_hit(points, i, end, frame.avatars[end.avatar]);
+            else if (end.kind == PathEnd::Kind::Sky)
+                sky.add(i, end.direction);
             else
                 add(i, shade_end(end, frame.footprint, frame.shading, frame.avatars));
         }
+    }
+    if (sky.count > 0) {
+        // Lanes past count look up the zero vector (the centre of a face), unused.
+        std::fill(sky.dx + sky.count, sky.dx + kLanes, 0.0f);
+        std::fill(sky.dy + sky.count, sky.dy + kLanes, 0.0f);
+        std::fill(sky.dz + sky.count, sky.dz + kLanes, 0.0f);
+        alignas(64) float red[kLanes], green[kLanes], blue[kLanes];
+        sky_.lookup(sky.dx, sky.dy, sky.dz, red, green, blue);
+        for (int k = 0; k < sky.count; ++k) add(sky.lane[k], glm::vec3(red[k], green[k], blue[k]));
     }
     if (points.count == 0) return;
     points.zero_unused_lanes();

@@ -108,6 +108,7 @@ private:
     using PacketKernel = void (Renderer::*)(const Frame&, int, int, int, std::vector<glm::vec3>&) const;
     PacketKernel kernel_for(const KernelFeatures& features) const;
 
+    struct SkyRays;
     // Adds a solid's hit to the points to shade, with the cache's word on its shadows.
     template <bool kTextures>
     void add_solid_hit(ShadingPoints& points, int lane, unsigned geometry, unsigned primitive, float u, float v,

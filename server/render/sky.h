@@ -1,7 +1,7 @@
 // What a ray that leaves the scene sees: a colour or a cube map looked up by direction only.
 #pragma once
 
-#include <array>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -12,15 +12,23 @@ namespace bolyai {
 
 class SkyMap {
 public:
+    static constexpr int kLanes = 16;
+
     explicit SkyMap(const Sky& sky);
+    // Lane k's colour for the direction (dx[k], dy[k], dz[k]), sixteen lanes at once in vector
+    // loops: a packet's rays that leave the scene are looked up together.
+    void lookup(const float* dx, const float* dy, const float* dz, float* red, float* green, float* blue) const;
+    // One direction's, through the same loops.
     glm::vec3 lookup(const glm::vec3& direction) const;
 
 private:
     bool uniform_ = true;
     glm::vec3 colour_{0};
-    // In cube_cross_face order; each bordered by its own edge, so that lookups clamp to the face
-    // (the neighbouring cells of the cross are other faces).
-    std::array<TexelGrid, 6> faces_;
+    // The six faces in cube_cross_face order, each face_size_ square and bordered by its own
+    // edge, so that lookups clamp to the face (the neighbouring cells of the cross are other
+    // faces): one after another in one array, from which the lanes gather.
+    int face_size_ = 0;
+    std::vector<TexelGrid::Texel> texels_;
 };
 
 }  // namespace bolyai

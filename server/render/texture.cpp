@@ -87,8 +87,7 @@ void TextureSet::sample(const int* __restrict texture, const float* __restrict u
     if (first_level_.empty()) return;
     // Each loop runs over all lanes, without branches, so that it compiles to vector
     // instructions and gathers. Lanes without a texture sample texture 0 at (0, 0), unused.
-    // min and max rather than std::clamp: they vectorise, and max(0, NaN) is 0, so that no
-    // coordinate, however bad, indexes outside the texels.
+    // min and max rather than std::clamp: they vectorise, and max(0, NaN) is 0.
     alignas(64) std::int32_t level[2][kLanes];
     alignas(64) float blend[kLanes], s[kLanes], t[kLanes];
     for (int k = 0; k < kLanes; ++k) {
@@ -110,25 +109,9 @@ void TextureSet::sample(const int* __restrict texture, const float* __restrict u
         for (int k = 0; k < kLanes; ++k) {
             const std::int32_t l = level[fine_or_coarse][k];
             const std::int32_t width = level_width_[l], height = level_height_[l];
-            // Bordered coordinates, as in TexelGrid::bilinear_unscaled: s in [0, 1] puts the texel
-            // below at 0 .. width, the one above at most in the border, width + 1.
-            const float fx = std::min(std::max(0.0f, s[k] * float(width) + 0.5f), float(width) + 0.5f);
-            const float fy = std::min(std::max(0.0f, t[k] * float(height) + 0.5f), float(height) + 0.5f);
-            const std::int32_t x0 = std::int32_t(fx), y0 = std::int32_t(fy);
-            const float tx = fx - float(x0), ty = fy - float(y0);
-            const std::int32_t stride = width + 2, first = level_start_[l] + y0 * stride + x0;
-            const std::uint32_t corners[4] = {texels[first], texels[first + 1], texels[first + stride],
-                                              texels[first + stride + 1]};
-            for (int c = 0; c < 3; ++c) {
-                float channel[4];
-                for (int i = 0; i < 4; ++i) {
-                    const float root = float(std::int32_t(corners[i] >> (10 * c) & TexelGrid::kRootSteps));
-                    channel[i] = root * root;
-                }
-                const float above = channel[0] + (channel[1] - channel[0]) * tx;
-                const float below = channel[2] + (channel[3] - channel[2]) * tx;
-                colour[fine_or_coarse][c][k] = above + (below - above) * ty;
-            }
+            float unscaled[3];
+            bilinear_lane(texels, level_start_[l], width, height, s[k] * float(width), t[k] * float(height), unscaled);
+            for (int c = 0; c < 3; ++c) colour[fine_or_coarse][c][k] = unscaled[c];
         }
     }
     for (int k = 0; k < kLanes; ++k) {

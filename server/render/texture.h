@@ -9,6 +9,7 @@
 // Embree's own; decoding is a shift, a conversion and a square, four channels at once.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -59,6 +60,31 @@ private:
     int width_ = 0, height_ = 0;
     std::vector<Texel> texels_;
 };
+
+// One lane of a bilinear lookup in bordered texels laid out as a TexelGrid's, from start, for
+// loops over many lanes at once: inlined, it compiles to vector instructions and gathers. (x, y)
+// are as for TexelGrid::bilinear, and are clamped so that no coordinate, NaN included, reads
+// outside the grid (max(0, NaN) is 0). The result is in units of TexelGrid::kUnit.
+inline void bilinear_lane(const TexelGrid::Texel* texels, std::int32_t start, std::int32_t width, std::int32_t height,
+                          float x, float y, float unscaled[3]) {
+    // The texel below at 0 .. width, the one above at most in the border, width + 1.
+    const float fx = std::min(std::max(0.0f, x + 0.5f), float(width) + 0.5f);
+    const float fy = std::min(std::max(0.0f, y + 0.5f), float(height) + 0.5f);
+    const std::int32_t x0 = std::int32_t(fx), y0 = std::int32_t(fy);
+    const float tx = fx - float(x0), ty = fy - float(y0);
+    const std::int32_t stride = width + 2, first = start + y0 * stride + x0;
+    const TexelGrid::Texel corners[4] = {texels[first], texels[first + 1], texels[first + stride], texels[first + stride + 1]};
+    for (int c = 0; c < 3; ++c) {
+        float channel[4];
+        for (int i = 0; i < 4; ++i) {
+            const float root = float(std::int32_t(corners[i] >> (10 * c) & TexelGrid::kRootSteps));
+            channel[i] = root * root;
+        }
+        const float above = channel[0] + (channel[1] - channel[0]) * tx;
+        const float below = channel[2] + (channel[3] - channel[2]) * tx;
+        unscaled[c] = above + (below - above) * ty;
+    }
+}
 
 // A scene's textures, each repeating, mip-mapped in linear light and sampled trilinearly. All their
 // levels share one array of texels, so that sixteen shading points sample their own textures at
