@@ -9,13 +9,6 @@
 namespace bolyai {
 namespace {
 
-// Four channels at a time, in GCC's vector extensions: a few vector instructions for a texel
-// where the target has them (AVX2's per-lane shifts), plain code where it has not.
-using Float4 = TexelGrid::Float4;
-using Int4 = std::int32_t __attribute__((vector_size(16)));
-
-Float4 mix(Float4 a, Float4 b, float t) { return a * (1 - t) + b * t; }
-
 // A level of w x h texels, its border repeating the opposite edges.
 template <typename TexelAt>
 TexelGrid wrapped(int w, int h, TexelAt texel) {
@@ -27,21 +20,6 @@ TexelGrid wrapped(int w, int h, TexelAt texel) {
 TexelGrid::Texel TexelGrid::quantised(const glm::vec3& linear) {
     auto root = [](float c) { return Texel(std::lround(std::sqrt(std::clamp(c, 0.0f, 1.0f)) * float(kRootSteps))); };
     return root(linear.x) | root(linear.y) << 10 | root(linear.z) << 20;
-}
-
-TexelGrid::Float4 TexelGrid::bilinear_unscaled(float x, float y) const {
-    // Bordered coordinates: the texel below is at least 0, the one above at most n + 1.
-    const int stride = width_ + 2;
-    float fx = x + 0.5f, fy = y + 0.5f;
-    int x0 = std::min(int(fx), width_), y0 = std::min(int(fy), height_);
-    float tx = fx - float(x0), ty = fy - float(y0);
-    const Texel* row = &texels_[std::size_t(y0) * stride + x0];
-    auto texel = [](const Texel* t) {
-        const Int4 roots = (Int4{} + std::int32_t(*t)) >> Int4{0, 10, 20, 30} & kRootSteps;
-        const Float4 root = __builtin_convertvector(roots, Float4);
-        return root * root;
-    };
-    return mix(mix(texel(row), texel(row + 1), tx), mix(texel(row + stride), texel(row + stride + 1), tx), ty);
 }
 
 int TextureSet::add(const Image8& srgb) {

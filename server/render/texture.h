@@ -1,12 +1,13 @@
-// Colour images prepared for rendering, sampled in linear light: texel grids (bilinear), and
-// sets of textures (trilinear over mip levels: bilinear within a level, blended between the two
-// levels that bracket the footprint). The sky's cube faces are texel grids too (render/sky.h).
+// Colour images prepared for rendering, sampled in linear light: texel grids (bordered arrays of
+// texels, looked up bilinearly), and sets of textures (trilinear over mip levels: bilinear within
+// a level, blended between the two levels that bracket the footprint). The sky's cube faces are
+// texel grids too (render/sky.h).
 //
 // Texels are stored as the square root of linear light, 10 bits per channel in 32 bits, in half
 // the memory of 16-bit linear channels. That is finer than 8-bit sRGB at every level: the darkest
 // step of the root is a 300th of 8-bit sRGB's, and all 256 levels of an 8-bit image stay apart
-// (tests/unit/texture_test.cpp). Texel fetches are the renderer's worst cache misses after
-// Embree's own; decoding is a shift, a conversion and a square, four channels at once.
+// (tests/unit/texture_test.cpp). Lookups run sixteen lanes at once: a lane's texels are gathered
+// from one array, and decoded by a shift, a conversion and a square per channel.
 #pragma once
 
 #include <algorithm>
@@ -35,20 +36,8 @@ public:
     }
     int width() const { return width_; }
     int height() const { return height_; }
-    // Bilinear between the centres of the texels around (x, y), in texels from the grid's
-    // corner (texel i's centre at i + 0.5); x in [-0.5, width + 0.5], y likewise.
-    glm::vec3 bilinear(float x, float y) const { return linear(bilinear_unscaled(x, y)); }
-
-    // The same in four lanes (GCC's vector extensions; the fourth unused), in units of kUnit,
-    // for blending levels before scaling once.
-    using Float4 = float __attribute__((vector_size(16)));
-    Float4 bilinear_unscaled(float x, float y) const;
     static constexpr int kRootSteps = 1023;  // a channel's stored root for 1
     static constexpr float kUnit = float(kRootSteps * kRootSteps);  // its square: a decoded 1
-    static glm::vec3 linear(Float4 unscaled) {
-        unscaled *= 1 / kUnit;
-        return {unscaled[0], unscaled[1], unscaled[2]};
-    }
 
     using Texel = std::uint32_t;  // roots of red, green, blue in bits 0-9, 10-19, 20-29
     // Row by row from texel (-1, -1), (width + 2) to a row.
@@ -62,9 +51,11 @@ private:
 };
 
 // One lane of a bilinear lookup in bordered texels laid out as a TexelGrid's, from start, for
-// loops over many lanes at once: inlined, it compiles to vector instructions and gathers. (x, y)
-// are as for TexelGrid::bilinear, and are clamped so that no coordinate, NaN included, reads
-// outside the grid (max(0, NaN) is 0). The result is in units of TexelGrid::kUnit.
+// loops over many lanes at once: inlined, it compiles to vector instructions and gathers.
+// Bilinear between the centres of the texels around (x, y), in texels from the grid's corner
+// (texel i's centre at i + 0.5), x in [-0.5, width + 0.5] and y likewise; clamped there, so that
+// no coordinate, NaN included, reads outside the grid (max(0, NaN) is 0). The result is in units
+// of TexelGrid::kUnit.
 inline void bilinear_lane(const TexelGrid::Texel* texels, std::int32_t start, std::int32_t width, std::int32_t height,
                           float x, float y, float unscaled[3]) {
     // The texel below at 0 .. width, the one above at most in the border, width + 1.
