@@ -22,9 +22,11 @@ class LightVisibilityCache {
 public:
     // Light bits are one per light, in scene order: at most this many lights are cached.
     static constexpr std::size_t kMaxLights = 8;
-    // About this many corners in all, whatever the scene's size: a few MiB, built in well under
-    // a second on two cores.
-    static constexpr std::size_t kCornerBudget = std::size_t(1) << 22;
+    // About this many corners in all, whatever the scene's size: 2 MiB a side, built in a
+    // fraction of a second on two cores. Lookups miss the processor's caches all the same, and a
+    // budget of 2^22 (cells 0.7 as wide) rendered scene 3 at 1.04 of this one's time, with the
+    // same images but one pixel of scene 1 (exact shadows: 72.8 dB at 800x600 against inf).
+    static constexpr std::size_t kCornerBudget = std::size_t(1) << 21;
 
     // An empty cache (every lookup uncertain) when the scene has more than kMaxLights lights.
     LightVisibilityCache(const Scene& scene, const RayScene& rays);
