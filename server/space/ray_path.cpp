@@ -107,7 +107,7 @@ BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, cons
       scale_(start.scale), max_portal_crossings_(max_portal_crossings),
       boundary_limit_(boundary_crossing_limit(scene, max_portal_crossings)) {
     from_ = origin_ = start.origin;
-    velocity_ = velocity_in(region_);
+    set_velocity(velocity_in(region_));
 }
 
 template <typename T>
@@ -116,8 +116,15 @@ Vec3<T> BasicLightPath<T>::velocity_in(int region) const {
 }
 
 template <typename T>
+void BasicLightPath<T>::set_velocity(const Vec3<T>& velocity) {
+    velocity_ = velocity;
+    // Worked out once a segment: cover() would otherwise wait on a square root and a division.
+    intended_per_world_ = 1 / glm::length(velocity);
+}
+
+template <typename T>
 void BasicLightPath<T>::cover(T world_length) {
-    T intended = world_length / glm::length(velocity_);
+    T intended = world_length * intended_per_world_;
     end_.intended_distance += intended;
     // The footprint grows with the shorter of the two lengths. Rays a pixel apart part across a
     // warped region's axis by the intended length and along it by the world one; an isotropic
@@ -129,7 +136,7 @@ void BasicLightPath<T>::cover(T world_length) {
 template <typename T>
 void BasicLightPath<T>::finish(PathEndKind kind) {
     end_.kind = kind;
-    end_.direction = glm::normalize(velocity_);
+    end_.direction = velocity_ * intended_per_world_;
     end_.apparent_distance = apparent_;
     end_.scale = scale_;
     done_ = true;
@@ -170,7 +177,7 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
         scale_ = T(portal_scale(portal.transform, scale_));
         // Where the exit lies decides the region the path continues in.
         region_ = warped_region_at(*scene_, exit);
-        velocity_ = velocity_in(region_);
+        set_velocity(velocity_in(region_));
         from_ = exit;
         origin_ = leave_surface(exit, portal_direction(portal.transform, normal), velocity_);
         // The twin's triangles mirror ours.
@@ -186,7 +193,7 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
     } else if (region_ == surface.index) {
         region_ = -1;
     }
-    velocity_ = velocity_in(region_);
+    set_velocity(velocity_in(region_));
     from_ = point;
     origin_ = leave_surface(point, normal, velocity_);
     skip_geometry_ = geometry;

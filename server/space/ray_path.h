@@ -97,6 +97,7 @@ public:
 
 private:
     Vec3<T> velocity_in(int region) const;
+    void set_velocity(const Vec3<T>& velocity);
     void cover(T world_length);  // the segment just travelled, from from_
     void finish(PathEndKind kind);
 
@@ -106,6 +107,7 @@ private:
     Vec3<T> from_{0};      // where the segment starts, on the surface it leaves
     Vec3<T> origin_{0};    // where its ray starts: just off that surface
     Vec3<T> velocity_{0};  // world displacement per unit of intended distance
+    T intended_per_world_ = 1;  // 1 / |velocity_|
     Vec3<T> intended_{0};  // the direction outside any warped region
     int region_ = -1;
     T scale_ = 1, apparent_ = 0;
