@@ -163,5 +163,28 @@ TEST(Sky, EachDirectionSeesItsFaceOfTheCrossAndNoneBleedsIntoAnother) {
     }
 }
 
+TEST(Sky, SixteenDirectionsAtOnceSeeWhatEachSeesAlone) {
+    // A cross whose texels all differ, looked up in sixteen directions over every face, the
+    // zero vector among them.
+    const int n = 8;
+    Sky sky;
+    sky.kind = SkyKind::CubeCross;
+    sky.cube_cross = Image8(4 * n, 3 * n, 3);
+    for (std::size_t i = 0; i < sky.cube_cross.pixels.size(); ++i) sky.cube_cross.pixels[i] = std::uint8_t(i * 29 % 253);
+    SkyMap map(sky);
+    constexpr int lanes = SkyMap::kLanes;
+    alignas(64) float dx[lanes], dy[lanes], dz[lanes], red[lanes], green[lanes], blue[lanes];
+    for (int k = 0; k < lanes; ++k) {
+        const float angle = 0.7f * float(k);
+        dx[k] = std::cos(angle) * float(k % 5 - 2), dy[k] = float(k % 3) - 1, dz[k] = std::sin(angle);
+    }
+    dx[7] = dy[7] = dz[7] = 0;
+    map.lookup(dx, dy, dz, red, green, blue);
+    for (int k = 0; k < lanes; ++k) {
+        SCOPED_TRACE(testing::Message() << "lane " << k);
+        EXPECT_EQ(glm::vec3(red[k], green[k], blue[k]), map.lookup(glm::vec3(dx[k], dy[k], dz[k])));
+    }
+}
+
 }  // namespace
 }  // namespace bolyai
