@@ -343,12 +343,6 @@ Image8 checker(int size) {
 // ---------------------------------------------------------------------------------------------
 // Sky.
 
-enum CubeFace { kLeft = 0, kFront = 1, kRight = 2, kBack = 3, kTop = 4, kBottom = 5, kFaceCount = 6 };
-struct CrossCell {
-    int column, row;
-};
-constexpr std::array<CrossCell, kFaceCount> kCrossCells = {{{0, 1}, {1, 1}, {2, 1}, {3, 1}, {1, 0}, {1, 2}}};
-
 float srgb_encode(float linear) {
     linear = clamp01(linear);
     return linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1 / 2.4f) - 0.055f;
@@ -472,6 +466,7 @@ Image8 generate_texture(ProceduralTexture kind, int size, std::uint32_t seed) {
 }
 
 void cube_cross_direction(int face_index, float u, float v, float dir[3]) {
+    using namespace cube_face;
     float a = 2 * u - 1, b = 2 * v - 1;  // across and down the face, each in [-1,1]
     float x, y, z;
     switch (face_index) {
@@ -498,9 +493,9 @@ Image8 generate_star_sky(int face_size, std::uint32_t seed) {
 
     Image8 image(4 * face_size, 3 * face_size, 3);  // zero-filled, so unused cells are black
     // Every scene load generates its sky: spread the rows of all faces over the pool.
-    ThreadPool::shared().parallel_for(std::size_t(kFaceCount) * face_size, [&](std::size_t row, unsigned) {
+    ThreadPool::shared().parallel_for(std::size_t(cube_face::kCount) * face_size, [&](std::size_t row, unsigned) {
         int face = int(row / face_size), j = int(row % face_size);
-        const CrossCell& cell = kCrossCells[face];
+        const CubeCrossCell& cell = kCubeCrossCells[face];
         for (int i = 0; i < face_size; ++i) {
             float dir[3];
             cube_cross_direction(face, (i + 0.5f) / face_size, (j + 0.5f) / face_size, dir);

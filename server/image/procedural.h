@@ -2,6 +2,7 @@
 // and its starry sky cube map, generated from a seed because the originals are not available.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string_view>
@@ -42,6 +43,15 @@ Image8 generate_texture(ProceduralTexture kind, int size, std::uint32_t seed);
 // (OpenGL's +y/-y faces have the opposite v sign; that puts back, not front, against top's
 // bottom edge in this cross.)
 
+// The cube's faces as the functions below number them, and each face's cell in the 4x3 cross.
+namespace cube_face {
+inline constexpr int kLeft = 0, kFront = 1, kRight = 2, kBack = 3, kTop = 4, kBottom = 5, kCount = 6;
+}
+struct CubeCrossCell {
+    int column, row;
+};
+inline constexpr std::array<CubeCrossCell, cube_face::kCount> kCubeCrossCells = {{{0, 1}, {1, 1}, {2, 1}, {3, 1}, {1, 0}, {1, 2}}};
+
 // The (unnormalised, major component +-1) direction through (u, v) of a face.
 void cube_cross_direction(int face_index, float u, float v, float dir[3]);
 // The face a direction points into and its (u, v) there; ties between equal components go to
@@ -62,8 +72,9 @@ inline int cube_cross_face(const float dir[3], float& u, float& v) {
     const float down = on_y ? (y > 0 ? -z : z) : (on_x | on_z) ? -y : 0.0f;
     u = (across / major + 1) / 2;
     v = (down / major + 1) / 2;
-    // Faces left, front, right, back, top, bottom: 0 .. 5, as the cross lays them out.
-    return on_x * (x < 0 ? 0 : 2) + on_y * (y > 0 ? 4 : 5) + on_z * (z < 0 ? 1 : 3) + on_none * 1;
+    using namespace cube_face;
+    return on_x * (x < 0 ? kLeft : kRight) + on_y * (y > 0 ? kTop : kBottom) + on_z * (z < 0 ? kFront : kBack) +
+           on_none * kFront;
 }
 
 // A starry night sky cube map in the cross layout: an image (4 * face_size) x (3 * face_size),

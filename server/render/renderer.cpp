@@ -144,6 +144,10 @@ struct Renderer::SkyRays {
         dx[count] = direction.x, dy[count] = direction.y, dz[count] = direction.z;
         ++count;
     }
+    // Lanes past count look up the zero vector (the centre of a face), unused.
+    void zero_unused_lanes() {
+        for (int k = count; k < kLanes; ++k) dx[k] = dy[k] = dz[k] = 0;
+    }
 };
 
 template <bool kTextures>
@@ -549,10 +553,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         }
     }
     if (sky.count > 0) {
-        // Lanes past count look up the zero vector (the centre of a face), unused.
-        std::fill(sky.dx + sky.count, sky.dx + kLanes, 0.0f);
-        std::fill(sky.dy + sky.count, sky.dy + kLanes, 0.0f);
-        std::fill(sky.dz + sky.count, sky.dz + kLanes, 0.0f);
+        sky.zero_unused_lanes();
         alignas(64) float red[kLanes], green[kLanes], blue[kLanes];
         sky_.lookup(sky.dx, sky.dy, sky.dz, red, green, blue);
         for (int k = 0; k < sky.count; ++k) add(sky.lane[k], glm::vec3(red[k], green[k], blue[k]));

@@ -7,13 +7,6 @@
 #include "render/colour.h"
 
 namespace bolyai {
-namespace {
-
-// Cell (column, row) of each face in the 4x3 cross, in cube_cross_face order:
-// left, front (-z), right, back, top, bottom.
-constexpr int kCell[6][2] = {{0, 1}, {1, 1}, {2, 1}, {3, 1}, {1, 0}, {1, 2}};
-
-}  // namespace
 
 SkyMap::SkyMap(const Sky& sky) {
     if (sky.kind == SkyKind::Colour) {
@@ -23,10 +16,10 @@ SkyMap::SkyMap(const Sky& sky) {
     uniform_ = false;
     face_size_ = sky.cube_cross.width / 4;
     const int size = face_size_;
-    for (int f = 0; f < 6; ++f) {
+    for (const CubeCrossCell& cell : kCubeCrossCells) {
         TexelGrid face(size, size, [&](int x, int y) {
-            return srgb8_to_linear(sky.cube_cross.at(kCell[f][0] * size + std::clamp(x, 0, size - 1),
-                                                     kCell[f][1] * size + std::clamp(y, 0, size - 1)));
+            return srgb8_to_linear(sky.cube_cross.at(cell.column * size + std::clamp(x, 0, size - 1),
+                                                     cell.row * size + std::clamp(y, 0, size - 1)));
         });
         texels_.insert(texels_.end(), face.bordered_texels().begin(), face.bordered_texels().end());
     }

@@ -103,23 +103,18 @@ int warped_region_at(const Scene& scene, const glm::vec3& point) {
 template <typename T>
 BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, const BasicRayStart<T>& start,
                                   int max_portal_crossings, std::span<const Avatar> avatars)
-    : scene_(&scene), rays_(&rays), avatars_(avatars), intended_(start.direction), region_(start.warped_region),
-      scale_(start.scale), max_portal_crossings_(max_portal_crossings),
+    : scene_(&scene), rays_(&rays), avatars_(avatars), intended_(start.direction), scale_(start.scale), max_portal_crossings_(max_portal_crossings),
       boundary_limit_(boundary_crossing_limit(scene, max_portal_crossings)) {
     from_ = origin_ = start.origin;
-    set_velocity(velocity_in(region_));
+    move_into(start.warped_region);
 }
 
 template <typename T>
-Vec3<T> BasicLightPath<T>::velocity_in(int region) const {
-    return region < 0 ? intended_ : warped_velocity(scene_->regions[region].warped, intended_);
-}
-
-template <typename T>
-void BasicLightPath<T>::set_velocity(const Vec3<T>& velocity) {
-    velocity_ = velocity;
+void BasicLightPath<T>::move_into(int region) {
+    region_ = region;
+    velocity_ = region < 0 ? intended_ : warped_velocity(scene_->regions[region].warped, intended_);
     // Worked out once a segment: cover() would otherwise wait on a square root and a division.
-    intended_per_world_ = 1 / glm::length(velocity);
+    intended_per_world_ = 1 / glm::length(velocity_);
 }
 
 template <typename T>
@@ -176,8 +171,7 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
         intended_ = portal_direction(portal.transform, intended_);
         scale_ = T(portal_scale(portal.transform, scale_));
         // Where the exit lies decides the region the path continues in.
-        region_ = warped_region_at(*scene_, exit);
-        set_velocity(velocity_in(region_));
+        move_into(warped_region_at(*scene_, exit));
         from_ = exit;
         origin_ = leave_surface(exit, portal_direction(portal.transform, normal), velocity_);
         // The twin's triangles mirror ours.
@@ -187,13 +181,9 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
     }
     // A warped region's boundary: entering when moving against its outward normal.
     if (++boundary_crossings_ > boundary_limit_) return finish(PathEndKind::Exhausted);
-    bool entering = glm::dot(Vec3<T>(normal), velocity_) < 0;
-    if (entering) {
-        region_ = surface.index;
-    } else if (region_ == surface.index) {
-        region_ = -1;
-    }
-    set_velocity(velocity_in(region_));
+    const bool entering = glm::dot(Vec3<T>(normal), velocity_) < 0;
+    const int region = int(surface.index);
+    move_into(entering ? region : region_ == region ? -1 : region_);
     from_ = point;
     origin_ = leave_surface(point, normal, velocity_);
     skip_geometry_ = geometry;

@@ -96,8 +96,8 @@ public:
     void advance_single(RTCIntersectContext& context);
 
 private:
-    Vec3<T> velocity_in(int region) const;
-    void set_velocity(const Vec3<T>& velocity);
+    // Continues in the region (-1: none): its velocity there, and what follows from it.
+    void move_into(int region);
     void cover(T world_length);  // the segment just travelled, from from_
     void finish(PathEndKind kind);
 
