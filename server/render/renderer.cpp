@@ -443,6 +443,27 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         dx[i] = x * inverse_length, dy[i] = y * inverse_length, dz[i] = z * inverse_length;
     }
     auto direction = [&](int i) { return glm::vec3(dx[i], dy[i], dz[i]); };
+    // The primary rays' velocities: their directions, or, from an eye inside a warped region,
+    // those warped (t then counts intended distance, as along a light path). per_world is
+    // 1/|velocity| and apparent_per_t the apparent distance per unit of t (LightPath's cover).
+    alignas(64) float vx[kLanes], vy[kLanes], vz[kLanes], per_world[kLanes], apparent_per_t[kLanes];
+    if (kElements && frame.eye_region >= 0) {
+        const WarpedRegion& warp = scene_.regions[frame.eye_region].warped;
+        #pragma omp simd
+        for (int i = 0; i < kLanes; ++i) {
+            glm::vec3 velocity = warped_velocity(warp, direction(i));
+            vx[i] = velocity.x, vy[i] = velocity.y, vz[i] = velocity.z;
+            float speed = std::sqrt(velocity.x * velocity.x + velocity.y * velocity.y + velocity.z * velocity.z);
+            per_world[i] = 1 / speed;
+            apparent_per_t[i] = std::min(speed, 1.0f);
+        }
+    } else {
+        #pragma omp simd
+        for (int i = 0; i < kLanes; ++i) {
+            vx[i] = dx[i], vy[i] = dy[i], vz[i] = dz[i];
+            per_world[i] = apparent_per_t[i] = 1;
+        }
+    }
     auto add = [&](int lane, const glm::vec3& colour) {
         int x = bx + lane % kPacketSide, y = by + lane / kPacketSide;
         glm::vec3& sum = sums[std::size_t(y) * frame.width + x];
@@ -458,7 +479,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     auto intersect_primary = [&] {
         for (int i = 0; i < kLanes; ++i)
             // Every lane, valid or not: Embree's AVX2 and SSE kernels read lanes the mask leaves out.
-            set_packet_query(packet, i, frame.origin, direction(i), kLightMask);
+            set_packet_query(packet, i, frame.origin, {vx[i], vy[i], vz[i]}, kLightMask);
         rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
     };
     auto hit_distance = [&](int i) {
@@ -477,9 +498,10 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                                          packet.hit.v[i], direction(i), packet.ray.tfar[i], frame.footprint, frame.cached_shadows);
         }
     } else {
-        // Lanes whose light path goes on (an eye inside a warped region, rays that meet a portal,
-        // a region or an avatar) follow it in packets of their own; where they end on a solid,
-        // they join the others for shading. Per thread, so that packets allocate none; emplaced,
+        // Lanes whose light path goes on (rays that meet a portal, a region's boundary or an
+        // avatar) follow it in packets of their own; where they end on a solid, they join the
+        // others for shading. From an eye inside a warped region, a primary ray that meets a
+        // solid before the boundary needs no path: it is a straight warped segment. Per thread, so that packets allocate none; emplaced,
         // so that a path is built where it lives rather than copied there.
         thread_local std::optional<LightPath> paths[kLanes];
         std::uint32_t following = 0;
@@ -488,29 +510,25 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                              frame.max_portal_depth, frame.avatars);
             following |= 1u << i;
         };
-        if (frame.eye_region >= 0) {
-            for (int i = 0; i < kLanes; ++i)
-                if (valid[i]) follow(i);
-        } else {
-            intersect_primary();
-            alignas(64) float t_max[kLanes];
-            alignas(64) int meets_avatar[kLanes];
-            for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
-            avatars_before(frame.avatars, frame.origin, dx, dy, dz, t_max, meets_avatar);
-            for (int i = 0; i < kLanes; ++i) {
-                if (!valid[i]) continue;
-                unsigned geometry = packet.hit.geomID[i];
-                float t = t_max[i];
-                bool simple = !meets_avatar[i];
-                if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
-                    sky.add(i, direction(i));
-                } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
-                    add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
-                                             direction(i), t, frame.footprint, frame.cached_shadows);
-                } else {
-                    follow(i);  // its first segment is the primary ray just traced
-                    paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], t);
-                }
+        intersect_primary();
+        alignas(64) float t_max[kLanes];
+        alignas(64) int meets_avatar[kLanes];
+        for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
+        avatars_before(frame.avatars, frame.origin, vx, vy, vz, t_max, meets_avatar);
+        for (int i = 0; i < kLanes; ++i) {
+            if (!valid[i]) continue;
+            unsigned geometry = packet.hit.geomID[i];
+            float t = t_max[i];
+            bool simple = !meets_avatar[i];
+            const glm::vec3 unit(vx[i] * per_world[i], vy[i] * per_world[i], vz[i] * per_world[i]);
+            if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
+                sky.add(i, unit);
+            } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
+                add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
+                                         unit, t * apparent_per_t[i], frame.footprint, frame.cached_shadows);
+            } else {
+                follow(i);  // its first segment is the primary ray just traced
+                paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], t);
             }
         }
         // Paths that go on (through portals and warped regions) are advanced sixteen at a time;
