@@ -25,7 +25,7 @@ file(GLOB_RECURSE BOLYAI_CORE_SOURCES CONFIGURE_DEPENDS
 list(FILTER BOLYAI_CORE_SOURCES EXCLUDE REGEX "/app/main\\.cpp$")
 add_library(bolyai_core STATIC ${BOLYAI_CORE_SOURCES})
 # Only here, where it is harmless (finite inputs, no ordering of sums to keep), and only for its
-# vector powf and log2f from glibc's libmvec: see render/lane_math.h.
+# vector log2f from glibc's libmvec: see render/lane_math.h.
 set_source_files_properties(render/lane_math.cpp PROPERTIES COMPILE_OPTIONS -ffast-math)
 target_include_directories(bolyai_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(bolyai_core PRIVATE -Wall -Wextra)

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "render/colour.h"
+#include "render/lane_math.h"
 #include "render/renderer.h"
 #include "scene/mesh.h"
 
@@ -99,6 +100,29 @@ TEST(Shading, PhongAddsAmbientAndSpecularAtTheMirrorDirection) {
     glm::vec3 c = renderer.trace(glm::vec3(10, 10, 0), view_dir, 0.001f, Shading::Phong);
     float diffuse = 0.5f * std::sqrt(0.5f);
     EXPECT_NEAR(c.x, 0.8f * diffuse + 0.25f * 1 + 0.5f * 0.5f * 0.1f, 1e-5);
+}
+
+TEST(Shading, HighlightLobesAreThePowersOfTheirCosines) {
+    // Sixteen lanes at a time over cosines from 0 to 1 and exponents from 0 to 1000, fractional
+    // ones too, against double precision: within 1e-6 of the lobe's peak of 1.
+    for (float exponent : {0.0f, 0.5f, 1.0f, 2.0f, 7.3f, 10.0f, 64.0f, 127.5f, 1000.0f}) {
+        for (int first = 0; first <= 4096; first += kMathLanes) {
+            alignas(64) float cosine[kMathLanes], exponents[kMathLanes], lobe[kMathLanes];
+            for (int k = 0; k < kMathLanes; ++k) {
+                cosine[k] = std::min(1.0f, float(first + k) / 4096.0f);
+                exponents[k] = exponent;
+            }
+            highlight_lobes(cosine, exponents, lobe);
+            for (int k = 0; k < kMathLanes; ++k) {
+                double expected = std::pow(double(cosine[k]), double(exponent));
+                ASSERT_NEAR(lobe[k], expected, 1e-6) << cosine[k] << " ^ " << exponent;
+            }
+        }
+    }
+    alignas(64) float negative[kMathLanes], exponents[kMathLanes], lobe[kMathLanes];
+    for (int k = 0; k < kMathLanes; ++k) negative[k] = -float(k) / kMathLanes, exponents[k] = 10;
+    highlight_lobes(negative, exponents, lobe);
+    for (int k = 0; k < kMathLanes; ++k) EXPECT_EQ(lobe[k], 0.0f) << negative[k];
 }
 
 TEST(Shading, ShadowRaysAreBlockedBySolidsOnly) {
