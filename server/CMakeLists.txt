@@ -24,9 +24,6 @@ file(GLOB_RECURSE BOLYAI_CORE_SOURCES CONFIGURE_DEPENDS
   "${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp")
 list(FILTER BOLYAI_CORE_SOURCES EXCLUDE REGEX "/app/main\\.cpp$")
 add_library(bolyai_core STATIC ${BOLYAI_CORE_SOURCES})
-# Only here, where it is harmless (finite inputs, no ordering of sums to keep), and only for its
-# vector log2f from glibc's libmvec: see render/lane_math.h.
-set_source_files_properties(render/lane_math.cpp PROPERTIES COMPILE_OPTIONS -ffast-math)
 target_include_directories(bolyai_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(bolyai_core PRIVATE -Wall -Wextra)
 target_compile_definitions(bolyai_core PUBLIC GLM_FORCE_XYZW_ONLY)

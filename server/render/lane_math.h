@@ -1,7 +1,6 @@
-// The transcendental functions of shading, for a packet's sixteen lanes at once. Their own
-// translation unit, compiled with -ffast-math: that is what lets GCC call glibc's vector log2f
-// (libmvec) on eight or sixteen lanes at a time, where the renderer's own loops would call it
-// once per lane. The highlight's power is written out as exp2(n log2 x), in loops that vectorise.
+// The transcendental functions of shading, for a packet's sixteen lanes at once: log2 and exp2
+// written out as short series in loops GCC vectorises. glibc's scalar functions would be called
+// once per lane, and its vector powf (libmvec, with -ffast-math) took four times as long.
 #pragma once
 
 namespace bolyai {
@@ -13,7 +12,7 @@ inline constexpr int kMathLanes = 16;
 void highlight_lobes(const float* r_dot_v, const float* exponent, float* lobe);
 
 // The mip level whose texels match a footprint of texels[k] texels of level 0: log2 of it,
-// negative (magnified) below one texel; footprints below 1e-8 texels count as 1e-8.
+// negative (magnified) below one texel; footprints below 1e-8 texels count as 1e-8. Within 1e-6.
 void mip_levels(const float* texels, float* level);
 
 }  // namespace bolyai

@@ -125,6 +125,17 @@ TEST(Shading, HighlightLobesAreThePowersOfTheirCosines) {
     for (int k = 0; k < kMathLanes; ++k) EXPECT_EQ(lobe[k], 0.0f) << negative[k];
 }
 
+TEST(Shading, MipLevelsAreTheLog2OfFootprints) {
+    // Footprints from 1e-9 texels (counted as 1e-8) to a million, against double precision.
+    for (float first = 1e-9f; first < 1e6f; first *= 1.37f) {
+        alignas(64) float texels[kMathLanes], level[kMathLanes];
+        for (int k = 0; k < kMathLanes; ++k) texels[k] = first * (1 + 0.0625f * float(k));
+        mip_levels(texels, level);
+        for (int k = 0; k < kMathLanes; ++k)
+            ASSERT_NEAR(level[k], std::log2(std::max(double(texels[k]), double(1e-8f))), 1e-6) << texels[k];
+    }
+}
+
 TEST(Shading, ShadowRaysAreBlockedBySolidsOnly) {
     Scene scene = floor_scene({distant({0, -1, 0}, 1)});
     scene.objects.push_back({"roof", make_box({-1, 5, -1}, {1, 6, 1}, {}, Facing::Outward, 0), 0});
