@@ -97,12 +97,14 @@ void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width,
             int bx = int(b % blocks_x) * 4, by = int(b / blocks_x) * 4;
             alignas(64) int valid[16];
             RTCRayHit16 packet;
+            alignas(64) float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16];
             for (int i = 0; i < 16; ++i) {
                 int x = bx + i % 4, y = by + i / 4;
                 valid[i] = x < width && y < height ? -1 : 0;
                 glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, width, height, tan_half_fov));
-                set_packet_query(packet, i, origin, d, kLightMask);
+                ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
             }
+            set_packet_queries(packet, ox, oy, oz, dx, dy, dz, kLightMask);
             rtcIntersect16(valid, loaded.world.rays.handle(), &coherent, &packet);
             for (const Light& light : scene.lights) {
                 alignas(64) int shadow_valid[16];

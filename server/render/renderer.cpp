@@ -22,7 +22,8 @@ namespace {
 constexpr int kTileSize = 16;  // pixels; a task of 16 packets per grab of the shared counter
 constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 constexpr int kLanes = kPacketSide * kPacketSide;
-static_assert(kLanes == kMathLanes && kLanes == kAvatarTestLanes && kLanes == TextureSet::kLanes && kLanes == SkyMap::kLanes);
+static_assert(kLanes == kMathLanes && kLanes == kAvatarTestLanes && kLanes == TextureSet::kLanes && kLanes == SkyMap::kLanes &&
+              kLanes == LightPathPacket::kLanes);
 
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const TextureSet& textures, int texture) {
     const auto& tri = mesh.triangles[t];
@@ -73,7 +74,8 @@ void write_srgb(const glm::vec3* sums, int n, int samples, std::uint8_t* out) {
 }  // namespace
 
 
-Renderer::Renderer(const Scene& scene) : scene_(scene), rays_(scene), light_cache_(scene, rays_), sky_(scene.sky) {
+Renderer::Renderer(const Scene& scene)
+    : scene_(scene), rays_(scene), light_cache_(scene, rays_), sky_(scene.sky), path_tables_(scene, rays_) {
     for (const auto& texture : scene.textures) textures_.add(texture.image);
     features_.textures = false;
     features_.specular = false;
@@ -477,9 +479,10 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit16 packet;
     auto intersect_primary = [&] {
-        for (int i = 0; i < kLanes; ++i)
-            // Every lane, valid or not: Embree's AVX2 and SSE kernels read lanes the mask leaves out.
-            set_packet_query(packet, i, frame.origin, {vx[i], vy[i], vz[i]}, kLightMask);
+        alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes];
+        for (int i = 0; i < kLanes; ++i) ox[i] = frame.origin.x, oy[i] = frame.origin.y, oz[i] = frame.origin.z;
+        // Every lane, valid or not: Embree's AVX2 and SSE kernels read lanes the mask leaves out.
+        set_packet_queries(packet, ox, oy, oz, vx, vy, vz, kLightMask);
         rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
     };
     auto hit_distance = [&](int i) {
@@ -501,14 +504,32 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         // Lanes whose light path goes on (rays that meet a portal, a region's boundary or an
         // avatar) follow it in packets of their own; where they end on a solid, they join the
         // others for shading. From an eye inside a warped region, a primary ray that meets a
-        // solid before the boundary needs no path: it is a straight warped segment. Per thread, so that packets allocate none; emplaced,
-        // so that a path is built where it lives rather than copied there.
+        // solid before the boundary needs no path: it is a straight warped segment.
+        // Paths step in the structure-of-arrays packet while they meet solids, the sky and
+        // region boundaries; a lane that meets anything else (or any lane, with avatars about)
+        // goes on as a LightPath. Per thread, so that packets allocate none; emplaced, so that
+        // a path is built where it lives rather than copied there.
+        thread_local LightPathPacket in_packet;
         thread_local std::optional<LightPath> paths[kLanes];
-        std::uint32_t following = 0;
-        auto follow = [&](int i) {
-            paths[i].emplace(scene_, rays_, RayStart{frame.origin, direction(i), frame.eye_region, 1.0f},
-                             frame.max_portal_depth, frame.avatars);
-            following |= 1u << i;
+        in_packet.clear();
+        std::uint32_t following = 0;  // lanes on a LightPath
+        std::uint32_t starting = 0;   // lanes whose paths start in the packet
+        const bool packet_steps = frame.avatars.empty();
+        // The step a LightPath lane takes with the hit just traced for it.
+        auto step = [&](int i) {
+            unsigned geometry = packet.hit.geomID[i];
+            if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i]->skips(geometry, packet.hit.primID[i]))
+                paths[i]->advance_single(coherent);  // met the surface it left: look beyond it, alone
+            else
+                paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
+        };
+        auto take_over = [&](std::uint32_t handed) {
+            for (int i = 0; i < kLanes; ++i) {
+                if (!(handed >> i & 1u)) continue;
+                paths[i].emplace(scene_, rays_, in_packet.state(i), frame.max_portal_depth, frame.avatars);
+                following |= 1u << i;
+                step(i);
+            }
         };
         intersect_primary();
         alignas(64) float t_max[kLanes];
@@ -518,42 +539,61 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         for (int i = 0; i < kLanes; ++i) {
             if (!valid[i]) continue;
             unsigned geometry = packet.hit.geomID[i];
-            float t = t_max[i];
             bool simple = !meets_avatar[i];
             const glm::vec3 unit(vx[i] * per_world[i], vy[i] * per_world[i], vz[i] * per_world[i]);
             if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
                 sky.add(i, unit);
             } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
                 add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
-                                         unit, t * apparent_per_t[i], frame.footprint, frame.cached_shadows);
+                                         unit, t_max[i] * apparent_per_t[i], frame.footprint, frame.cached_shadows);
+            } else if (packet_steps) {
+                starting |= 1u << i;
             } else {
-                follow(i);  // its first segment is the primary ray just traced
-                paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], t);
+                paths[i].emplace(scene_, rays_, RayStart{frame.origin, direction(i), frame.eye_region, 1.0f},
+                                 frame.max_portal_depth, frame.avatars);
+                following |= 1u << i;
+                step(i);  // its first segment is the primary ray just traced
             }
+        }
+        if (starting) {
+            in_packet.start(starting, frame.origin, dx, dy, dz, frame.eye_region, frame.max_portal_depth, path_tables_);
+            take_over(in_packet.advance(packet, path_tables_));
         }
         // Paths that go on (through portals and warped regions) are advanced sixteen at a time;
         // each one's crossings are bounded, so this ends.
-        while (following) {
+        while (true) {
             alignas(64) int active[kLanes];
-            bool any = false;
+            alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], sx[kLanes], sy[kLanes], sz[kLanes];
+            // Lanes neither path needs get a well-formed ray all the same, for Embree's narrower
+            // kernels (above): their primary one.
+            in_packet.segments(frame.origin, dx, dy, dz, ox, oy, oz, sx, sy, sz);
+            std::uint32_t on_paths = 0;
             for (int i = 0; i < kLanes; ++i) {
-                active[i] = (following >> i & 1u) && !paths[i]->done() ? -1 : 0;
-                any = any || active[i];
+                const bool on_path = (following >> i & 1u) && !paths[i]->done();
+                on_paths |= std::uint32_t(on_path) << i;
+                active[i] = on_path || (in_packet.active() >> i & 1u) ? -1 : 0;
+                if (!on_path) continue;
+                const glm::vec3 origin = paths[i]->origin(), velocity = paths[i]->velocity();
+                ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, sx[i] = velocity.x, sy[i] = velocity.y, sz[i] = velocity.z;
             }
-            if (!any) break;
-            for (int i = 0; i < kLanes; ++i)
-                if (active[i])
-                    set_packet_query(packet, i, paths[i]->origin(), paths[i]->velocity(), kLightMask);
-                else  // a well-formed ray all the same, for Embree's narrower kernels (above)
-                    set_packet_query(packet, i, frame.origin, direction(i), kLightMask);
+            if (!on_paths && !in_packet.active()) break;
+            set_packet_queries(packet, ox, oy, oz, sx, sy, sz, kLightMask);
             rtcIntersect16(active, rays_.handle(), &coherent, &packet);
+            for (int i = 0; i < kLanes; ++i)
+                if (on_paths >> i & 1u) step(i);
+            if (in_packet.active()) take_over(in_packet.advance(packet, path_tables_));
+        }
+        if (in_packet.ended()) {
+            LightPathPacket::Ends ends;
+            in_packet.ends(ends);
             for (int i = 0; i < kLanes; ++i) {
-                if (!active[i]) continue;
-                unsigned geometry = packet.hit.geomID[i];
-                if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i]->skips(geometry, packet.hit.primID[i]))
-                    paths[i]->advance_single(coherent);  // met the surface it left: look beyond it, alone
+                if (!(in_packet.ended() >> i & 1u)) continue;
+                const glm::vec3 end_direction(ends.dx[i], ends.dy[i], ends.dz[i]);
+                if (PathEndKind(ends.kind[i]) == PathEndKind::Solid)
+                    add_solid_hit<kTextures>(points, i, ends.geometry[i], ends.primitive[i], ends.u[i], ends.v[i], end_direction,
+                                             ends.apparent_distance[i], frame.footprint, frame.cached_shadows);
                 else
-                    paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
+                    sky.add(i, end_direction);
             }
         }
         for (int i = 0; i < kLanes; ++i) {

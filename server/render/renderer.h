@@ -126,6 +126,7 @@ private:
     RayScene rays_;
     LightVisibilityCache light_cache_;
     SkyMap sky_;
+    LightPathPacket::Tables path_tables_;
     TextureSet textures_;
     // What shading needs of a solid, one lookup away from its Embree geometry id rather than a
     // chain of them through the scene: a hit costs a few hundred instructions, and this saves tens.

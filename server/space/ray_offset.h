@@ -12,17 +12,19 @@
 
 namespace bolyai {
 
-inline glm::vec3 offset_ray_origin(const glm::vec3& p, const glm::vec3& n) {
+// One coordinate of the offset origin: p's, moved along the normal's component n. Written for
+// one coordinate so that loops over many rays vectorise it.
+inline float offset_ray_coordinate(float p, float n) {
     // Constants of the paper: 256 ULPs along the normal; near the origin, where ULPs vanish,
     // a fixed 1/65536 step below |p| < 1/32.
     constexpr float kOrigin = 1.0f / 32.0f, kFloatScale = 1.0f / 65536.0f, kIntScale = 256.0f;
-    glm::vec3 result;
-    for (int i = 0; i < 3; ++i) {
-        auto offset = std::int32_t(kIntScale * n[i]);
-        std::int32_t bits = std::bit_cast<std::int32_t>(p[i]) + (p[i] < 0 ? -offset : offset);
-        result[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : std::bit_cast<float>(bits);
-    }
-    return result;
+    auto offset = std::int32_t(kIntScale * n);
+    std::int32_t bits = std::bit_cast<std::int32_t>(p) + (p < 0 ? -offset : offset);
+    return std::abs(p) < kOrigin ? p + kFloatScale * n : std::bit_cast<float>(bits);
+}
+
+inline glm::vec3 offset_ray_origin(const glm::vec3& p, const glm::vec3& n) {
+    return {offset_ray_coordinate(p.x, n.x), offset_ray_coordinate(p.y, n.y), offset_ray_coordinate(p.z, n.z)};
 }
 
 }  // namespace bolyai

@@ -1,5 +1,5 @@
-// Setting one lane of an Embree 16-wide packet: the renderer and the benchmark's bare loop
-// fill their packets the same way.
+// Filling Embree 16-wide packets: the renderer and the benchmark's bare loop fill theirs the
+// same way.
 #pragma once
 
 #include <limits>
@@ -21,11 +21,24 @@ inline void set_packet_ray(RTCRay16& ray, int lane, const glm::vec3& origin, con
     ray.id[lane] = unsigned(lane);
 }
 
-inline void set_packet_query(RTCRayHit16& packet, int lane, const glm::vec3& origin, const glm::vec3& direction,
-                             unsigned mask) {
-    set_packet_ray(packet.ray, lane, origin, direction, std::numeric_limits<float>::infinity(), mask);
-    packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-    packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+// All sixteen lanes at once from structure-of-arrays origins and directions, in one loop of
+// vector stores: Embree reads the packet in vectors, which lane-by-lane stores make wait.
+inline void set_packet_queries(RTCRayHit16& packet, const float* ox, const float* oy, const float* oz, const float* dx,
+                               const float* dy, const float* dz, unsigned mask) {
+    RTCRay16& ray = packet.ray;
+    #pragma omp simd
+    for (int lane = 0; lane < 16; ++lane) {
+        ray.org_x[lane] = ox[lane], ray.org_y[lane] = oy[lane], ray.org_z[lane] = oz[lane];
+        ray.dir_x[lane] = dx[lane], ray.dir_y[lane] = dy[lane], ray.dir_z[lane] = dz[lane];
+        ray.tnear[lane] = 0;
+        ray.tfar[lane] = std::numeric_limits<float>::infinity();
+        ray.mask[lane] = mask;
+        ray.time[lane] = 0;
+        ray.flags[lane] = 0;
+        ray.id[lane] = unsigned(lane);
+        packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    }
 }
 
 }  // namespace bolyai

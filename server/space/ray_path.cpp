@@ -1,6 +1,8 @@
 #include "space/ray_path.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -14,8 +16,8 @@ namespace {
 // Region boundaries are crossed at most twice per region per straight segment, so a path has
 // at most that many boundary crossings between two portal crossings; beyond it, something is
 // degenerate and the path ends as exhausted rather than looping.
-int boundary_crossing_limit(const Scene& scene, int max_portal_crossings) {
-    return (max_portal_crossings + 1) * (2 * int(scene.regions.size()) + 2);
+int boundary_crossing_limit(int regions, int max_portal_crossings) {
+    return (max_portal_crossings + 1) * (2 * regions + 2);
 }
 
 template <typename T>
@@ -104,9 +106,21 @@ template <typename T>
 BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, const BasicRayStart<T>& start,
                                   int max_portal_crossings, std::span<const Avatar> avatars)
     : scene_(&scene), rays_(&rays), avatars_(avatars), intended_(start.direction), scale_(start.scale), max_portal_crossings_(max_portal_crossings),
-      boundary_limit_(boundary_crossing_limit(scene, max_portal_crossings)) {
+      boundary_limit_(boundary_crossing_limit(int(scene.regions.size()), max_portal_crossings)) {
     from_ = origin_ = start.origin;
     move_into(start.warped_region);
+}
+
+template <typename T>
+BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, const PathState& state, int max_portal_crossings,
+                                  std::span<const Avatar> avatars) requires std::is_same_v<T, float>
+    : BasicLightPath(scene, rays, RayStart{state.origin, state.intended, state.region, 1.0f}, max_portal_crossings, avatars) {
+    from_ = state.from;
+    apparent_ = state.apparent_distance;
+    end_.intended_distance = state.intended_distance;
+    boundary_crossings_ = state.boundary_crossings;
+    skip_geometry_ = state.skip_geometry;
+    skip_primitive_ = state.skip_primitive;
 }
 
 template <typename T>
@@ -222,6 +236,206 @@ BasicPathEnd<T> trace_light_path(const Scene& scene, const RayScene& rays, const
     BasicLightPath<T> path(scene, rays, start, max_portal_crossings, avatars);
     while (!path.done()) path.advance_single(context);
     return path.end();
+}
+
+
+namespace {
+
+// a where mask is all ones, b where it is zero. Bit operations, so that a loop of them stores
+// whole vectors: the masked stores a select becomes stall the next loads of the same lanes.
+template <typename T>
+T pick(int mask, T a, T b) {
+    using Bits = std::conditional_t<std::is_same_v<T, float>, std::int32_t, T>;
+    const auto m = Bits(mask);
+    return std::bit_cast<T>(Bits((std::bit_cast<Bits>(a) & m) | (std::bit_cast<Bits>(b) & ~m)));
+}
+
+// What LightPathPacket::advance does with a lane, by what its segment met.
+enum PacketStep : std::uint8_t { kInactive, kEndInSky, kEndOnSolid, kCrossBoundary, kHandOver };
+
+}  // namespace
+
+LightPathPacket::Tables::Tables(const Scene& scene, const RayScene& rays) {
+    const unsigned geometries = rays.geometry_count();
+    step_.assign(geometries, kHandOver);
+    first_triangle_.assign(geometries, 0);
+    region_.assign(geometries, -1);
+    for (unsigned g = 0; g < geometries; ++g) {
+        const Surface& surface = rays.surface(g);
+        if (surface.kind == SurfaceKind::Object) step_[g] = kEndOnSolid;
+        if (surface.kind != SurfaceKind::Region || !scene.regions[surface.index].affects_rays()) continue;
+        step_[g] = kCrossBoundary;
+        first_triangle_[g] = int(normals_.size() / 3);
+        region_[g] = surface.index;
+        for (std::size_t t = 0; t < surface.mesh->triangles.size(); ++t) {
+            const glm::uvec3& triangle = surface.mesh->triangles[t];
+            for (unsigned corner : {triangle.x, triangle.y, triangle.z})
+                for (int axis = 0; axis < 3; ++axis) corners_.push_back(surface.mesh->positions[corner][axis]);
+            for (int axis = 0; axis < 3; ++axis) normals_.push_back(surface.normals[t][axis]);
+        }
+    }
+    // Lanes that cross nothing read triangle 0 all the same: it must exist.
+    corners_.resize(std::max<std::size_t>(corners_.size(), 9));
+    normals_.resize(std::max<std::size_t>(normals_.size(), 3));
+    regions_ = int(scene.regions.size());
+    warp_factor_.assign(scene.regions.size() + 1, 0);
+    axis_x_.assign(scene.regions.size() + 1, 0), axis_y_ = axis_x_, axis_z_ = axis_x_;
+    for (std::size_t r = 0; r < scene.regions.size(); ++r) {
+        if (!scene.regions[r].affects_rays()) continue;
+        const WarpedRegion& warp = scene.regions[r].warped;
+        // warped_velocity's W r = r + (sigma i (a . r)) a, with its float rounding.
+        warp_factor_[r + 1] = (warp.compressed ? 1.0f : -1.0f) * float(warp.intensity);
+        axis_x_[r + 1] = float(warp.axis.x), axis_y_[r + 1] = float(warp.axis.y), axis_z_[r + 1] = float(warp.axis.z);
+    }
+}
+
+void LightPathPacket::start(std::uint32_t lanes, const glm::vec3& origin, const float* dx, const float* dy, const float* dz,
+                            int warped_region, int max_portal_crossings, const Tables& tables) {
+    const int r = warped_region + 1, limit = boundary_crossing_limit(tables.regions_, max_portal_crossings);
+    const float factor = tables.warp_factor_[r], ax = tables.axis_x_[r], ay = tables.axis_y_[r], az = tables.axis_z_[r];
+    // All lanes in one loop of selects: written lane by lane, the stores would stall advance's
+    // vector loads of the same arrays.
+    alignas(64) int starts[kLanes];
+    for (int k = 0; k < kLanes; ++k) starts[k] = int(lanes >> k & 1u);
+    const float x = origin.x, y = origin.y, z = origin.z;
+    #pragma omp simd
+    for (int k = 0; k < kLanes; ++k) {
+        const int on = -starts[k];
+        const float along = factor * (ax * dx[k] + ay * dy[k] + az * dz[k]);
+        const float wx = dx[k] + along * ax, wy = dy[k] + along * ay, wz = dz[k] + along * az;
+        fx_[k] = pick(on, x, fx_[k]), fy_[k] = pick(on, y, fy_[k]), fz_[k] = pick(on, z, fz_[k]);
+        ox_[k] = pick(on, x, ox_[k]), oy_[k] = pick(on, y, oy_[k]), oz_[k] = pick(on, z, oz_[k]);
+        ix_[k] = pick(on, dx[k], ix_[k]), iy_[k] = pick(on, dy[k], iy_[k]), iz_[k] = pick(on, dz[k], iz_[k]);
+        vx_[k] = pick(on, wx, vx_[k]), vy_[k] = pick(on, wy, vy_[k]), vz_[k] = pick(on, wz, vz_[k]);
+        per_world_[k] = pick(on, 1 / std::sqrt(wx * wx + wy * wy + wz * wz), per_world_[k]);
+        apparent_[k] = pick(on, 0.0f, apparent_[k]), intended_distance_[k] = pick(on, 0.0f, intended_distance_[k]);
+        region_[k] = pick(on, warped_region, region_[k]);
+        boundary_crossings_[k] = pick(on, 0, boundary_crossings_[k]);
+        boundary_limit_[k] = pick(on, limit, boundary_limit_[k]);
+        skip_geometry_[k] = pick(on, RTC_INVALID_GEOMETRY_ID, skip_geometry_[k]);
+    }
+    active_ |= lanes;
+    ended_ &= ~lanes;
+}
+
+std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& tables) {
+    alignas(64) int step[kLanes];
+    std::uint32_t handed = 0, ending = 0;
+    for (int k = 0; k < kLanes; ++k) {
+        const unsigned geometry = hits.hit.geomID[k];
+        if (!(active_ >> k & 1u))
+            step[k] = kInactive;
+        else if (geometry == RTC_INVALID_GEOMETRY_ID)
+            step[k] = kEndInSky;
+        else if (geometry == skip_geometry_[k] && hits.hit.primID[k] == skip_primitive_[k])
+            step[k] = kHandOver;  // met the surface it left: LightPath looks beyond it
+        else if (tables.step_[geometry] == kCrossBoundary && boundary_crossings_[k] >= boundary_limit_[k])
+            step[k] = kHandOver;  // LightPath ends it as exhausted
+        else
+            step[k] = tables.step_[geometry];
+        if (step[k] == kHandOver) handed |= 1u << k;
+        if (step[k] == kEndInSky || step[k] == kEndOnSolid) ending |= 1u << k;
+    }
+    const float* corners = tables.corners_.data();
+    const float* normals = tables.normals_.data();
+    const int* first_triangle = tables.first_triangle_.data();
+    const int* bounded_region = tables.region_.data();
+    const float *factor = tables.warp_factor_.data(), *axis_x = tables.axis_x_.data(), *axis_y = tables.axis_y_.data(),
+                *axis_z = tables.axis_z_.data();
+    // Copied: GCC finds no vector type for the elements of Embree's aligned member arrays.
+    alignas(64) unsigned hit_geometry[kLanes], hit_primitive[kLanes];
+    alignas(64) float hit_u[kLanes], hit_v[kLanes], hit_t[kLanes];
+    std::memcpy(hit_geometry, hits.hit.geomID, sizeof hit_geometry);
+    std::memcpy(hit_primitive, hits.hit.primID, sizeof hit_primitive);
+    std::memcpy(hit_u, hits.hit.u, sizeof hit_u);
+    std::memcpy(hit_v, hits.hit.v, sizeof hit_v);
+    std::memcpy(hit_t, hits.ray.tfar, sizeof hit_t);
+    // LightPath::advance for solids, the sky and boundaries, lane by lane in selects.
+    #pragma omp simd
+    for (int k = 0; k < kLanes; ++k) {
+        const int cross = step[k] == kCrossBoundary, solid = step[k] == kEndOnSolid;
+        // Indices as int, masked rather than selected: GCC then gathers with 32-bit indices.
+        const int geometry = int(hit_geometry[k]) & -cross;
+        const int triangle = (first_triangle[geometry] + int(hit_primitive[k])) & -cross;
+        const float u = hit_u[k], v = hit_v[k], w = 1 - u - v;
+        const int c = 9 * triangle;  // an index, not a pointer: GCC gathers through no selected pointers
+        // Where a boundary is crossed, from its triangle (the next segment starts there); where a
+        // solid is met, along the ray (only the length travelled is wanted of it), measured from
+        // the surface left, as LightPath measures.
+        const float t = hit_t[k];
+        const float px = cross ? w * corners[c] + u * corners[c + 3] + v * corners[c + 6] : ox_[k] + t * vx_[k];
+        const float py = cross ? w * corners[c + 1] + u * corners[c + 4] + v * corners[c + 7] : oy_[k] + t * vy_[k];
+        const float pz = cross ? w * corners[c + 2] + u * corners[c + 5] + v * corners[c + 8] : oz_[k] + t * vz_[k];
+        const float ex = px - fx_[k], ey = py - fy_[k], ez = pz - fz_[k];
+        const float world = std::sqrt(ex * ex + ey * ey + ez * ez);
+        const float intended = world * per_world_[k];
+        apparent_[k] += cross | solid ? std::min(world, intended) : 0.0f;
+        intended_distance_[k] += cross | solid ? intended : 0.0f;
+
+        // Entering when moving against the boundary's outward normal; then the region's velocity.
+        const float nx = normals[3 * triangle], ny = normals[3 * triangle + 1], nz = normals[3 * triangle + 2];
+        const int entering = nx * vx_[k] + ny * vy_[k] + nz * vz_[k] < 0;
+        const int boundary_of = bounded_region[geometry];
+        // Entering the boundary's region, or leaving it for none; in masks (-1: all bits), which
+        // GCC turns into 32-bit gather indices where selects would become 64-bit ones.
+        const int left = region_[k] | -int(region_[k] == boundary_of);
+        const int crossed = (boundary_of & -entering) | (left & ~-entering);
+        const int region = (crossed & -cross) | (region_[k] & ~-cross);
+        const int r = region + 1;
+        const float along = factor[r] * (axis_x[r] * ix_[k] + axis_y[r] * iy_[k] + axis_z[r] * iz_[k]);
+        const float wx = ix_[k] + along * axis_x[r], wy = iy_[k] + along * axis_y[r], wz = iz_[k] + along * axis_z[r];
+        const float speed = std::sqrt(wx * wx + wy * wy + wz * wz);
+        // Off the boundary on the side the path goes on to.
+        const float side = nx * wx + ny * wy + nz * wz >= 0 ? 1.0f : -1.0f;
+        const float qx = offset_ray_coordinate(px, side * nx), qy = offset_ray_coordinate(py, side * ny),
+                    qz = offset_ray_coordinate(pz, side * nz);
+        region_[k] = region;
+        const int moved = -cross;
+        vx_[k] = pick(moved, wx, vx_[k]), vy_[k] = pick(moved, wy, vy_[k]), vz_[k] = pick(moved, wz, vz_[k]);
+        per_world_[k] = pick(moved, 1 / speed, per_world_[k]);
+        fx_[k] = pick(moved, px, fx_[k]), fy_[k] = pick(moved, py, fy_[k]), fz_[k] = pick(moved, pz, fz_[k]);
+        ox_[k] = pick(moved, qx, ox_[k]), oy_[k] = pick(moved, qy, oy_[k]), oz_[k] = pick(moved, qz, oz_[k]);
+        skip_geometry_[k] = pick(moved, hit_geometry[k], skip_geometry_[k]);
+        skip_primitive_[k] = pick(moved, hit_primitive[k], skip_primitive_[k]);
+        boundary_crossings_[k] += cross;
+        // Lanes that ended before keep their ends.
+        const int ends = -(solid | int(step[k] == kEndInSky));
+        end_kind_[k] = pick(ends, int(solid ? PathEndKind::Solid : PathEndKind::Sky), end_kind_[k]);
+        end_geometry_[k] = pick(ends, hit_geometry[k], end_geometry_[k]);
+        end_primitive_[k] = pick(ends, hit_primitive[k], end_primitive_[k]);
+        end_u_[k] = pick(ends, u, end_u_[k]), end_v_[k] = pick(ends, v, end_v_[k]);
+    }
+    active_ &= ~(handed | ending);
+    ended_ |= ending;
+    return handed;
+}
+
+PathState LightPathPacket::state(int k) const {
+    return {{fx_[k], fy_[k], fz_[k]}, {ox_[k], oy_[k], oz_[k]}, {ix_[k], iy_[k], iz_[k]}, region_[k], apparent_[k],
+            intended_distance_[k], boundary_crossings_[k], skip_geometry_[k], skip_primitive_[k]};
+}
+
+void LightPathPacket::segments(const glm::vec3& idle_origin, const float* idle_dx, const float* idle_dy, const float* idle_dz,
+                               float* ox, float* oy, float* oz, float* dx, float* dy, float* dz) const {
+    alignas(64) int on[kLanes];
+    for (int k = 0; k < kLanes; ++k) on[k] = -int(active_ >> k & 1u);
+    const float x = idle_origin.x, y = idle_origin.y, z = idle_origin.z;
+    #pragma omp simd
+    for (int k = 0; k < kLanes; ++k) {
+        ox[k] = pick(on[k], ox_[k], x), oy[k] = pick(on[k], oy_[k], y), oz[k] = pick(on[k], oz_[k], z);
+        dx[k] = pick(on[k], vx_[k], idle_dx[k]), dy[k] = pick(on[k], vy_[k], idle_dy[k]), dz[k] = pick(on[k], vz_[k], idle_dz[k]);
+    }
+}
+
+void LightPathPacket::ends(Ends& out) const {
+    #pragma omp simd
+    for (int k = 0; k < kLanes; ++k) {
+        out.kind[k] = end_kind_[k];
+        out.geometry[k] = end_geometry_[k], out.primitive[k] = end_primitive_[k];
+        out.u[k] = end_u_[k], out.v[k] = end_v_[k];
+        out.dx[k] = vx_[k] * per_world_[k], out.dy[k] = vy_[k] * per_world_[k], out.dz[k] = vz_[k] * per_world_[k];
+        out.apparent_distance[k] = apparent_[k], out.intended_distance[k] = intended_distance_[k];
+    }
 }
 
 template class BasicLightPath<float>;

@@ -4,8 +4,10 @@
 // float for interactive frames, double for references (each segment goes to Embree as a float ray).
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <type_traits>
+#include <vector>
 
 #include <embree3/rtcore.h>
 
@@ -73,6 +75,16 @@ inline constexpr int kAvatarTestLanes = 16;
 void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
                     const float* dz, const float* t_max, int* meets);
 
+// Where a path stands between two segments, as LightPathPacket hands a lane over to a LightPath.
+struct PathState {
+    glm::vec3 from{0}, origin{0};  // as BasicLightPath's from_ and origin_
+    glm::vec3 intended{0};         // unit
+    int region = -1;
+    float apparent_distance = 0, intended_distance = 0;
+    int boundary_crossings = 0;
+    unsigned skip_geometry = RTC_INVALID_GEOMETRY_ID, skip_primitive = 0;
+};
+
 // One ray's path, step by step, so that many can be advanced together: ask it for its current
 // segment, find the segment's nearest hit (in 16-wide packets or one by one), hand the hit back.
 template <typename T>
@@ -81,6 +93,10 @@ public:
     BasicLightPath() = default;
     BasicLightPath(const Scene& scene, const RayScene& rays, const BasicRayStart<T>& start, int max_portal_crossings,
                    std::span<const Avatar> avatars);
+
+    // Takes on a path another stepper brought this far (no portal crossed yet, at scale 1).
+    BasicLightPath(const Scene& scene, const RayScene& rays, const PathState& state, int max_portal_crossings,
+                   std::span<const Avatar> avatars) requires std::is_same_v<T, float>;
 
     bool done() const { return done_; }
     const BasicPathEnd<T>& end() const { return end_; }
@@ -117,6 +133,79 @@ private:
     bool done_ = false;
 };
 using LightPath = BasicLightPath<float>;
+
+// Sixteen light paths stepped together in structure-of-arrays loops that the compiler
+// vectorises, for the steps most paths take: ending on a solid or in the sky, and crossing the
+// boundary of a warped region. Every other step (a portal, a triangle to look beyond, the
+// boundary crossing limit) is LightPath's: the packet hands the lane over, with its state, and a
+// LightPath takes the step and the rest of the path. No avatars: with avatars, use LightPath.
+class LightPathPacket {
+public:
+    static constexpr int kLanes = 16;
+
+    // What the packet needs of a scene, flattened once, so that each lane's lookups are gathers:
+    // per geometry its kind, and for warped region boundaries their triangles' corners, normals
+    // and region; per region (shifted by one: index 0 is "no region") its warp.
+    class Tables {
+    public:
+        Tables(const Scene& scene, const RayScene& rays);
+
+    private:
+        friend class LightPathPacket;
+        std::vector<std::uint8_t> step_;         // per geometry: what the packet does on meeting it
+        std::vector<int> first_triangle_;        // per geometry, into corners_ and normals_
+        std::vector<int> region_;                // per geometry: the warped region it bounds
+        std::vector<float> corners_, normals_;   // 9 and 3 floats per boundary triangle
+        std::vector<float> warp_factor_, axis_x_, axis_y_, axis_z_;  // per region + 1: sigma * i, a
+        int regions_ = 0;
+    };
+
+    // Starts the paths of the lanes set in `lanes` from origin, lane k's along the unit
+    // direction (dx, dy, dz)[k], in the warped region (-1: none), at scale 1, within the
+    // boundary crossing limit of a LightPath allowed max_portal_crossings. Other lanes keep what
+    // they had; after clear(), they are inactive.
+    void start(std::uint32_t lanes, const glm::vec3& origin, const float* dx, const float* dy, const float* dz,
+               int warped_region, int max_portal_crossings, const Tables& tables);
+    void clear() { active_ = ended_ = 0; }
+
+    // Lanes whose path goes on in the packet, and those whose path has ended in it.
+    std::uint32_t active() const { return active_; }
+    std::uint32_t ended() const { return ended_; }
+    // Every lane's ray for the next segment, as LightPath's origin() and velocity(): the active
+    // lanes' current segments, and for the others the ray from idle_origin along idle_d (one
+    // Embree accepts in the lanes it leaves out).
+    void segments(const glm::vec3& idle_origin, const float* idle_dx, const float* idle_dy, const float* idle_dz, float* ox,
+                  float* oy, float* oz, float* dx, float* dy, float* dz) const;
+
+    // Takes the step of every active lane whose segment's nearest hit is in hits (Embree's
+    // 16-wide result). Returns the lanes handed over: they are no longer active, and state(lane)
+    // is where a LightPath takes them on, with this same hit.
+    std::uint32_t advance(const RTCRayHit16& hits, const Tables& tables);
+    PathState state(int lane) const;
+    // Where the ended lanes' paths end (other lanes': unused), all sixteen copied at once: read
+    // one by one straight from the packet, they would wait on the vector stores that wrote them.
+    struct Ends {
+        alignas(64) int kind[kLanes];  // PathEndKind: Solid or Sky
+        alignas(64) unsigned geometry[kLanes], primitive[kLanes];
+        alignas(64) float u[kLanes], v[kLanes];                     // a solid's hit (its position left out)
+        alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];       // unit direction of travel at the end
+        alignas(64) float apparent_distance[kLanes], intended_distance[kLanes];
+    };
+    void ends(Ends& out) const;
+
+private:
+    std::uint32_t active_ = 0, ended_ = 0;
+    alignas(64) float fx_[kLanes], fy_[kLanes], fz_[kLanes];  // from
+    alignas(64) float ox_[kLanes], oy_[kLanes], oz_[kLanes];  // origin
+    alignas(64) float vx_[kLanes], vy_[kLanes], vz_[kLanes];  // velocity
+    alignas(64) float ix_[kLanes], iy_[kLanes], iz_[kLanes];  // intended
+    alignas(64) float per_world_[kLanes], apparent_[kLanes], intended_distance_[kLanes];
+    alignas(64) int region_[kLanes], boundary_crossings_[kLanes], boundary_limit_[kLanes];
+    alignas(64) unsigned skip_geometry_[kLanes], skip_primitive_[kLanes];
+    alignas(64) int end_kind_[kLanes];
+    alignas(64) unsigned end_geometry_[kLanes], end_primitive_[kLanes];
+    alignas(64) float end_u_[kLanes], end_v_[kLanes];
+};
 
 // T defaults to float and is never deduced, so a braced start is a float one.
 template <typename T = float>

@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 
 #include "scene/load.h"
 #include "scene/mesh.h"
 #include "space/laws.h"
+#include "space/ray_packet.h"
 #include "space/ray_path.h"
 #include "stress.h"
 
@@ -388,6 +390,117 @@ INSTANTIATE_TEST_SUITE_P(Scenes, StressLightPaths,
                              std::replace(stem.begin(), stem.end(), '-', '_');
                              return stem;
                          });
+
+// The packet's steps against LightPath's: sixteen rays at a time from eyes inside and outside
+// the scene's elements, each packet path followed to its end (a LightPath taking over where
+// the packet hands a lane over), against the same ray traced alone.
+class PacketPaths : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
+    auto loaded = load_scene(kScenes / GetParam());
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    const Scene& scene = loaded.value();
+    RayScene rays(scene);
+    const LightPathPacket::Tables tables(scene, rays);
+    constexpr int kLanes = LightPathPacket::kLanes;
+    const int depth = scene.max_portal_depth;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+
+    // Eyes: random points of the scene's bounds (inside its regions too, where it has some).
+    Bounds bounds = mesh_bounds(scene.objects[0].mesh);
+    for (const auto& object : scene.objects) {
+        Bounds b = mesh_bounds(object.mesh);
+        bounds.min = glm::min(bounds.min, b.min), bounds.max = glm::max(bounds.max, b.max);
+    }
+    const float coordinate_ulp = std::max(glm::length(bounds.min), glm::length(bounds.max)) * std::numeric_limits<float>::epsilon();
+    std::vector<Bounds> eye_boxes{bounds};
+    for (const Region& region : scene.regions)
+        if (region.affects_rays()) eye_boxes.push_back(mesh_bounds(region.mesh));
+    std::mt19937 random(12);
+    std::uniform_real_distribution<float> unit(0, 1), sym(-1, 1);
+    int compared = 0, handed_over = 0, crossed = 0, differing = 0;
+    for (int packet_index = 0; packet_index < 400; ++packet_index) {
+        const Bounds& box = eye_boxes[packet_index % eye_boxes.size()];
+        const glm::vec3 eye = box.min + glm::vec3(unit(random), unit(random), unit(random)) * (box.max - box.min);
+        const int region = warped_region_at(scene, eye);
+        alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
+        for (int k = 0; k < kLanes; ++k) {
+            glm::vec3 d = glm::normalize(glm::vec3(sym(random), sym(random), sym(random)) + glm::vec3(0, 0, -0.5f));
+            dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
+        }
+        LightPathPacket packet;
+        packet.clear();
+        packet.start(0xffffu, eye, dx, dy, dz, region, depth, tables);
+        std::optional<PathEnd> ends[kLanes];
+        while (packet.active()) {
+            alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], vx[kLanes], vy[kLanes], vz[kLanes];
+            packet.segments(eye, dx, dy, dz, ox, oy, oz, vx, vy, vz);
+            alignas(64) int active[kLanes];
+            for (int k = 0; k < kLanes; ++k) active[k] = packet.active() >> k & 1u ? -1 : 0;
+            RTCRayHit16 hits;
+            set_packet_queries(hits, ox, oy, oz, vx, vy, vz, kLightMask);
+            rtcIntersect16(active, rays.handle(), &context, &hits);
+            for (int k = 0; k < kLanes; ++k)
+                if (active[k] && hits.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&
+                    rays.surface(hits.hit.geomID[k]).kind == SurfaceKind::Region)
+                    ++crossed;
+            const std::uint32_t handed = packet.advance(hits, tables);
+            for (int k = 0; k < kLanes; ++k) {
+                if (!(handed >> k & 1u)) continue;
+                ++handed_over;
+                LightPath path(scene, rays, packet.state(k), depth, {});
+                const unsigned geometry = hits.hit.geomID[k];
+                if (geometry != RTC_INVALID_GEOMETRY_ID && path.skips(geometry, hits.hit.primID[k]))
+                    path.advance_single(context);
+                else
+                    path.advance(geometry, hits.hit.primID[k], hits.hit.u[k], hits.hit.v[k], hits.ray.tfar[k]);
+                while (!path.done()) path.advance_single(context);
+                ends[k] = path.end();
+            }
+        }
+        LightPathPacket::Ends packet_ends;
+        packet.ends(packet_ends);
+        for (int k = 0; k < kLanes; ++k) {
+            if (!ends[k]) {
+                ASSERT_TRUE(packet.ended() >> k & 1u) << "lane " << k << " neither ended nor was handed over";
+                PathEnd end;
+                end.kind = PathEndKind(packet_ends.kind[k]);
+                end.geometry = end.kind == PathEndKind::Solid ? packet_ends.geometry[k] : RTC_INVALID_GEOMETRY_ID;
+                end.primitive = end.kind == PathEndKind::Solid ? packet_ends.primitive[k] : 0;
+                end.direction = {packet_ends.dx[k], packet_ends.dy[k], packet_ends.dz[k]};
+                end.apparent_distance = packet_ends.apparent_distance[k];
+                end.intended_distance = packet_ends.intended_distance[k];
+                ends[k] = end;
+            }
+            const glm::vec3 d(dx[k], dy[k], dz[k]);
+            const PathEnd alone = trace_light_path(scene, rays, {eye, d, region, 1}, depth, context);
+            ++compared;
+            // Embree's one-ray and sixteen-ray kernels may round a hit on an edge either way.
+            if (ends[k]->kind != alone.kind || ends[k]->geometry != alone.geometry) {
+                ++differing;
+                continue;
+            }
+            SCOPED_TRACE(std::string(GetParam()) + " lane " + std::to_string(k));
+            EXPECT_LT(glm::length(ends[k]->direction - alone.direction), 1e-5f);
+            // A solid's last point comes from Embree's t, not from its triangle: the two agree to a
+            // few ULPs of the scene's coordinates, and the lengths to float rounding.
+            const float tolerance = 1e-5f * alone.intended_distance + 16 * coordinate_ulp;
+            EXPECT_NEAR(ends[k]->apparent_distance * ends[k]->scale, alone.apparent_distance * alone.scale, tolerance);
+            EXPECT_NEAR(ends[k]->intended_distance, alone.intended_distance, tolerance);
+            EXPECT_EQ(ends[k]->portal_crossings, alone.portal_crossings);
+        }
+    }
+    std::printf("[ packet ] %s: %d paths, %d boundary crossings in the packet, %d handed over, %d ends differ\n", GetParam(),
+                compared, crossed, handed_over, differing);
+    EXPECT_LE(differing, compared / 1000);
+    EXPECT_GT(compared, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, PacketPaths,
+                         ::testing::Values("thesis/3-infinite-tunnel.json", "thesis/4-compressed-tunnel.json",
+                                           "thesis/5-expanded-tunnel.json", "thesis/8-rotating-tunnel-2.json",
+                                           "showcase/small-door-giant-room.json"));
 
 }  // namespace
 }  // namespace bolyai
