@@ -450,12 +450,11 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     // 1/|velocity| and apparent_per_t the apparent distance per unit of t (LightPath's cover).
     alignas(64) float vx[kLanes], vy[kLanes], vz[kLanes], per_world[kLanes], apparent_per_t[kLanes];
     if (kElements && frame.eye_region >= 0) {
-        const WarpedRegion& warp = scene_.regions[frame.eye_region].warped;
+        const Warp<float> warp(scene_.regions[frame.eye_region].warped);
         #pragma omp simd
         for (int i = 0; i < kLanes; ++i) {
-            glm::vec3 velocity = warped_velocity(warp, direction(i));
-            vx[i] = velocity.x, vy[i] = velocity.y, vz[i] = velocity.z;
-            float speed = std::sqrt(velocity.x * velocity.x + velocity.y * velocity.y + velocity.z * velocity.z);
+            warp.apply(dx[i], dy[i], dz[i], vx[i], vy[i], vz[i]);
+            float speed = std::sqrt(vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]);
             per_world[i] = 1 / speed;
             apparent_per_t[i] = std::min(speed, 1.0f);
         }

@@ -31,11 +31,28 @@ inline double portal_scale(const Similarity& m, double s) { return m.scale * s; 
 
 // Warped region (3.2): inside, a state with intended direction r moves along W r per unit of
 // intended distance, W = I + sigma*i*a*a^T. Leaving, it resumes r.
+// The region's constants in T, worked out once, so that loops over many rays stay in T.
+template <typename T>
+struct Warp {
+    T factor;  // sigma * i
+    Vec3<T> axis;
+    explicit Warp(const WarpedRegion& w) : factor((w.compressed ? T(1) : T(-1)) * T(w.intensity)), axis(w.axis) {}
+    // On components, which GCC vectorises in loops over rays where it would keep vectors in
+    // memory; the static form for a warp whose constants a loop gathers lane by lane.
+    static void apply(T factor, T ax, T ay, T az, T x, T y, T z, T& wx, T& wy, T& wz) {
+        const T along = factor * (ax * x + ay * y + az * z);
+        wx = x + along * ax, wy = y + along * ay, wz = z + along * az;
+    }
+    void apply(T x, T y, T z, T& wx, T& wy, T& wz) const { apply(factor, axis.x, axis.y, axis.z, x, y, z, wx, wy, wz); }
+    Vec3<T> operator()(const Vec3<T>& r) const {
+        Vec3<T> w;
+        apply(r.x, r.y, r.z, w.x, w.y, w.z);
+        return w;
+    }
+};
 template <typename T>
 Vec3<T> warped_velocity(const WarpedRegion& w, const Vec3<T>& r) {
-    T sigma = w.compressed ? T(1) : T(-1);
-    Vec3<T> a(w.axis);
-    return r + (sigma * T(w.intensity) * glm::dot(a, r)) * a;
+    return Warp<T>(w)(r);
 }
 
 // Scaling region (3.3): moving by axial distance d = a.displacement multiplies the scale by

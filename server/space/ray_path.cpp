@@ -282,10 +282,9 @@ LightPathPacket::Tables::Tables(const Scene& scene, const RayScene& rays) {
     axis_x_.assign(scene.regions.size() + 1, 0), axis_y_ = axis_x_, axis_z_ = axis_x_;
     for (std::size_t r = 0; r < scene.regions.size(); ++r) {
         if (!scene.regions[r].affects_rays()) continue;
-        const WarpedRegion& warp = scene.regions[r].warped;
-        // warped_velocity's W r = r + (sigma i (a . r)) a, with its float rounding.
-        warp_factor_[r + 1] = (warp.compressed ? 1.0f : -1.0f) * float(warp.intensity);
-        axis_x_[r + 1] = float(warp.axis.x), axis_y_[r + 1] = float(warp.axis.y), axis_z_[r + 1] = float(warp.axis.z);
+        const Warp<float> warp(scene.regions[r].warped);
+        warp_factor_[r + 1] = warp.factor;
+        axis_x_[r + 1] = warp.axis.x, axis_y_[r + 1] = warp.axis.y, axis_z_[r + 1] = warp.axis.z;
     }
 }
 
@@ -301,8 +300,8 @@ void LightPathPacket::start(std::uint32_t lanes, const glm::vec3& origin, const 
     #pragma omp simd
     for (int k = 0; k < kLanes; ++k) {
         const int on = -starts[k];
-        const float along = factor * (ax * dx[k] + ay * dy[k] + az * dz[k]);
-        const float wx = dx[k] + along * ax, wy = dy[k] + along * ay, wz = dz[k] + along * az;
+        float wx, wy, wz;
+        Warp<float>::apply(factor, ax, ay, az, dx[k], dy[k], dz[k], wx, wy, wz);
         fx_[k] = pick(on, x, fx_[k]), fy_[k] = pick(on, y, fy_[k]), fz_[k] = pick(on, z, fz_[k]);
         ox_[k] = pick(on, x, ox_[k]), oy_[k] = pick(on, y, oy_[k]), oz_[k] = pick(on, z, oz_[k]);
         ix_[k] = pick(on, dx[k], ix_[k]), iy_[k] = pick(on, dy[k], iy_[k]), iz_[k] = pick(on, dz[k], iz_[k]);
@@ -382,8 +381,8 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
         const int crossed = (boundary_of & -entering) | (left & ~-entering);
         const int region = (crossed & -cross) | (region_[k] & ~-cross);
         const int r = region + 1;
-        const float along = factor[r] * (axis_x[r] * ix_[k] + axis_y[r] * iy_[k] + axis_z[r] * iz_[k]);
-        const float wx = ix_[k] + along * axis_x[r], wy = iy_[k] + along * axis_y[r], wz = iz_[k] + along * axis_z[r];
+        float wx, wy, wz;
+        Warp<float>::apply(factor[r], axis_x[r], axis_y[r], axis_z[r], ix_[k], iy_[k], iz_[k], wx, wy, wz);
         const float speed = std::sqrt(wx * wx + wy * wy + wz * wz);
         // Off the boundary on the side the path goes on to.
         const float side = nx * wx + ny * wy + nz * wz >= 0 ? 1.0f : -1.0f;
