@@ -110,10 +110,15 @@ void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width,
                 alignas(64) int shadow_valid[16];
                 RTCRay16 shadows;
                 for (int i = 0; i < 16; ++i) {
-                    shadow_valid[i] = valid[i] && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? -1 : 0;
-                    glm::vec3 p = glm::vec3(packet.ray.org_x[i], packet.ray.org_y[i], packet.ray.org_z[i]) +
-                                  packet.ray.tfar[i] * glm::vec3(packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]);
-                    glm::vec3 n = glm::normalize(glm::vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]));
+                    const bool hit = valid[i] && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+                    shadow_valid[i] = hit ? -1 : 0;
+                    // Lanes that missed get a well-formed ray from the eye all the same: Embree's
+                    // AVX2 kernels assert on lanes the valid mask leaves out.
+                    glm::vec3 p = origin, n(0, 0, 1);
+                    if (hit) {
+                        p += packet.ray.tfar[i] * glm::vec3(packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]);
+                        n = glm::normalize(glm::vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]));
+                    }
                     glm::vec3 to_light = light.kind == Light::Kind::Distant ? -light.direction : glm::normalize(light.position - p);
                     float distance = light.kind == Light::Kind::Distant ? std::numeric_limits<float>::infinity()
                                                                         : glm::length(light.position - p);

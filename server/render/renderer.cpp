@@ -370,14 +370,27 @@ Renderer::PacketKernel Renderer::kernel_for(const KernelFeatures& f) const {
 bool Renderer::render_into(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                            int first_sample, int samples, std::vector<glm::vec3>& sums, Image8& image,
                            const std::atomic<bool>* abandon) const {
-    if (!accumulate(camera, settings, avatars, first_sample, samples, sums, abandon)) return false;
-    resolve_into(sums, first_sample + samples, settings, image);
-    return true;
+    if (traced_size(settings) != glm::ivec2(settings.width, settings.height)) {
+        if (!accumulate(camera, settings, avatars, first_sample, samples, sums, abandon)) return false;
+        resolve_into(sums, first_sample + samples, settings, image);
+        return true;
+    }
+    // Traced at full size, each tile is written as sRGB as soon as its sums are complete, while
+    // they are still in the core's cache, rather than read back from memory in a pass of its own.
+    image.width = settings.width, image.height = settings.height, image.channels = 3;
+    image.pixels.resize(std::size_t(settings.width) * settings.height * 3);
+    return accumulate_tiles(camera, settings, avatars, first_sample, samples, sums, abandon, &image);
 }
 
 bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                           int first_sample, int samples, std::vector<glm::vec3>& sums,
                           const std::atomic<bool>* abandon) const {
+    return accumulate_tiles(camera, settings, avatars, first_sample, samples, sums, abandon, nullptr);
+}
+
+bool Renderer::accumulate_tiles(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                                int first_sample, int samples, std::vector<glm::vec3>& sums,
+                                const std::atomic<bool>* abandon, Image8* resolved) const {
     const glm::ivec2 size = traced_size(settings);
     const int width = size.x, height = size.y;
     Frame frame;
@@ -419,6 +432,11 @@ bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, 
         for (int by = y0; by < y1; by += kPacketSide)
             for (int bx = x0; bx < x1; bx += kPacketSide)
                 for (int k = 0; k < samples; ++k) (this->*kernel)(sample_frames[k], bx, by, first_sample + k, sums);
+        if (!resolved) return;
+        for (int y = y0; y < y1; ++y) {
+            const std::size_t row = std::size_t(y) * width + x0;
+            write_srgb(&sums[row], x1 - x0, first_sample + samples, &resolved->pixels[row * 3]);
+        }
     });
     return !(abandon && abandon->load());
 }

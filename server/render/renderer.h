@@ -103,6 +103,11 @@ private:
         bool cached_shadows;
         std::span<const Avatar> avatars;
     };
+    // accumulate, and with resolved (an image of traced_size(settings)) each tile written to it
+    // as sRGB as soon as it is traced.
+    bool accumulate_tiles(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+                          int first_sample, int samples, std::vector<glm::vec3>& sums, const std::atomic<bool>* abandon,
+                          Image8* resolved) const;
     template <bool kTextures, bool kSpecular, bool kElements>
     void trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const;
     using PacketKernel = void (Renderer::*)(const Frame&, int, int, int, std::vector<glm::vec3>&) const;
