@@ -8,4 +8,6 @@ target_compile_definitions(bolyai_unit_tests PRIVATE
 target_link_libraries(bolyai_unit_tests PRIVATE bolyai_core GTest::gtest GTest::gtest_main)
 add_dependencies(bolyai_unit_tests bolyai)
 include(GoogleTest)
-gtest_discover_tests(bolyai_unit_tests WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" DISCOVERY_TIMEOUT 60)
+# A test that hangs (a ray asked the same question forever once) fails in minutes, not in
+# ctest's default of 25; the slowest take under a minute on two cores.
+gtest_discover_tests(bolyai_unit_tests WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

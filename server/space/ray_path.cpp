@@ -215,7 +215,9 @@ void BasicLightPath<T>::advance_single(RTCIntersectContext& context) {
     float tnear = 0;
     const glm::vec3 origin = this->origin(), velocity = this->velocity();
     // Ignore the one triangle the segment starts on: a straight ray cannot meet the plane it
-    // leaves again, so any such hit is rounding.
+    // leaves again, so any such hit is rounding. Embree tests t against tnear before its last
+    // rounding, so such a hit may come back a hair before tnear: each try starts past the
+    // larger of the two, or it could ask the same question forever (it did, with AVX2 kernels).
     do {
         query = {};
         query.ray.org_x = origin.x, query.ray.org_y = origin.y, query.ray.org_z = origin.z;
@@ -225,7 +227,7 @@ void BasicLightPath<T>::advance_single(RTCIntersectContext& context) {
         query.ray.mask = kLightMask;
         query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(rays_->handle(), &context, &query);
-        tnear = std::nextafter(query.ray.tfar, std::numeric_limits<float>::infinity());
+        tnear = std::nextafter(std::max(query.ray.tfar, tnear), std::numeric_limits<float>::infinity());
     } while (query.hit.geomID != RTC_INVALID_GEOMETRY_ID && skips(query.hit.geomID, query.hit.primID));
     advance(query.hit.geomID, query.hit.primID, query.hit.u, query.hit.v, query.ray.tfar);
 }

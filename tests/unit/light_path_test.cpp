@@ -391,6 +391,35 @@ INSTANTIATE_TEST_SUITE_P(Scenes, StressLightPaths,
                              return stem;
                          });
 
+// Out of the bigger-inside house's door, the exit point rounds to a ULP of the entry's z = -600,
+// more than the offset that moves it off the exit near z = 0: the path starts a hair in front
+// of the twin door and meets it at once, a hit skipped as rounding. Embree compares t with tnear
+// before its last rounding, so it may hand the same hit back a hair before the tnear asked for;
+// asking again from there never ended with Embree's AVX2 kernels (this ray, from make bench).
+TEST(LightPath, SkippingTheSurfaceLeftEndsWhereEmbreeRoundsTheHitBeforeTnear) {
+    setenv("BOLYAI_EMBREE_CONFIG", "max_isa=avx2", 1);  // the kernels it hung with, before the device exists
+    auto loaded = load_scene(kScenes / "showcase/bigger-inside.json");
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    const Scene& scene = loaded.value();
+    RayScene rays(scene);
+    ASSERT_GE(scene.portals[0].twin, 0);
+    PathState state;
+    state.origin = {9995.0f, -48.3332977f, 4.57763672e-05f};
+    state.from = {9995.0f, -48.3332977f, 6.10351562e-05f};
+    state.intended = glm::normalize(glm::vec3(-0.0049941428f, -0.0482763276f, -0.998821557f));
+    state.skip_geometry = rays.portal_geometry(scene.portals[0].twin);
+    state.skip_primitive = 1;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    LightPath path(scene, rays, state, scene.max_portal_depth, {});
+    for (int step = 0; step < 16 && !path.done(); ++step) path.advance_single(context);
+    ASSERT_TRUE(path.done());
+    // On into the hall, through its stretched back half, down to the floor.
+    EXPECT_EQ(path.end().kind, PathEnd::Kind::Solid);
+    EXPECT_NEAR(path.end().position.y, -200, 1e-2);
+    EXPECT_LT(path.end().position.z, -1000);
+}
+
 // The packet's steps against LightPath's: sixteen rays at a time from eyes inside and outside
 // the scene's elements, each packet path followed to its end (a LightPath taking over where
 // the packet hands a lane over), against the same ray traced alone.
