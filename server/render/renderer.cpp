@@ -19,7 +19,6 @@
 namespace bolyai {
 namespace {
 
-constexpr int kTileSize = 16;  // pixels; a task of 16 packets per grab of the shared counter
 constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 constexpr int kLanes = kPacketSide * kPacketSide;
 static_assert(kLanes == kMathLanes && kLanes == kAvatarTestLanes && kLanes == TextureSet::kLanes && kLanes == SkyMap::kLanes &&
@@ -61,7 +60,7 @@ void write_srgb(const glm::vec3* sums, int n, int samples, std::uint8_t* out) {
     const float scale = 1.0f / float(std::max(1, samples));
     const float* linear = &sums[0].x;
     const std::uint8_t* table = linear_to_srgb8_table().data();
-    constexpr int kBatch = 3 * kTileSize;
+    constexpr int kBatch = 48;  // values per vector loop: a few registers' worth, on the stack
     alignas(64) int index[kBatch];
     for (int first = 0; first < 3 * n; first += kBatch) {
         const int count = std::min(kBatch, 3 * n - first);
@@ -416,7 +415,6 @@ bool Renderer::accumulate_tiles(const Camera& camera, const RenderSettings& sett
     }
     const PacketKernel kernel = kernel_for(features);
 
-    const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
     sums.resize(std::size_t(width) * height);
     // Sample s of a pixel filters textures over 1/(s+1) of its area: n samples spread evenly
     // cover the pixel in cells of about that size, so the average of many samples converges to
@@ -425,17 +423,20 @@ bool Renderer::accumulate_tiles(const Camera& camera, const RenderSettings& sett
     std::vector<Frame>& sample_frames = frames_of_this_thread;
     sample_frames.assign(std::size_t(std::max(0, samples)), frame);
     for (int k = 0; k < samples; ++k) sample_frames[k].footprint = frame.footprint / std::sqrt(float(first_sample + k + 1));
-    ThreadPool::shared().parallel_for(std::size_t(tiles_x) * tiles_y, [&](std::size_t tile, unsigned) {
+    // A task is a strip of packets across the image. Its rows of pixels are whole, so that
+    // writing them as sRGB shares no cache line with the other thread's strips but at the ends:
+    // square tiles' rows of 48 bytes did, and the two cores passing those lines back and forth
+    // cost more than the pass it saves (1.11 of the render time, scene 1).
+    const int strips = (height + kPacketSide - 1) / kPacketSide;
+    ThreadPool::shared().parallel_for(std::size_t(strips), [&](std::size_t strip, unsigned) {
         if (abandon && abandon->load(std::memory_order_relaxed)) return;
-        int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
-        const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
-        for (int by = y0; by < y1; by += kPacketSide)
-            for (int bx = x0; bx < x1; bx += kPacketSide)
-                for (int k = 0; k < samples; ++k) (this->*kernel)(sample_frames[k], bx, by, first_sample + k, sums);
+        const int y0 = int(strip) * kPacketSide, y1 = std::min(y0 + kPacketSide, height);
+        for (int bx = 0; bx < width; bx += kPacketSide)
+            for (int k = 0; k < samples; ++k) (this->*kernel)(sample_frames[k], bx, y0, first_sample + k, sums);
         if (!resolved) return;
         for (int y = y0; y < y1; ++y) {
-            const std::size_t row = std::size_t(y) * width + x0;
-            write_srgb(&sums[row], x1 - x0, first_sample + samples, &resolved->pixels[row * 3]);
+            const std::size_t row = std::size_t(y) * width;
+            write_srgb(&sums[row], width, first_sample + samples, &resolved->pixels[row * 3]);
         }
     });
     return !(abandon && abandon->load());
