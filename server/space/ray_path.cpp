@@ -351,60 +351,76 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
     std::memcpy(hit_u, hits.hit.u, sizeof hit_u);
     std::memcpy(hit_v, hits.hit.v, sizeof hit_v);
     std::memcpy(hit_t, hits.ray.tfar, sizeof hit_t);
-    // LightPath::advance for solids, the sky and boundaries, lane by lane in selects.
-    #pragma omp simd
-    for (int k = 0; k < kLanes; ++k) {
-        const int cross = step[k] == kCrossBoundary, solid = step[k] == kEndOnSolid;
-        // Indices as int, masked rather than selected: GCC then gathers with 32-bit indices.
-        const int geometry = int(hit_geometry[k]) & -cross;
-        const int triangle = (first_triangle[geometry] + int(hit_primitive[k])) & -cross;
-        const float u = hit_u[k], v = hit_v[k], w = 1 - u - v;
-        const int c = 9 * triangle;  // an index, not a pointer: GCC gathers through no selected pointers
-        // Where a boundary is crossed, from its triangle (the next segment starts there); where a
-        // solid is met, along the ray (only the length travelled is wanted of it), measured from
-        // the surface left, as LightPath measures.
-        const float t = hit_t[k];
-        const float px = cross ? w * corners[c] + u * corners[c + 3] + v * corners[c + 6] : ox_[k] + t * vx_[k];
-        const float py = cross ? w * corners[c + 1] + u * corners[c + 4] + v * corners[c + 7] : oy_[k] + t * vy_[k];
-        const float pz = cross ? w * corners[c + 2] + u * corners[c + 5] + v * corners[c + 8] : oz_[k] + t * vz_[k];
-        const float ex = px - fx_[k], ey = py - fy_[k], ez = pz - fz_[k];
-        const float world = std::sqrt(ex * ex + ey * ey + ez * ez);
-        const float intended = world * per_world_[k];
-        apparent_[k] += cross | solid ? std::min(world, intended) : 0.0f;
-        intended_distance_[k] += cross | solid ? intended : 0.0f;
+    // LightPath::advance for boundaries and for ends, lane by lane in selects, each loop run
+    // only when some lane takes its step: most steps cross no boundary, or end no path.
+    std::uint32_t crossing = 0;
+    for (int k = 0; k < kLanes; ++k) crossing |= std::uint32_t(step[k] == kCrossBoundary) << k;
+    if (crossing) {
+        #pragma omp simd
+        for (int k = 0; k < kLanes; ++k) {
+            const int cross = step[k] == kCrossBoundary;
+            // Indices as int, masked rather than selected: GCC then gathers with 32-bit indices.
+            const int geometry = int(hit_geometry[k]) & -cross;
+            const int triangle = (first_triangle[geometry] + int(hit_primitive[k])) & -cross;
+            const float u = hit_u[k], v = hit_v[k], w = 1 - u - v;
+            const int c = 9 * triangle;  // an index, not a pointer: GCC gathers through no selected pointers
+            // From the boundary's triangle (the next segment starts there), measured from the
+            // surface left, as LightPath measures.
+            const float px = w * corners[c] + u * corners[c + 3] + v * corners[c + 6];
+            const float py = w * corners[c + 1] + u * corners[c + 4] + v * corners[c + 7];
+            const float pz = w * corners[c + 2] + u * corners[c + 5] + v * corners[c + 8];
+            const float ex = px - fx_[k], ey = py - fy_[k], ez = pz - fz_[k];
+            const float world = std::sqrt(ex * ex + ey * ey + ez * ez);
+            const float intended = world * per_world_[k];
+            apparent_[k] += cross ? std::min(world, intended) : 0.0f;
+            intended_distance_[k] += cross ? intended : 0.0f;
 
-        // Entering when moving against the boundary's outward normal; then the region's velocity.
-        const float nx = normals[3 * triangle], ny = normals[3 * triangle + 1], nz = normals[3 * triangle + 2];
-        const int entering = nx * vx_[k] + ny * vy_[k] + nz * vz_[k] < 0;
-        const int boundary_of = bounded_region[geometry];
-        // Entering the boundary's region, or leaving it for none; in masks (-1: all bits), which
-        // GCC turns into 32-bit gather indices where selects would become 64-bit ones.
-        const int left = region_[k] | -int(region_[k] == boundary_of);
-        const int crossed = (boundary_of & -entering) | (left & ~-entering);
-        const int region = (crossed & -cross) | (region_[k] & ~-cross);
-        const int r = region + 1;
-        float wx, wy, wz;
-        Warp<float>::apply(factor[r], axis_x[r], axis_y[r], axis_z[r], ix_[k], iy_[k], iz_[k], wx, wy, wz);
-        const float speed = std::sqrt(wx * wx + wy * wy + wz * wz);
-        // Off the boundary on the side the path goes on to.
-        const float side = nx * wx + ny * wy + nz * wz >= 0 ? 1.0f : -1.0f;
-        const float qx = offset_ray_coordinate(px, side * nx), qy = offset_ray_coordinate(py, side * ny),
-                    qz = offset_ray_coordinate(pz, side * nz);
-        region_[k] = region;
-        const int moved = -cross;
-        vx_[k] = pick(moved, wx, vx_[k]), vy_[k] = pick(moved, wy, vy_[k]), vz_[k] = pick(moved, wz, vz_[k]);
-        per_world_[k] = pick(moved, 1 / speed, per_world_[k]);
-        fx_[k] = pick(moved, px, fx_[k]), fy_[k] = pick(moved, py, fy_[k]), fz_[k] = pick(moved, pz, fz_[k]);
-        ox_[k] = pick(moved, qx, ox_[k]), oy_[k] = pick(moved, qy, oy_[k]), oz_[k] = pick(moved, qz, oz_[k]);
-        skip_geometry_[k] = pick(moved, hit_geometry[k], skip_geometry_[k]);
-        skip_primitive_[k] = pick(moved, hit_primitive[k], skip_primitive_[k]);
-        boundary_crossings_[k] += cross;
-        // Lanes that ended before keep their ends.
-        const int ends = -(solid | int(step[k] == kEndInSky));
-        end_kind_[k] = pick(ends, int(solid ? PathEndKind::Solid : PathEndKind::Sky), end_kind_[k]);
-        end_geometry_[k] = pick(ends, hit_geometry[k], end_geometry_[k]);
-        end_primitive_[k] = pick(ends, hit_primitive[k], end_primitive_[k]);
-        end_u_[k] = pick(ends, u, end_u_[k]), end_v_[k] = pick(ends, v, end_v_[k]);
+            // Entering when moving against the boundary's outward normal; then the region's velocity.
+            const float nx = normals[3 * triangle], ny = normals[3 * triangle + 1], nz = normals[3 * triangle + 2];
+            const int entering = nx * vx_[k] + ny * vy_[k] + nz * vz_[k] < 0;
+            const int boundary_of = bounded_region[geometry];
+            // Entering the boundary's region, or leaving it for none; in masks (-1: all bits), which
+            // GCC turns into 32-bit gather indices where selects would become 64-bit ones.
+            const int left = region_[k] | -int(region_[k] == boundary_of);
+            const int crossed = (boundary_of & -entering) | (left & ~-entering);
+            const int region = (crossed & -cross) | (region_[k] & ~-cross);
+            const int r = region + 1;
+            float wx, wy, wz;
+            Warp<float>::apply(factor[r], axis_x[r], axis_y[r], axis_z[r], ix_[k], iy_[k], iz_[k], wx, wy, wz);
+            const float speed = std::sqrt(wx * wx + wy * wy + wz * wz);
+            // Off the boundary on the side the path goes on to.
+            const float side = nx * wx + ny * wy + nz * wz >= 0 ? 1.0f : -1.0f;
+            const float qx = offset_ray_coordinate(px, side * nx), qy = offset_ray_coordinate(py, side * ny),
+                        qz = offset_ray_coordinate(pz, side * nz);
+            region_[k] = region;
+            const int moved = -cross;
+            vx_[k] = pick(moved, wx, vx_[k]), vy_[k] = pick(moved, wy, vy_[k]), vz_[k] = pick(moved, wz, vz_[k]);
+            per_world_[k] = pick(moved, 1 / speed, per_world_[k]);
+            fx_[k] = pick(moved, px, fx_[k]), fy_[k] = pick(moved, py, fy_[k]), fz_[k] = pick(moved, pz, fz_[k]);
+            ox_[k] = pick(moved, qx, ox_[k]), oy_[k] = pick(moved, qy, oy_[k]), oz_[k] = pick(moved, qz, oz_[k]);
+            skip_geometry_[k] = pick(moved, hit_geometry[k], skip_geometry_[k]);
+            skip_primitive_[k] = pick(moved, hit_primitive[k], skip_primitive_[k]);
+            boundary_crossings_[k] += cross;
+        }
+    }
+    if (ending) {
+        #pragma omp simd
+        for (int k = 0; k < kLanes; ++k) {
+            const int solid = step[k] == kEndOnSolid;
+            // Along the ray (only the length travelled is wanted of it), from the surface left.
+            const float t = hit_t[k];
+            const float ex = ox_[k] + t * vx_[k] - fx_[k], ey = oy_[k] + t * vy_[k] - fy_[k], ez = oz_[k] + t * vz_[k] - fz_[k];
+            const float world = std::sqrt(ex * ex + ey * ey + ez * ez);
+            const float intended = world * per_world_[k];
+            apparent_[k] += solid ? std::min(world, intended) : 0.0f;
+            intended_distance_[k] += solid ? intended : 0.0f;
+            // Lanes that ended before keep their ends.
+            const int ends = -(solid | int(step[k] == kEndInSky));
+            end_kind_[k] = pick(ends, int(solid ? PathEndKind::Solid : PathEndKind::Sky), end_kind_[k]);
+            end_geometry_[k] = pick(ends, hit_geometry[k], end_geometry_[k]);
+            end_primitive_[k] = pick(ends, hit_primitive[k], end_primitive_[k]);
+            end_u_[k] = pick(ends, hit_u[k], end_u_[k]), end_v_[k] = pick(ends, hit_v[k], end_v_[k]);
+        }
     }
     active_ &= ~(handed | ending);
     ended_ |= ending;
