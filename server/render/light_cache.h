@@ -35,18 +35,35 @@ public:
         std::uint8_t visible;    // lights seen by all four corners
         std::uint8_t uncertain;  // lights some corners see and some don't: trace these
     };
-    // At barycentric (u, v) of an object's triangle, on the side its normal faces (back: the
-    // other side). Geometries that are not objects, or an empty cache, are all uncertain.
-    Visibility at(unsigned geometry, unsigned primitive, float u, float v, bool back) const {
-        if (geometry >= grids_.size() || grids_[geometry].empty()) return {0, all_lights_};
+    // The corners of the cell around barycentric (u, v) of an object's triangle, on the side its
+    // normal faces (back: the other side), found without reading them, and fetched towards the
+    // core: a packet locates all its points' cells before it reads any, so that their misses
+    // overlap rather than follow one another. Geometries that are not objects, or an empty
+    // cache, give no cell.
+    struct Cell {
+        const std::uint8_t* row = nullptr;  // the cell's first corner; null: no cell
+        std::uint32_t columns = 0;          // corners per row: the next row's first is row + columns
+    };
+    Cell locate(unsigned geometry, unsigned primitive, float u, float v, bool back) const {
+        if (geometry >= grids_.size() || grids_[geometry].empty()) return {};
         const Grid& grid = grids_[geometry][primitive];
         unsigned i = std::min(unsigned(u * float(grid.cells_u)), grid.cells_u - 1);
         unsigned j = std::min(unsigned(v * float(grid.cells_v)), grid.cells_v - 1);
-        const std::uint8_t* row = &corners_[back][grid.first + std::size_t(j) * (grid.cells_u + 1) + i];
-        const std::uint8_t* next_row = row + grid.cells_u + 1;
+        const Cell cell{&corners_[back][grid.first + std::size_t(j) * (grid.cells_u + 1) + i], grid.cells_u + 1};
+        __builtin_prefetch(cell.row);
+        __builtin_prefetch(cell.row + cell.columns);
+        return cell;
+    }
+    // What the cell's corners say; no cell: every light uncertain.
+    static Visibility read(const Cell& cell) {
+        if (!cell.row) return {0, 0xff};
+        const std::uint8_t *row = cell.row, *next_row = cell.row + cell.columns;
         auto visible = std::uint8_t(row[0] & row[1] & next_row[0] & next_row[1]);
         auto seen_somewhere = std::uint8_t(row[0] | row[1] | next_row[0] | next_row[1]);
         return {visible, std::uint8_t(seen_somewhere & ~visible)};
+    }
+    Visibility at(unsigned geometry, unsigned primitive, float u, float v, bool back) const {
+        return read(locate(geometry, primitive, u, v, back));
     }
 
     float cell_size() const { return cell_size_; }

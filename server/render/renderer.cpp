@@ -120,9 +120,19 @@ struct Renderer::ShadingPoints {
     alignas(64) int texture[kLanes];
     alignas(64) float texture_u[kLanes], texture_v[kLanes], footprint_texels[kLanes];
     alignas(64) float ka[kLanes], kd[kLanes], ks[kLanes], ns[kLanes];
+    // Where each point's word on its shadows is in the light cache (no cell: not cached), read
+    // into visible and uncertain once all the packet's points are added (read_cached_shadows).
+    LightVisibilityCache::Cell cache_cell[kLanes];
     // Lights below LightVisibilityCache::kMaxLights, one bit each: seen for certain, or to be
     // traced. Lights beyond are always traced.
     alignas(64) std::uint8_t visible[kLanes], uncertain[kLanes];
+
+    void read_cached_shadows() {
+        for (int k = 0; k < count; ++k) {
+            const LightVisibilityCache::Visibility cached = LightVisibilityCache::read(cache_cell[k]);
+            visible[k] = cached.visible, uncertain[k] = cached.uncertain;
+        }
+    }
 
     void zero_unused_lanes() {
         for (int k = count; k < kLanes; ++k) {
@@ -171,9 +181,7 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
     points.nx[k] = normal.x, points.ny[k] = normal.y, points.nz[k] = normal.z;
     points.vx[k] = -direction.x, points.vy[k] = -direction.y, points.vz[k] = -direction.z;
     points.ka[k] = material.ka, points.kd[k] = material.kd, points.ks[k] = material.ks, points.ns[k] = material.ns;
-    LightVisibilityCache::Visibility cached{0, 0xff};
-    if (cached_shadows) cached = light_cache_.at(geometry, primitive, u, v, back);
-    points.visible[k] = cached.visible, points.uncertain[k] = cached.uncertain;
+    points.cache_cell[k] = cached_shadows ? light_cache_.locate(geometry, primitive, u, v, back) : LightVisibilityCache::Cell{};
 
     points.albedo_r[k] = material.albedo.x, points.albedo_g[k] = material.albedo.y, points.albedo_b[k] = material.albedo.z;
     points.texture[k] = -1, points.footprint_texels[k] = 0;
@@ -207,12 +215,14 @@ void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& en
     points.vx[k] = -end.direction.x, points.vy[k] = -end.direction.y, points.vz[k] = -end.direction.z;
     points.albedo_r[k] = avatar.colour.x, points.albedo_g[k] = avatar.colour.y, points.albedo_b[k] = avatar.colour.z;
     points.ka[k] = 1, points.kd[k] = 0.9f, points.ks[k] = 0.4f, points.ns[k] = 30;
-    points.visible[k] = 0, points.uncertain[k] = 0xff;  // avatars move: not in the cache
+    points.cache_cell[k] = {};  // avatars move: not in the cache
     points.texture[k] = -1, points.footprint_texels[k] = 0;
 }
 
 template <bool kSpecular>
 void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* colours) const {
+    // Read now, the last moment, for the lines located while the points were added to arrive.
+    points.read_cached_shadows();
     const int n = points.count;
     const bool phong = shading == Shading::Phong;
     alignas(64) float diffuse_r[kLanes] = {}, diffuse_g[kLanes] = {}, diffuse_b[kLanes] = {};
