@@ -21,7 +21,6 @@ glm::vec3 point_at(const TriangleMesh& mesh, const glm::uvec3& triangle, float u
 }  // namespace
 
 LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& rays) {
-    all_lights_ = std::uint8_t((1u << std::min(scene.lights.size(), kMaxLights)) - 1);
     if (scene.lights.size() > kMaxLights) return;
 
     // The grid spans each triangle's edge vectors from its first vertex: a parallelogram, of which

@@ -54,7 +54,8 @@ public:
         __builtin_prefetch(cell.row + cell.columns);
         return cell;
     }
-    // What the cell's corners say; no cell: every light uncertain.
+    // What the cell's corners say; no cell: every light uncertain (bits past the scene's lights
+    // are never asked).
     static Visibility read(const Cell& cell) {
         if (!cell.row) return {0, 0xff};
         const std::uint8_t *row = cell.row, *next_row = cell.row + cell.columns;
@@ -80,7 +81,6 @@ private:
     // sides apart, a lookup reads a byte per corner from half the memory: a surface is mostly
     // seen from one side.
     std::array<std::vector<std::uint8_t>, 2> corners_;
-    std::uint8_t all_lights_ = 0;
     float cell_size_ = 0;
 };
 

@@ -384,20 +384,20 @@ bool Renderer::render_into(const Camera& camera, const RenderSettings& settings,
         resolve_into(sums, first_sample + samples, settings, image);
         return true;
     }
-    // Traced at full size, each tile is written as sRGB as soon as its sums are complete, while
+    // Traced at full size, each strip is written as sRGB as soon as its sums are complete, while
     // they are still in the core's cache, rather than read back from memory in a pass of its own.
     image.width = settings.width, image.height = settings.height, image.channels = 3;
     image.pixels.resize(std::size_t(settings.width) * settings.height * 3);
-    return accumulate_tiles(camera, settings, avatars, first_sample, samples, sums, abandon, &image);
+    return accumulate_strips(camera, settings, avatars, first_sample, samples, sums, abandon, &image);
 }
 
 bool Renderer::accumulate(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                           int first_sample, int samples, std::vector<glm::vec3>& sums,
                           const std::atomic<bool>* abandon) const {
-    return accumulate_tiles(camera, settings, avatars, first_sample, samples, sums, abandon, nullptr);
+    return accumulate_strips(camera, settings, avatars, first_sample, samples, sums, abandon, nullptr);
 }
 
-bool Renderer::accumulate_tiles(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+bool Renderer::accumulate_strips(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                                 int first_sample, int samples, std::vector<glm::vec3>& sums,
                                 const std::atomic<bool>* abandon, Image8* resolved) const {
     const glm::ivec2 size = traced_size(settings);

@@ -103,9 +103,9 @@ private:
         bool cached_shadows;
         std::span<const Avatar> avatars;
     };
-    // accumulate, and with resolved (an image of traced_size(settings)) each tile written to it
-    // as sRGB as soon as it is traced.
-    bool accumulate_tiles(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
+    // accumulate, and with resolved (an image of traced_size(settings)) each strip of packets
+    // written to it as sRGB as soon as it is traced.
+    bool accumulate_strips(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
                           int first_sample, int samples, std::vector<glm::vec3>& sums, const std::atomic<bool>* abandon,
                           Image8* resolved) const;
     template <bool kTextures, bool kSpecular, bool kElements>

@@ -321,7 +321,7 @@ void LightPathPacket::start(std::uint32_t lanes, const glm::vec3& origin, const 
 
 std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& tables) {
     alignas(64) int step[kLanes];
-    std::uint32_t handed = 0, ending = 0;
+    std::uint32_t handed = 0, ending = 0, crossing = 0;
     for (int k = 0; k < kLanes; ++k) {
         const unsigned geometry = hits.hit.geomID[k];
         if (!(active_ >> k & 1u))
@@ -336,6 +336,7 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
             step[k] = tables.step_[geometry];
         if (step[k] == kHandOver) handed |= 1u << k;
         if (step[k] == kEndInSky || step[k] == kEndOnSolid) ending |= 1u << k;
+        if (step[k] == kCrossBoundary) crossing |= 1u << k;
     }
     const float* corners = tables.corners_.data();
     const float* normals = tables.normals_.data();
@@ -353,8 +354,6 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
     std::memcpy(hit_t, hits.ray.tfar, sizeof hit_t);
     // LightPath::advance for boundaries and for ends, lane by lane in selects, each loop run
     // only when some lane takes its step: most steps cross no boundary, or end no path.
-    std::uint32_t crossing = 0;
-    for (int k = 0; k < kLanes; ++k) crossing |= std::uint32_t(step[k] == kCrossBoundary) << k;
     if (crossing) {
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k) {
