@@ -104,21 +104,18 @@ void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width,
                 glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, width, height, tan_half_fov));
                 ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
             }
-            set_packet_queries(packet, ox, oy, oz, dx, dy, dz, kLightMask);
+            set_packet_queries(packet, valid, ox, oy, oz, dx, dy, dz, kLightMask);
             rtcIntersect16(valid, loaded.world.rays.handle(), &coherent, &packet);
+            RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
             for (const Light& light : scene.lights) {
                 alignas(64) int shadow_valid[16];
-                RTCRay16 shadows;
+                empty_packet_rays(shadows);
                 for (int i = 0; i < 16; ++i) {
                     const bool hit = valid[i] && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
                     shadow_valid[i] = hit ? -1 : 0;
-                    // Lanes that missed get a well-formed ray from the eye all the same: Embree's
-                    // AVX2 kernels assert on lanes the valid mask leaves out.
-                    glm::vec3 p = origin, n(0, 0, 1);
-                    if (hit) {
-                        p += packet.ray.tfar[i] * glm::vec3(packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]);
-                        n = glm::normalize(glm::vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]));
-                    }
+                    if (!hit) continue;
+                    glm::vec3 p = origin + packet.ray.tfar[i] * glm::vec3(packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]);
+                    glm::vec3 n = glm::normalize(glm::vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]));
                     glm::vec3 to_light = light.kind == Light::Kind::Distant ? -light.direction : glm::normalize(light.position - p);
                     float distance = light.kind == Light::Kind::Distant ? std::numeric_limits<float>::infinity()
                                                                         : glm::length(light.position - p);

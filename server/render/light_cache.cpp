@@ -84,6 +84,7 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
                 for (std::size_t l = 0; l < scene.lights.size(); ++l) {
                     alignas(64) int valid[kPacketLanes] = {};
                     bool any = false;
+                    empty_packet_rays(shadows);
                     for (unsigned k = 0; k < lanes; ++k) {
                         LightSample sample = sample_light(scene.lights[l], positions[k], normal);
                         if (sample.cosine <= 0) continue;
@@ -101,6 +102,25 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
             }
         }
     });
+}
+
+void LightVisibilityCache::locate_on_triangle(unsigned geometry, unsigned primitive, const float* u, const float* v,
+                                              const int* back, Cell* cells) const {
+    if (geometry >= grids_.size() || grids_[geometry].empty()) {
+        std::fill_n(cells, kPacketLanes, Cell{});
+        return;
+    }
+    const Grid& grid = grids_[geometry][primitive];
+    alignas(64) std::uint32_t offset[kPacketLanes];
+    #pragma omp simd
+    for (unsigned k = 0; k < kPacketLanes; ++k) offset[k] = grid.cell_at(u[k], v[k]);
+    const unsigned columns = grid.cells_u + 1;
+    for (unsigned k = 0; k < kPacketLanes; ++k) {
+        const std::uint8_t* row = &corners_[back[k] ? 1 : 0][grid.first + offset[k]];
+        __builtin_prefetch(row);
+        __builtin_prefetch(row + columns);
+        cells[k] = {row, columns};
+    }
 }
 
 }  // namespace bolyai

@@ -9,6 +9,7 @@
 // cache never needs to be invalidated.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -47,13 +48,15 @@ public:
     Cell locate(unsigned geometry, unsigned primitive, float u, float v, bool back) const {
         if (geometry >= grids_.size() || grids_[geometry].empty()) return {};
         const Grid& grid = grids_[geometry][primitive];
-        unsigned i = std::min(unsigned(u * float(grid.cells_u)), grid.cells_u - 1);
-        unsigned j = std::min(unsigned(v * float(grid.cells_v)), grid.cells_v - 1);
-        const Cell cell{&corners_[back][grid.first + std::size_t(j) * (grid.cells_u + 1) + i], grid.cells_u + 1};
+        const Cell cell{&corners_[back][grid.first + grid.cell_at(u, v)], grid.cells_u + 1};
         __builtin_prefetch(cell.row);
         __builtin_prefetch(cell.row + cell.columns);
         return cell;
     }
+    // locate() for sixteen points on one triangle of one geometry (back: nonzero for the points
+    // seen from behind), the grid read once and the cells found in a vector loop.
+    void locate_on_triangle(unsigned geometry, unsigned primitive, const float* u, const float* v, const int* back,
+                            Cell* cells) const;
     // What the cell's corners say; no cell: every light uncertain (bits past the scene's lights
     // are never asked).
     static Visibility read(const Cell& cell) {
@@ -74,6 +77,13 @@ private:
     struct Grid {
         std::size_t first;  // its corners in corners_, (cells_u + 1) per row, cells_v + 1 rows
         unsigned cells_u, cells_v;
+        // The first corner of the cell around barycentric (u, v), from first; the edges' points
+        // belong to the cells inside.
+        std::uint32_t cell_at(float u, float v) const {
+            const int i = std::clamp(int(u * float(cells_u)), 0, int(cells_u) - 1);
+            const int j = std::clamp(int(v * float(cells_v)), 0, int(cells_v) - 1);
+            return std::uint32_t(j) * (cells_u + 1) + std::uint32_t(i);
+        }
     };
 
     std::vector<std::vector<Grid>> grids_;  // per Embree geometry, per triangle; empty: not an object

@@ -161,6 +161,15 @@ struct Renderer::SkyRays {
     }
 };
 
+namespace {
+
+// w a + u b + v c, rounded alike in scalar code and in vector loops (where the compiler would
+// otherwise fuse the products differently): a point's last bit decides a shadow ray that grazes
+// an occluder's edge.
+float barycentric(float w, float u, float v, float a, float b, float c) { return std::fma(v, c, std::fma(u, b, w * a)); }
+
+}  // namespace
+
 template <bool kTextures>
 void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry, unsigned primitive, float u, float v,
                              const glm::vec3& direction, float apparent_distance, float footprint,
@@ -173,7 +182,10 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
     // From the triangle, not origin + t*direction: the offset of shadow rays assumes a hit point
     // accurate to the triangle's own coordinates, which t*direction is not far away.
     const glm::vec3* p = look.positions;
-    glm::vec3 position = (1 - u - v) * p[tri.x] + u * p[tri.y] + v * p[tri.z];
+    const float w = 1 - u - v;
+    const glm::vec3 position(barycentric(w, u, v, p[tri.x].x, p[tri.y].x, p[tri.z].x),
+                             barycentric(w, u, v, p[tri.x].y, p[tri.y].y, p[tri.z].y),
+                             barycentric(w, u, v, p[tri.x].z, p[tri.y].z, p[tri.z].z));
     glm::vec3 normal = look.normals[primitive];
     const bool back = glm::dot(normal, direction) > 0;
     if (back) normal = -normal;  // surfaces are two-sided
@@ -188,7 +200,8 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
     if constexpr (kTextures) {
         if (look.texture >= 0) {
             const glm::vec2* uvs = look.uvs;
-            glm::vec2 uv = (1 - u - v) * uvs[tri.x] + u * uvs[tri.y] + v * uvs[tri.z];
+            const glm::vec2 uv(barycentric(w, u, v, uvs[tri.x].x, uvs[tri.y].x, uvs[tri.z].x),
+                               barycentric(w, u, v, uvs[tri.x].y, uvs[tri.y].y, uvs[tri.z].y));
             // Isotropic footprint: the pixel's width at this distance, widened by the geometric
             // mean of the stretch a slanted view causes along one axis.
             float cosine = std::max(std::abs(glm::dot(normal, direction)), 1e-3f);
@@ -198,6 +211,66 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
         }
     }
 }
+
+template <bool kTextures>
+void Renderer::add_triangle_hits(ShadingPoints& points, unsigned geometry, unsigned primitive, const float* u,
+                                 const float* v, const float* dx, const float* dy, const float* dz,
+                                 const float* apparent_distance, float footprint, bool cached_shadows) const {
+    const SolidLook& look = solids_[geometry];
+    const Material& material = *look.material;
+    const glm::uvec3 tri = look.triangles[primitive];
+    const glm::vec3 p0 = look.positions[tri.x], p1 = look.positions[tri.y], p2 = look.positions[tri.z];
+    const glm::vec3 front = look.normals[primitive];
+    alignas(64) int back[kLanes];
+    points.count = kLanes;
+    #pragma omp simd
+    for (int k = 0; k < kLanes; ++k) {
+        points.lane[k] = k;
+        const float w = 1 - u[k] - v[k];
+        points.px[k] = barycentric(w, u[k], v[k], p0.x, p1.x, p2.x);
+        points.py[k] = barycentric(w, u[k], v[k], p0.y, p1.y, p2.y);
+        points.pz[k] = barycentric(w, u[k], v[k], p0.z, p1.z, p2.z);
+        const float facing = front.x * dx[k] + front.y * dy[k] + front.z * dz[k];
+        back[k] = facing > 0 ? -1 : 0;
+        const float side = facing > 0 ? -1.0f : 1.0f;  // surfaces are two-sided
+        points.nx[k] = side * front.x, points.ny[k] = side * front.y, points.nz[k] = side * front.z;
+        points.vx[k] = -dx[k], points.vy[k] = -dy[k], points.vz[k] = -dz[k];
+        points.ka[k] = material.ka, points.kd[k] = material.kd, points.ks[k] = material.ks, points.ns[k] = material.ns;
+        points.albedo_r[k] = material.albedo.x, points.albedo_g[k] = material.albedo.y, points.albedo_b[k] = material.albedo.z;
+        points.texture[k] = -1, points.footprint_texels[k] = 0;
+    }
+    if (cached_shadows)
+        light_cache_.locate_on_triangle(geometry, primitive, u, v, back, points.cache_cell);
+    else
+        std::fill_n(points.cache_cell, kLanes, LightVisibilityCache::Cell{});
+    if constexpr (kTextures) {
+        if (look.texture < 0) return;
+        const glm::vec2 uv0 = look.uvs[tri.x], uv1 = look.uvs[tri.y], uv2 = look.uvs[tri.z];
+        const float density = look.texel_density[primitive];
+        #pragma omp simd
+        for (int k = 0; k < kLanes; ++k) {
+            const float w = 1 - u[k] - v[k];
+            points.texture[k] = look.texture;
+            points.texture_u[k] = barycentric(w, u[k], v[k], uv0.x, uv1.x, uv2.x);
+            points.texture_v[k] = barycentric(w, u[k], v[k], uv0.y, uv1.y, uv2.y);
+            // As add_solid_hit: the isotropic footprint.
+            const float cosine = std::max(std::abs(front.x * dx[k] + front.y * dy[k] + front.z * dz[k]), 1e-3f);
+            points.footprint_texels[k] = footprint * apparent_distance[k] * density / std::sqrt(cosine);
+        }
+    }
+}
+
+namespace {
+
+// Whether all sixteen lanes met one triangle of one geometry.
+bool on_one_triangle(const unsigned* geometry, const unsigned* primitive) {
+    unsigned differ = 0;
+    #pragma omp simd reduction(| : differ)
+    for (int k = 0; k < 16; ++k) differ |= (geometry[k] ^ geometry[0]) | (primitive[k] ^ primitive[0]);
+    return differ == 0;
+}
+
+}  // namespace
 
 void Renderer::sample_textures(ShadingPoints& points) const {
     alignas(64) float level[kLanes];
@@ -268,6 +341,7 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
         for (int k = 0; k < kLanes; ++k) lit[k] = (cosine[k] > 0) & ((points.visible[k] & cached_bit) != 0) ? -1 : 0;
         alignas(64) int traced[kLanes] = {};
         bool any_traced = false;
+        empty_packet_rays(shadows);
         for (int k = 0; k < n; ++k) {
             bool certain = cached_bit != 0 && (points.uncertain[k] & cached_bit) == 0;
             if (cosine[k] <= 0 || certain) continue;
@@ -456,6 +530,7 @@ template <bool kTextures, bool kSpecular, bool kElements>
 void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const {
     alignas(64) int valid[kLanes];
     alignas(64) float image_x[kLanes], image_y[kLanes];  // where in the image each ray passes
+    const bool all_valid = bx + kPacketSide <= frame.width && by + kPacketSide <= frame.height;
     for (int i = 0; i < kLanes; ++i) {
         int x = bx + i % kPacketSide, y = by + i / kPacketSide;
         valid[i] = x < frame.width && y < frame.height ? -1 : 0;
@@ -509,10 +584,10 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     auto intersect_primary = [&] {
         alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes];
         for (int i = 0; i < kLanes; ++i) ox[i] = frame.origin.x, oy[i] = frame.origin.y, oz[i] = frame.origin.z;
-        // Every lane, valid or not: Embree's AVX2 and SSE kernels read lanes the mask leaves out.
-        set_packet_queries(packet, ox, oy, oz, vx, vy, vz, kLightMask);
+        set_packet_queries(packet, valid, ox, oy, oz, vx, vy, vz, kLightMask);
         rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
     };
+    auto is_solid = [&](unsigned geometry) { return geometry < solids_.size() && solids_[geometry].material; };
     auto hit_distance = [&](int i) {
         return packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
     };
@@ -520,13 +595,19 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     if constexpr (!kElements) {
         // Nothing bends light here: a primary ray ends on a solid or in the sky.
         intersect_primary();
-        for (int i = 0; i < kLanes; ++i) {
-            if (!valid[i]) continue;
-            if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID)
-                sky.add(i, direction(i));
-            else
-                add_solid_hit<kTextures>(points, i, packet.hit.geomID[i], packet.hit.primID[i], packet.hit.u[i],
-                                         packet.hit.v[i], direction(i), packet.ray.tfar[i], frame.footprint, frame.cached_shadows);
+        if (all_valid && on_one_triangle(packet.hit.geomID, packet.hit.primID) && is_solid(packet.hit.geomID[0])) {
+            add_triangle_hits<kTextures>(points, packet.hit.geomID[0], packet.hit.primID[0], packet.hit.u, packet.hit.v, dx, dy,
+                                         dz, packet.ray.tfar, frame.footprint, frame.cached_shadows);
+        } else {
+            for (int i = 0; i < kLanes; ++i) {
+                if (!valid[i]) continue;
+                if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID)
+                    sky.add(i, direction(i));
+                else
+                    add_solid_hit<kTextures>(points, i, packet.hit.geomID[i], packet.hit.primID[i], packet.hit.u[i],
+                                             packet.hit.v[i], direction(i), packet.ray.tfar[i], frame.footprint,
+                                             frame.cached_shadows);
+            }
         }
     } else {
         // Lanes whose light path goes on (rays that meet a portal, a region's boundary or an
@@ -564,7 +645,21 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         alignas(64) int meets_avatar[kLanes];
         for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
         avatars_before(frame.avatars, frame.origin, vx, vy, vz, t_max, meets_avatar);
-        for (int i = 0; i < kLanes; ++i) {
+        bool meets_none = true;
+        for (int i = 0; i < kLanes; ++i) meets_none = meets_none && !meets_avatar[i];
+        const bool one_solid_triangle =
+            all_valid && meets_none && on_one_triangle(packet.hit.geomID, packet.hit.primID) && is_solid(packet.hit.geomID[0]);
+        if (one_solid_triangle) {
+            alignas(64) float ux[kLanes], uy[kLanes], uz[kLanes], apparent[kLanes];
+            #pragma omp simd
+            for (int i = 0; i < kLanes; ++i) {
+                ux[i] = vx[i] * per_world[i], uy[i] = vy[i] * per_world[i], uz[i] = vz[i] * per_world[i];
+                apparent[i] = t_max[i] * apparent_per_t[i];
+            }
+            add_triangle_hits<kTextures>(points, packet.hit.geomID[0], packet.hit.primID[0], packet.hit.u, packet.hit.v, ux, uy,
+                                         uz, apparent, frame.footprint, frame.cached_shadows);
+        }
+        for (int i = 0; i < kLanes && !one_solid_triangle; ++i) {
             if (!valid[i]) continue;
             unsigned geometry = packet.hit.geomID[i];
             bool simple = !meets_avatar[i];
@@ -592,8 +687,8 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         while (true) {
             alignas(64) int active[kLanes];
             alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], sx[kLanes], sy[kLanes], sz[kLanes];
-            // Lanes neither path needs get a well-formed ray all the same, for Embree's narrower
-            // kernels (above): their primary one.
+            // Lanes neither path needs keep their primary ray, well-formed for Embree's narrower
+            // kernels, which check every lane (set_packet_queries gives them an empty interval).
             in_packet.segments(frame.origin, dx, dy, dz, ox, oy, oz, sx, sy, sz);
             std::uint32_t on_paths = 0;
             for (int i = 0; i < kLanes; ++i) {
@@ -605,7 +700,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, sx[i] = velocity.x, sy[i] = velocity.y, sz[i] = velocity.z;
             }
             if (!on_paths && !in_packet.active()) break;
-            set_packet_queries(packet, ox, oy, oz, sx, sy, sz, kLightMask);
+            set_packet_queries(packet, active, ox, oy, oz, sx, sy, sz, kLightMask);
             rtcIntersect16(active, rays_.handle(), &coherent, &packet);
             for (int i = 0; i < kLanes; ++i)
                 if (on_paths >> i & 1u) step(i);
@@ -614,8 +709,16 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         if (in_packet.ended()) {
             LightPathPacket::Ends ends;
             in_packet.ends(ends);
+            std::uint32_t ended = in_packet.ended();
+            bool on_solids = ended == 0xffffu && points.count == 0;
+            for (int i = 0; i < kLanes; ++i) on_solids = on_solids && PathEndKind(ends.kind[i]) == PathEndKind::Solid;
+            if (on_solids && on_one_triangle(ends.geometry, ends.primitive)) {
+                add_triangle_hits<kTextures>(points, ends.geometry[0], ends.primitive[0], ends.u, ends.v, ends.dx, ends.dy,
+                                             ends.dz, ends.apparent_distance, frame.footprint, frame.cached_shadows);
+                ended = 0;
+            }
             for (int i = 0; i < kLanes; ++i) {
-                if (!(in_packet.ended() >> i & 1u)) continue;
+                if (!(ended >> i & 1u)) continue;
                 const glm::vec3 end_direction(ends.dx[i], ends.dy[i], ends.dz[i]);
                 if (PathEndKind(ends.kind[i]) == PathEndKind::Solid)
                     add_solid_hit<kTextures>(points, i, ends.geometry[i], ends.primitive[i], ends.u[i], ends.v[i], end_direction,

@@ -118,6 +118,12 @@ private:
     template <bool kTextures>
     void add_solid_hit(ShadingPoints& points, int lane, unsigned geometry, unsigned primitive, float u, float v,
                        const glm::vec3& direction, float apparent_distance, float footprint, bool cached_shadows) const;
+    // add_solid_hit for all sixteen lanes of a packet (as the first points) when they met one
+    // triangle, as most packets do: its data read once, the points filled in vector loops.
+    template <bool kTextures>
+    void add_triangle_hits(ShadingPoints& points, unsigned geometry, unsigned primitive, const float* u, const float* v,
+                           const float* dx, const float* dy, const float* dz, const float* apparent_distance,
+                           float footprint, bool cached_shadows) const;
     // Replaces the albedo of textured points by their textures' colours.
     void sample_textures(ShadingPoints& points) const;
     void add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const;

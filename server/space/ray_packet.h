@@ -21,17 +21,31 @@ inline void set_packet_ray(RTCRay16& ray, int lane, const glm::vec3& origin, con
     ray.id[lane] = unsigned(lane);
 }
 
+// Only AVX-512 kernels trace a 16-wide packet natively and heed its valid mask. Embree's AVX2
+// and SSE kernels split it into narrower packets and trace every lane whose tnear <= tfar,
+// whatever the mask says (RayStreamFilter::filterSOA), so a lane left out must also be given
+// the empty interval [0, -inf]: otherwise it is traced again, whatever it last held.
+inline void empty_packet_rays(RTCRay16& ray) {
+    #pragma omp simd
+    for (int lane = 0; lane < 16; ++lane) {
+        ray.tnear[lane] = 0;
+        ray.tfar[lane] = -std::numeric_limits<float>::infinity();
+    }
+}
+
 // All sixteen lanes at once from structure-of-arrays origins and directions, in one loop of
 // vector stores: Embree reads the packet in vectors, which lane-by-lane stores make wait.
-inline void set_packet_queries(RTCRayHit16& packet, const float* ox, const float* oy, const float* oz, const float* dx,
-                               const float* dy, const float* dz, unsigned mask) {
+// Lanes outside valid get the empty interval (above).
+inline void set_packet_queries(RTCRayHit16& packet, const int* valid, const float* ox, const float* oy, const float* oz,
+                               const float* dx, const float* dy, const float* dz, unsigned mask) {
     RTCRay16& ray = packet.ray;
+    constexpr float kInfinity = std::numeric_limits<float>::infinity();
     #pragma omp simd
     for (int lane = 0; lane < 16; ++lane) {
         ray.org_x[lane] = ox[lane], ray.org_y[lane] = oy[lane], ray.org_z[lane] = oz[lane];
         ray.dir_x[lane] = dx[lane], ray.dir_y[lane] = dy[lane], ray.dir_z[lane] = dz[lane];
         ray.tnear[lane] = 0;
-        ray.tfar[lane] = std::numeric_limits<float>::infinity();
+        ray.tfar[lane] = valid[lane] ? kInfinity : -kInfinity;
         ray.mask[lane] = mask;
         ray.time[lane] = 0;
         ray.flags[lane] = 0;

@@ -468,7 +468,7 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
             alignas(64) int active[kLanes];
             for (int k = 0; k < kLanes; ++k) active[k] = packet.active() >> k & 1u ? -1 : 0;
             RTCRayHit16 hits;
-            set_packet_queries(hits, ox, oy, oz, vx, vy, vz, kLightMask);
+            set_packet_queries(hits, active, ox, oy, oz, vx, vy, vz, kLightMask);
             rtcIntersect16(active, rays.handle(), &context, &hits);
             for (int k = 0; k < kLanes; ++k)
                 if (active[k] && hits.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&

@@ -206,6 +206,44 @@ TEST(Render, AnAvatarInAPacketIsShadedAsASingleRaySeesIt) {
     EXPECT_EQ(corner[0], corner[1]);  // grey: the floor beside it
 }
 
+TEST(Render, PacketsThatMeetOneTriangleShadeAsTheirRaysOneByOne) {
+    // A textured, shiny floor under a point light, seen from above (its front) and from below (its
+    // back): whole packets on one triangle are filled in vector loops, single rays one by one;
+    // each pixel must come out as the single ray through its centre sees it.
+    Material shiny;
+    shiny.ka = 0.5f, shiny.kd = 0.8f, shiny.ks = 0.3f, shiny.ns = 12;
+    shiny.texture = 0;
+    Scene scene = floor_scene({point({3, 12, -4}, 4000)}, shiny);
+    Image8 checks(8, 8, 3);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x)
+            for (int c = 0; c < 3; ++c) checks.at(x, y)[c] = std::uint8_t((x + y) % 2 ? 220 : 40 + 30 * c);
+    scene.textures.push_back({"checks", checks});
+    scene.objects[0].mesh = make_quad({-100, 0, -100}, {100, 0, 100}, 1, true, 16);  // checks 2 wide
+    Renderer renderer(scene);
+    RenderSettings settings;
+    settings.width = 32;
+    settings.height = 24;
+    settings.shading = Shading::Phong;
+    for (double height : {6.0, -6.0}) {
+        Camera camera;
+        camera.position = {0, height, 8};
+        camera.orientation = orientation_from_yaw_pitch(10, height > 0 ? -40 : 40);
+        Image8 image = renderer.render(camera, settings);
+        const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
+        const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
+        const float footprint = 2 * tan_half_fov / float(settings.height);
+        for (int y = 0; y < settings.height; ++y)
+            for (int x = 0; x < settings.width; ++x) {
+                glm::vec3 direction = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, settings.width,
+                                                                                     settings.height, tan_half_fov));
+                glm::vec3 single = renderer.trace(glm::vec3(camera.position), direction, footprint, Shading::Phong);
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(image.at(x, y)[c], linear_to_srgb8(single[c]), 1) << height << ": " << x << "," << y;
+            }
+    }
+}
+
 TEST(Render, AnAbandonedAccumulationStopsAndSaysSo) {
     Scene scene = floor_scene({distant({0, -1, 0}, 1)});
     Renderer renderer(scene);
