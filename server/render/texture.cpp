@@ -84,13 +84,24 @@ void TextureSet::sample(const int* __restrict texture, const float* __restrict u
     alignas(64) float colour[2][3][kLanes];
     const std::uint32_t* __restrict texels = texels_.data();
     for (int fine_or_coarse = 0; fine_or_coarse < 2; ++fine_or_coarse) {
-        for (int k = 0; k < kLanes; ++k) {
-            const std::int32_t l = level[fine_or_coarse][k];
-            const std::int32_t width = level_width_[l], height = level_height_[l];
-            float unscaled[3];
-            bilinear_lane(texels, level_start_[l], width, height, s[k] * float(width), t[k] * float(height), unscaled);
-            for (int c = 0; c < 3; ++c) colour[fine_or_coarse][c][k] = unscaled[c];
-        }
+        const std::int32_t* lane_level = level[fine_or_coarse];
+        auto bilinear = [&](auto level_of) {
+            for (int k = 0; k < kLanes; ++k) {
+                const std::int32_t l = level_of(k);
+                const std::int32_t width = level_width_[l], height = level_height_[l];
+                float unscaled[3];
+                bilinear_lane(texels, level_start_[l], width, height, s[k] * float(width), t[k] * float(height), unscaled);
+                for (int c = 0; c < 3; ++c) colour[fine_or_coarse][c][k] = unscaled[c];
+            }
+        };
+        // Mostly all lanes read one level (one texture, footprints alike): then its size and
+        // start are read once rather than gathered lane by lane.
+        std::int32_t differ = 0;
+        for (int k = 0; k < kLanes; ++k) differ |= lane_level[k] ^ lane_level[0];
+        if (differ == 0)
+            bilinear([l = lane_level[0]](int) { return l; });
+        else
+            bilinear([lane_level](int k) { return lane_level[k]; });
     }
     for (int k = 0; k < kLanes; ++k) {
         constexpr float kScale = 1 / TexelGrid::kUnit;
