@@ -105,7 +105,7 @@ void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width,
                 ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
             }
             set_packet_queries(packet, valid, ox, oy, oz, dx, dy, dz, kLightMask);
-            rtcIntersect16(valid, loaded.world.rays.handle(), &coherent, &packet);
+            intersect_packet(valid, loaded.world.rays.handle(), coherent, packet);
             RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
             for (const Light& light : scene.lights) {
                 alignas(64) int shadow_valid[16];
@@ -122,7 +122,7 @@ void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width,
                     set_packet_ray(shadows, i, offset_ray_origin(p, glm::dot(n, to_light) > 0 ? n : -n), to_light, distance,
                                    kSolidMask);
                 }
-                rtcOccluded16(shadow_valid, loaded.world.rays.handle(), &incoherent, &shadows);
+                occluded_packet(shadow_valid, loaded.world.rays.handle(), incoherent, shadows);
             }
         }
     });

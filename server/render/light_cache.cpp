@@ -94,7 +94,7 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
                                        sample.distance, kSolidMask);
                     }
                     if (!any) continue;
-                    rtcOccluded16(valid, rays.handle(), &context, &shadows);
+                    occluded_packet(valid, rays.handle(), context, shadows);
                     for (unsigned k = 0; k < lanes; ++k)
                         if (valid[k] && shadows.tfar[k] >= 0)  // -inf when occluded
                             corners_[side][grid.first + first + k] |= std::uint8_t(1u << l);

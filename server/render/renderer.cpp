@@ -352,7 +352,7 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
             set_packet_ray(shadows, k, from, {tx[k], ty[k], tz[k]}, distance[k], kSolidMask);
         }
         if (any_traced) {
-            rtcOccluded16(traced, rays_.handle(), &incoherent, &shadows);
+            occluded_packet(traced, rays_.handle(), incoherent, shadows);
             for (int k = 0; k < n; ++k)
                 if (traced[k]) lit[k] = shadows.tfar[k] >= 0 ? -1 : 0;  // -inf when occluded
         }
@@ -585,7 +585,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes];
         for (int i = 0; i < kLanes; ++i) ox[i] = frame.origin.x, oy[i] = frame.origin.y, oz[i] = frame.origin.z;
         set_packet_queries(packet, valid, ox, oy, oz, vx, vy, vz, kLightMask);
-        rtcIntersect16(valid, rays_.handle(), &coherent, &packet);
+        intersect_packet(valid, rays_.handle(), coherent, packet);
     };
     auto is_solid = [&](unsigned geometry) { return geometry < solids_.size() && solids_[geometry].material; };
     auto hit_distance = [&](int i) {
@@ -701,7 +701,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             }
             if (!on_paths && !in_packet.active()) break;
             set_packet_queries(packet, active, ox, oy, oz, sx, sy, sz, kLightMask);
-            rtcIntersect16(active, rays_.handle(), &coherent, &packet);
+            intersect_packet(active, rays_.handle(), coherent, packet);
             for (int i = 0; i < kLanes; ++i)
                 if (on_paths >> i & 1u) step(i);
             if (in_packet.active()) take_over(in_packet.advance(packet, path_tables_));

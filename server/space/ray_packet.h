@@ -21,10 +21,16 @@ inline void set_packet_ray(RTCRay16& ray, int lane, const glm::vec3& origin, con
     ray.id[lane] = unsigned(lane);
 }
 
-// Only AVX-512 kernels trace a 16-wide packet natively and heed its valid mask. Embree's AVX2
-// and SSE kernels split it into narrower packets and trace every lane whose tnear <= tfar,
-// whatever the mask says (RayStreamFilter::filterSOA), so a lane left out must also be given
-// the empty interval [0, -inf]: otherwise it is traced again, whatever it last held.
+// Tracing 16-wide packets: rtcIntersect16 and rtcOccluded16 where Embree has 16-wide kernels
+// (AVX-512); elsewhere, with 8-wide ones (AVX2), the packet's two halves one after the other.
+// Given a 16-wide packet there, Embree splits it itself, through its general ray-stream path,
+// which took 1.25 times as long for primary rays as the halves do, copies included.
+void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRayHit16& packet);
+void occluded_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRay16& rays);
+
+// That stream path traces every lane whose tnear <= tfar, whatever the valid mask says, and so
+// do SSE kernels, which have no 8-wide packets: a lane left out must also be given the empty
+// interval [0, -inf], or it is traced again, whatever it last held.
 inline void empty_packet_rays(RTCRay16& ray) {
     #pragma omp simd
     for (int lane = 0; lane < 16; ++lane) {

@@ -469,7 +469,7 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
             for (int k = 0; k < kLanes; ++k) active[k] = packet.active() >> k & 1u ? -1 : 0;
             RTCRayHit16 hits;
             set_packet_queries(hits, active, ox, oy, oz, vx, vy, vz, kLightMask);
-            rtcIntersect16(active, rays.handle(), &context, &hits);
+            intersect_packet(active, rays.handle(), context, hits);
             for (int k = 0; k < kLanes; ++k)
                 if (active[k] && hits.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&
                     rays.surface(hits.hit.geomID[k]).kind == SurfaceKind::Region)
