@@ -354,13 +354,14 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
     std::memcpy(hit_t, hits.ray.tfar, sizeof hit_t);
     // LightPath::advance for boundaries and for ends, lane by lane in selects, each loop run
     // only when some lane takes its step: most steps cross no boundary, or end no path.
-    if (crossing) {
+    // Crossing lanes mostly cross one triangle (a packet spans a few pixels): then its corners,
+    // normal and region are read once, not gathered lane by lane.
+    auto cross_boundaries = [&](auto geometry_of, auto triangle_of) {
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k) {
             const int cross = step[k] == kCrossBoundary;
-            // Indices as int, masked rather than selected: GCC then gathers with 32-bit indices.
-            const int geometry = int(hit_geometry[k]) & -cross;
-            const int triangle = (first_triangle[geometry] + int(hit_primitive[k])) & -cross;
+            const int geometry = geometry_of(k, cross);
+            const int triangle = triangle_of(k, cross, geometry);
             const float u = hit_u[k], v = hit_v[k], w = 1 - u - v;
             const int c = 9 * triangle;  // an index, not a pointer: GCC gathers through no selected pointers
             // From the boundary's triangle (the next segment starts there), measured from the
@@ -400,6 +401,20 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
             skip_geometry_[k] = pick(moved, hit_geometry[k], skip_geometry_[k]);
             skip_primitive_[k] = pick(moved, hit_primitive[k], skip_primitive_[k]);
             boundary_crossings_[k] += cross;
+        }
+    };
+    if (crossing) {
+        const int one = std::countr_zero(crossing);
+        unsigned differ = 0;
+        for (int k = 0; k < kLanes; ++k)
+            differ |= step[k] == kCrossBoundary ? (hit_geometry[k] ^ hit_geometry[one]) | (hit_primitive[k] ^ hit_primitive[one]) : 0u;
+        if (differ == 0) {
+            const int geometry = int(hit_geometry[one]), triangle = first_triangle[geometry] + int(hit_primitive[one]);
+            cross_boundaries([geometry](int, int) { return geometry; }, [triangle](int, int, int) { return triangle; });
+        } else {
+            // Indices as int, masked rather than selected: GCC then gathers with 32-bit indices.
+            cross_boundaries([&](int k, int crosses) { return int(hit_geometry[k]) & -crosses; },
+                             [&](int k, int crosses, int geometry) { return (first_triangle[geometry] + int(hit_primitive[k])) & -crosses; });
         }
     }
     if (ending) {
