@@ -15,6 +15,7 @@
 #include "bench/stream_bench.h"
 #include "bench/svg_plot.h"
 #include "encode/jpeg.h"
+#include "image/image.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
 #include "net/scene_catalog.h"
@@ -290,6 +291,14 @@ int run_bench(const BenchOptions& options) {
         write_reports(report, options.from);
         return 0;
     }
+    if (!options.frames_out.empty()) {
+        std::error_code error;
+        std::filesystem::create_directories(options.frames_out, error);
+        if (error) {
+            std::fprintf(stderr, "%s: %s\n", options.frames_out.string().c_str(), error.message().c_str());
+            return 1;
+        }
+    }
     auto catalog = SceneCatalog::scan(options.scenes);
     if (!catalog) {
         std::fprintf(stderr, "%s\n", catalog.error().c_str());
@@ -325,6 +334,13 @@ int run_bench(const BenchOptions& options) {
                 // Side by side, frame by frame: the machine's noise hits every variant alike.
                 Image8 image;
                 Timing render = timed([&] { image = scene.renderer.render(camera, settings); });
+                if (!options.frames_out.empty()) {
+                    const auto file = options.frames_out / (std::string(path.scene) + "-" + size + "-" + std::to_string(frame) + ".png");
+                    if (auto written = write_image(file, image); !written) {
+                        std::fprintf(stderr, "%s\n", written.error().c_str());
+                        return 1;
+                    }
+                }
                 Timing encode = timed([&] {
                     jpeg.clear();
                     encoder.encode(image, options.jpeg_quality, jpeg);

@@ -19,6 +19,7 @@ struct BenchOptions {
     std::filesystem::path web = "web/dist";
     double soak_seconds = 120;
     std::filesystem::path from;  // an earlier run's JSON: only write its tables and plots again
+    std::filesystem::path frames_out;  // a folder: every frame rendered along the paths written there as PNG
 };
 
 int run_bench(const BenchOptions& options);
