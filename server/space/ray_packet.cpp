@@ -28,10 +28,14 @@ void take_half(const RTCRay16& from, int half, RTCRay8& to) {
     copy_half(to.mask, from.mask + first), copy_half(to.id, from.id + first), copy_half(to.flags, from.flags + first);
 }
 
-bool any_valid(const int* valid) {
-    int any = 0;
-    for (int k = 0; k < kHalf; ++k) any |= valid[k];
-    return any != 0;
+// trace_half(half, its first lane) for each half of the packet that has a lane to trace.
+template <typename TraceHalf>
+void for_each_live_half(const int* valid, TraceHalf trace_half) {
+    for (int half = 0; half < 2; ++half) {
+        int any = 0;
+        for (int k = 0; k < kHalf; ++k) any |= valid[half * kHalf + k];
+        if (any) trace_half(half, half * kHalf);
+    }
 }
 
 }  // namespace
@@ -41,9 +45,7 @@ void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& con
         rtcIntersect16(valid, scene, &context, &packet);
         return;
     }
-    for (int half = 0; half < 2; ++half) {
-        const int first = half * kHalf;
-        if (!any_valid(valid + first)) continue;
+    for_each_live_half(valid, [&](int half, int first) {
         RTCRayHit8 part;
         take_half(packet.ray, half, part.ray);
         copy_half(part.hit.geomID, packet.hit.geomID + first);
@@ -55,7 +57,7 @@ void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& con
         copy_half(packet.hit.u + first, part.hit.u), copy_half(packet.hit.v + first, part.hit.v);
         copy_half(packet.hit.primID + first, part.hit.primID), copy_half(packet.hit.geomID + first, part.hit.geomID);
         copy_half(packet.hit.instID[0] + first, part.hit.instID[0]);
-    }
+    });
 }
 
 void occluded_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRay16& rays) {
@@ -63,14 +65,12 @@ void occluded_packet(const int* valid, RTCScene scene, RTCIntersectContext& cont
         rtcOccluded16(valid, scene, &context, &rays);
         return;
     }
-    for (int half = 0; half < 2; ++half) {
-        const int first = half * kHalf;
-        if (!any_valid(valid + first)) continue;
+    for_each_live_half(valid, [&](int half, int first) {
         RTCRay8 part;
         take_half(rays, half, part);
         rtcOccluded8(valid + first, scene, &context, &part);
         copy_half(rays.tfar + first, part.tfar);
-    }
+    });
 }
 
 }  // namespace bolyai

@@ -23,6 +23,13 @@ Scene room_with_pillar() {
     return scene;
 }
 
+struct Room {
+    Scene scene = room_with_pillar();
+    RayScene rays{scene};
+    RTCIntersectContext context;
+    Room() { rtcInitIntersectContext(&context); }
+};
+
 struct Rays {
     alignas(64) int valid[kLanes];
     alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], dx[kLanes], dy[kLanes], dz[kLanes];
@@ -42,16 +49,13 @@ Rays scattered_rays(std::mt19937& random) {
 }
 
 TEST(RayPacket, PacketsMeetWhatTheirRaysMeetOneByOneAndLeaveLanesOutUntouched) {
-    const Scene scene = room_with_pillar();
-    const RayScene rays(scene);
+    Room room;
     std::mt19937 random(7);
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
     for (int round = 0; round < 50; ++round) {
         const Rays r = scattered_rays(random);
         RTCRayHit16 packet;
         set_packet_queries(packet, r.valid, r.ox, r.oy, r.oz, r.dx, r.dy, r.dz, kLightMask);
-        intersect_packet(r.valid, rays.handle(), context, packet);
+        intersect_packet(r.valid, room.rays.handle(), room.context, packet);
         for (int k = 0; k < kLanes; ++k) {
             if (!r.valid[k]) {
                 EXPECT_EQ(packet.hit.geomID[k], RTC_INVALID_GEOMETRY_ID) << k;
@@ -64,7 +68,7 @@ TEST(RayPacket, PacketsMeetWhatTheirRaysMeetOneByOneAndLeaveLanesOutUntouched) {
             single.ray.tfar = std::numeric_limits<float>::infinity();
             single.ray.mask = kLightMask;
             single.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(rays.handle(), &context, &single);
+            rtcIntersect1(room.rays.handle(), &room.context, &single);
             ASSERT_NE(single.hit.geomID, RTC_INVALID_GEOMETRY_ID);  // inside a closed room
             EXPECT_EQ(packet.hit.geomID[k], single.hit.geomID) << round << ", lane " << k;
             EXPECT_EQ(packet.hit.primID[k], single.hit.primID) << round << ", lane " << k;
@@ -80,11 +84,8 @@ TEST(RayPacket, PacketsMeetWhatTheirRaysMeetOneByOneAndLeaveLanesOutUntouched) {
 }
 
 TEST(RayPacket, ShadowPacketsAreBlockedWhereTheirRaysAreOneByOne) {
-    const Scene scene = room_with_pillar();
-    const RayScene rays(scene);
+    Room room;
     std::mt19937 random(11);
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
     int blocked = 0, open = 0;
     for (int round = 0; round < 50; ++round) {
         const Rays r = scattered_rays(random);
@@ -93,7 +94,7 @@ TEST(RayPacket, ShadowPacketsAreBlockedWhereTheirRaysAreOneByOne) {
         const float reach = 6;  // some rays reach the pillar or a wall within it, some do not
         for (int k = 0; k < kLanes; ++k)
             if (r.valid[k]) set_packet_ray(shadows, k, {r.ox[k], r.oy[k], r.oz[k]}, {r.dx[k], r.dy[k], r.dz[k]}, reach, kSolidMask);
-        occluded_packet(r.valid, rays.handle(), context, shadows);
+        occluded_packet(r.valid, room.rays.handle(), room.context, shadows);
         for (int k = 0; k < kLanes; ++k) {
             if (!r.valid[k]) {
                 EXPECT_EQ(shadows.tfar[k], -std::numeric_limits<float>::infinity()) << k;
@@ -104,7 +105,7 @@ TEST(RayPacket, ShadowPacketsAreBlockedWhereTheirRaysAreOneByOne) {
             single.dir_x = r.dx[k], single.dir_y = r.dy[k], single.dir_z = r.dz[k];
             single.tfar = reach;
             single.mask = kSolidMask;
-            rtcOccluded1(rays.handle(), &context, &single);
+            rtcOccluded1(room.rays.handle(), &room.context, &single);
             const bool single_blocked = single.tfar < 0, packet_blocked = shadows.tfar[k] < 0;  // -inf when occluded
             EXPECT_EQ(packet_blocked, single_blocked) << round << ", lane " << k;
             EXPECT_EQ(shadows.tfar[k], single_blocked ? -std::numeric_limits<float>::infinity() : reach);
