@@ -168,6 +168,14 @@ namespace {
 // an occluder's edge.
 float barycentric(float w, float u, float v, float a, float b, float c) { return std::fma(v, c, std::fma(u, b, w * a)); }
 
+// A pixel's footprint in texels of level 0, isotropic: its width at this distance, widened by the
+// geometric mean of the stretch a slanted view causes along one axis (facing: the cosine between
+// view and normal). Grazing views are capped at 1e-3, a widening of about 32, where the coarsest
+// levels are reached anyway.
+float footprint_texels(float footprint, float apparent_distance, float texel_density, float facing) {
+    return footprint * apparent_distance * texel_density / std::sqrt(std::max(std::abs(facing), 1e-3f));
+}
+
 }  // namespace
 
 template <bool kTextures>
@@ -202,12 +210,10 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
             const glm::vec2* uvs = look.uvs;
             const glm::vec2 uv(barycentric(w, u, v, uvs[tri.x].x, uvs[tri.y].x, uvs[tri.z].x),
                                barycentric(w, u, v, uvs[tri.x].y, uvs[tri.y].y, uvs[tri.z].y));
-            // Isotropic footprint: the pixel's width at this distance, widened by the geometric
-            // mean of the stretch a slanted view causes along one axis.
-            float cosine = std::max(std::abs(glm::dot(normal, direction)), 1e-3f);
             points.texture[k] = look.texture;
             points.texture_u[k] = uv.x, points.texture_v[k] = uv.y;
-            points.footprint_texels[k] = footprint * apparent_distance * look.texel_density[primitive] / std::sqrt(cosine);
+            points.footprint_texels[k] =
+                footprint_texels(footprint, apparent_distance, look.texel_density[primitive], glm::dot(normal, direction));
         }
     }
 }
@@ -253,9 +259,8 @@ void Renderer::add_triangle_hits(ShadingPoints& points, unsigned geometry, unsig
             points.texture[k] = look.texture;
             points.texture_u[k] = barycentric(w, u[k], v[k], uv0.x, uv1.x, uv2.x);
             points.texture_v[k] = barycentric(w, u[k], v[k], uv0.y, uv1.y, uv2.y);
-            // As add_solid_hit: the isotropic footprint.
-            const float cosine = std::max(std::abs(front.x * dx[k] + front.y * dy[k] + front.z * dz[k]), 1e-3f);
-            points.footprint_texels[k] = footprint * apparent_distance[k] * density / std::sqrt(cosine);
+            points.footprint_texels[k] = footprint_texels(footprint, apparent_distance[k], density,
+                                                          front.x * dx[k] + front.y * dy[k] + front.z * dz[k]);
         }
     }
 }
