@@ -79,6 +79,18 @@ Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int fram
     return camera;
 }
 
+// The other three of four viewers walking together, as the streaming part's four-viewer walk has
+// them: avatars ahead of the camera, in view and in the way of some of its rays (through its
+// elements too).
+std::vector<Avatar> viewers_ahead(const Camera& camera, const Scene& scene) {
+    const double r = scene.body_radius;
+    const glm::dvec3 in_camera_space[] = {{-3 * r, 0, -8 * r}, {4 * r, 0, -14 * r}, {0, 0, -24 * r}};
+    std::vector<Avatar> avatars;
+    for (const glm::dvec3& offset : in_camera_space)
+        avatars.push_back({glm::vec3(camera.position + camera.orientation * offset), float(r)});
+    return avatars;
+}
+
 // The bare loop: the same primary rays (4x4 packets, coherent) and one shadow ray per light per
 // hit (16 at a time), no shading, no textures, nothing written. What rendering costs at the least.
 void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width, int height) {
@@ -172,15 +184,17 @@ void write_plots(const nlohmann::json& results, const nlohmann::json& streaming,
                                {{60, "target 800x600"}, {30, "target 1280x720"}}}));
     write("ray-budget.svg", svg_bars({"Render time over the bare Embree loop of the same rays (median)", "ratio", scenes, sizes,
                                       per_size("ray_budget_ratio"), {{1.25, "target"}}}));
-    std::vector<std::vector<double>> variants(3, std::vector<double>(scenes.size(), 0));
+    std::vector<std::vector<double>> variants(4, std::vector<double>(scenes.size(), 0));
     for (const auto& r : results) {
         if (r["size"] != sizes.front()) continue;
         auto g = std::find(scenes.begin(), scenes.end(), r["scene"]) - scenes.begin();
         variants[0][g] = r["render_ms_median"], variants[1][g] = r["general_kernel_ms_median"];
         variants[2][g] = r["exact_shadows_ms_median"];
+        variants[3][g] = r.value("among_viewers_ms_median", 0.0);
     }
     write("kernels.svg", svg_bars({"Render time at " + sizes.front() + ": the scene's kernel, the general one, no shadow cache",
-                                   "ms", scenes, {"specialised + cache", "general + cache", "specialised, exact shadows"},
+                                   "ms", scenes,
+                                   {"specialised + cache", "general + cache", "specialised, exact shadows", "three viewers in view"},
                                    variants, {}}));
     if (streaming.contains("latency_one_viewer_800x600")) {
         constexpr double kBucketMs = 5;
@@ -214,13 +228,14 @@ std::string markdown_tables(const nlohmann::json& report) {
     char line[512];
     std::string md = "Measured " + report["date"].get<std::string>() + " on " + report["machine"].get<std::string>() +
                      " with `" + report["command"].get<std::string>() + "` (medians):\n\n";
-    md += "| scene | size | fps | render | encode | general kernel | exact shadows | bare rays | ray budget | CPU ratio | vs seed |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "| scene | size | fps | render | encode | general kernel | exact shadows | 3 viewers in view | bare rays | ray budget | CPU ratio | vs seed |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : report["results"]) {
-        std::snprintf(line, sizeof line, "| %s | %s | %.1f | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.2f | %.2f | %.0fx |\n",
+        std::snprintf(line, sizeof line, "| %s | %s | %.1f | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %.2f | %.2f | %.0fx |\n",
                       r["scene"].get<std::string>().c_str(), r["size"].get<std::string>().c_str(), r["fps"].get<double>(),
                       r["render_ms_median"].get<double>(), r["encode_ms_median"].get<double>(),
                       r["general_kernel_ms_median"].get<double>(), r["exact_shadows_ms_median"].get<double>(),
+                      r.value("among_viewers_ms_median", 0.0),
                       r["bare_rays_ms_median"].get<double>(), r["ray_budget_ratio"].get<double>(),
                       r["ray_budget_cpu_ratio"].get<double>(), r["seed_speedup"].get<double>());
         md += line;
@@ -307,8 +322,8 @@ int run_bench(const BenchOptions& options) {
     nlohmann::json results = nlohmann::json::array();
     JpegEncoder encoder;
     std::vector<std::uint8_t> jpeg;
-    std::printf("%-22s %-8s %7s %7s %6s %7s %7s %7s %6s %7s %6s %6s\n", "scene", "size", "render", "encode", "fps",
-                "general", "exact", "bare", "budget", "cpu", "seed", "kB");
+    std::printf("%-22s %-8s %7s %7s %6s %7s %7s %7s %7s %6s %7s %6s %6s\n", "scene", "size", "render", "encode", "fps",
+                "general", "exact", "viewers", "bare", "budget", "cpu", "seed", "kB");
     for (const CameraPath& path : kPaths) {
         if (!options.only.empty() && options.only != path.scene) continue;
         auto loaded = catalog->load(path.scene);
@@ -328,31 +343,36 @@ int run_bench(const BenchOptions& options) {
             RenderSettings general = settings, exact = settings;
             general.specialised_kernel = false;
             exact.cached_shadows = false;
-            std::vector<double> render_ms, render_cpu_ms, encode_ms, general_ms, exact_ms, bare_ms, bare_cpu_ms, kilobytes;
+            std::vector<double> render_ms, render_cpu_ms, encode_ms, general_ms, exact_ms, among_viewers_ms, bare_ms, bare_cpu_ms,
+                kilobytes;
             for (int frame = 0; frame < options.frames; ++frame) {
                 Camera camera = camera_on(path, scene.world.scene, frame, options.frames);
                 // Side by side, frame by frame: the machine's noise hits every variant alike.
-                Image8 image;
+                Image8 image, among_viewers_image;
                 Timing render = timed([&] { image = scene.renderer.render(camera, settings); });
-                if (!options.frames_out.empty()) {
-                    const auto file = options.frames_out / (std::string(path.scene) + "-" + size + "-" + std::to_string(frame) + ".png");
-                    if (auto written = write_image(file, image); !written) {
-                        std::fprintf(stderr, "%s\n", written.error().c_str());
-                        return 1;
-                    }
-                }
                 Timing encode = timed([&] {
                     jpeg.clear();
                     encoder.encode(image, options.jpeg_quality, jpeg);
                 });
                 Timing general_render = timed([&] { scene.renderer.render(camera, general); });
                 Timing exact_render = timed([&] { scene.renderer.render(camera, exact); });
+                const std::vector<Avatar> viewers = viewers_ahead(camera, scene.world.scene);
+                Timing among_viewers = timed([&] { among_viewers_image = scene.renderer.render(camera, settings, viewers); });
                 Timing bare = timed([&] { trace_bare_rays(scene, camera, width, height); });
+                if (!options.frames_out.empty()) {
+                    const std::string name = std::string(path.scene) + "-" + size + "-" + std::to_string(frame);
+                    for (const auto& [file, written_image] : {std::pair{name + ".png", &image}, {name + "-viewers.png", &among_viewers_image}})
+                        if (auto written = write_image(options.frames_out / file, *written_image); !written) {
+                            std::fprintf(stderr, "%s\n", written.error().c_str());
+                            return 1;
+                        }
+                }
                 render_ms.push_back(render.wall_ms);
                 render_cpu_ms.push_back(render.cpu_ms);
                 encode_ms.push_back(encode.wall_ms);
                 general_ms.push_back(general_render.wall_ms);
                 exact_ms.push_back(exact_render.wall_ms);
+                among_viewers_ms.push_back(among_viewers.wall_ms);
                 bare_ms.push_back(bare.wall_ms);
                 bare_cpu_ms.push_back(bare.cpu_ms);
                 kilobytes.push_back(double(jpeg.size()) / 1024.0);
@@ -362,9 +382,9 @@ int run_bench(const BenchOptions& options) {
             double cpu_ratio = median(render_cpu_ms) / median(bare_cpu_ms);
             // The thesis' own renderer took 200-290 ms a frame at 800x600 on this machine (issue #5).
             double seed_speedup = kSeedFrameMs / (render + encode);
-            std::printf("%-22s %-8s %5.1fms %5.1fms %6.1f %5.1fms %5.1fms %5.1fms %6.2f %7.2f %5.0fx %6.1f\n", path.scene,
-                        size.c_str(), render, encode, fps, median(general_ms), median(exact_ms), bare, render / bare, cpu_ratio,
-                        seed_speedup, median(kilobytes));
+            std::printf("%-22s %-8s %5.1fms %5.1fms %6.1f %5.1fms %5.1fms %5.1fms %5.1fms %6.2f %7.2f %5.0fx %6.1f\n", path.scene,
+                        size.c_str(), render, encode, fps, median(general_ms), median(exact_ms), median(among_viewers_ms), bare,
+                        render / bare, cpu_ratio, seed_speedup, median(kilobytes));
             std::fflush(stdout);
             results.push_back({{"scene", path.scene},
                                {"size", size},
@@ -376,6 +396,7 @@ int run_bench(const BenchOptions& options) {
                                {"fps", fps},
                                {"general_kernel_ms_median", median(general_ms)},
                                {"exact_shadows_ms_median", median(exact_ms)},
+                               {"among_viewers_ms_median", median(among_viewers_ms)},
                                {"bare_rays_ms_median", bare},
                                {"bare_rays_cpu_ms_median", median(bare_cpu_ms)},
                                {"ray_budget_ratio", render / bare},

@@ -619,16 +619,15 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         // avatar) follow it in packets of their own; where they end on a solid, they join the
         // others for shading. From an eye inside a warped region, a primary ray that meets a
         // solid before the boundary needs no path: it is a straight warped segment.
-        // Paths step in the structure-of-arrays packet while they meet solids, the sky and
-        // region boundaries; a lane that meets anything else (or any lane, with avatars about)
-        // goes on as a LightPath. Per thread, so that packets allocate none; emplaced, so that
-        // a path is built where it lives rather than copied there.
+        // Paths step in the structure-of-arrays packet while they meet solids, the sky, portals
+        // and region boundaries; a lane that meets anything else (an avatar, say) goes on as a
+        // LightPath. Per thread, so that packets allocate none; emplaced, so that a path is built
+        // where it lives rather than copied there.
         thread_local LightPathPacket in_packet;
         thread_local std::optional<LightPath> paths[kLanes];
         in_packet.clear();
         std::uint32_t following = 0;  // lanes on a LightPath
         std::uint32_t starting = 0;   // lanes whose paths start in the packet
-        const bool packet_steps = frame.avatars.empty();
         // The step a LightPath lane takes with the hit just traced for it.
         auto step = [&](int i) {
             unsigned geometry = packet.hit.geomID[i];
@@ -674,18 +673,13 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
                 add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
                                          unit, t_max[i] * apparent_per_t[i], frame.footprint, frame.cached_shadows);
-            } else if (packet_steps) {
-                starting |= 1u << i;
             } else {
-                paths[i].emplace(scene_, rays_, RayStart{frame.origin, direction(i), frame.eye_region, 1.0f},
-                                 frame.max_portal_depth, frame.avatars);
-                following |= 1u << i;
-                step(i);  // its first segment is the primary ray just traced
+                starting |= 1u << i;
             }
         }
         if (starting) {
             in_packet.start(starting, frame.origin, dx, dy, dz, frame.eye_region, frame.max_portal_depth, path_tables_);
-            take_over(in_packet.advance(packet, path_tables_));
+            take_over(in_packet.advance(packet, path_tables_, frame.avatars));
         }
         // Paths that go on (through portals and warped regions) are advanced sixteen at a time;
         // each one's crossings are bounded, so this ends.
@@ -709,7 +703,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             intersect_packet(active, rays_.handle(), coherent, packet);
             for (int i = 0; i < kLanes; ++i)
                 if (on_paths >> i & 1u) step(i);
-            if (in_packet.active()) take_over(in_packet.advance(packet, path_tables_));
+            if (in_packet.active()) take_over(in_packet.advance(packet, path_tables_, frame.avatars));
         }
         if (in_packet.ended()) {
             LightPathPacket::Ends ends;
@@ -728,8 +722,10 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 if (PathEndKind(ends.kind[i]) == PathEndKind::Solid)
                     add_solid_hit<kTextures>(points, i, ends.geometry[i], ends.primitive[i], ends.u[i], ends.v[i], end_direction,
                                              ends.apparent_distance[i], frame.footprint, frame.cached_shadows);
-                else
+                else if (PathEndKind(ends.kind[i]) == PathEndKind::Sky)
                     sky.add(i, end_direction);
+                else
+                    add(i, scene_.exhausted_colour);
             }
         }
         for (int i = 0; i < kLanes; ++i) {

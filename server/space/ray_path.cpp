@@ -71,24 +71,33 @@ std::optional<AvatarHit<T>> nearest_avatar(std::span<const Avatar> avatars, cons
 
 }  // namespace
 
-void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
-                    const float* dz, const float* t_max, int* meets) {
+void avatars_before(std::span<const Avatar> avatars, const float* ox, const float* oy, const float* oz, const float* dx,
+                    const float* dy, const float* dz, const float* t_max, int* meets) {
     constexpr int n = kAvatarTestLanes;
     for (int k = 0; k < n; ++k) meets[k] = 0;
     for (const Avatar& avatar : avatars) {
-        // nearest_avatar's test, with what the rays share (their origin) worked out once.
-        const glm::vec3 m = origin - avatar.centre;
-        const float c = glm::dot(m, m) - avatar.radius * avatar.radius;
+        // nearest_avatar's test.
+        const float cx = avatar.centre.x, cy = avatar.centre.y, cz = avatar.centre.z, r2 = avatar.radius * avatar.radius;
         #pragma omp simd
         for (int k = 0; k < n; ++k) {
+            float mx = ox[k] - cx, my = oy[k] - cy, mz = oz[k] - cz;
             float a = dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k];
-            float b = m.x * dx[k] + m.y * dy[k] + m.z * dz[k];
+            float b = mx * dx[k] + my * dy[k] + mz * dz[k];
+            float c = mx * mx + my * my + mz * mz - r2;
             float discriminant = b * b - a * c;
             float t = (-b - std::sqrt(std::max(discriminant, 0.0f))) / a;
             bool meets_it = !((c > 0) & (b > 0)) & (discriminant >= 0) & (t >= 0) & (t < t_max[k]);
             meets[k] = meets_it ? -1 : meets[k];
         }
     }
+}
+
+void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
+                    const float* dz, const float* t_max, int* meets) {
+    alignas(64) float ox[kAvatarTestLanes], oy[kAvatarTestLanes], oz[kAvatarTestLanes];
+    std::fill_n(ox, kAvatarTestLanes, origin.x), std::fill_n(oy, kAvatarTestLanes, origin.y),
+        std::fill_n(oz, kAvatarTestLanes, origin.z);
+    avatars_before(avatars, ox, oy, oz, dx, dy, dz, t_max, meets);
 }
 
 int warped_region_at(const Scene& scene, const glm::vec3& point) {
@@ -114,10 +123,11 @@ BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, cons
 template <typename T>
 BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, const PathState& state, int max_portal_crossings,
                                   std::span<const Avatar> avatars) requires std::is_same_v<T, float>
-    : BasicLightPath(scene, rays, RayStart{state.origin, state.intended, state.region, 1.0f}, max_portal_crossings, avatars) {
+    : BasicLightPath(scene, rays, RayStart{state.origin, state.intended, state.region, state.scale}, max_portal_crossings, avatars) {
     from_ = state.from;
     apparent_ = state.apparent_distance;
     end_.intended_distance = state.intended_distance;
+    end_.portal_crossings = state.portal_crossings;
     boundary_crossings_ = state.boundary_crossings;
     skip_geometry_ = state.skip_geometry;
     skip_primitive_ = state.skip_primitive;
@@ -253,7 +263,24 @@ T pick(int mask, T a, T b) {
 }
 
 // What LightPathPacket::advance does with a lane, by what its segment met.
-enum PacketStep : std::uint8_t { kInactive, kEndInSky, kEndOnSolid, kCrossBoundary, kHandOver };
+enum PacketStep : std::uint8_t { kInactive, kEndInSky, kEndOnSolid, kEndExhausted, kCrossBoundary, kCrossPortal, kHandOver };
+
+// The region all of a portal's exit lies in: -1 where its mapped triangles' bounds meet no warped
+// region's bounds (warped_region_at then finds none for any exit point); otherwise unknown.
+std::optional<int> portal_exit_region(const Scene& scene, const Portal& portal, const TriangleMesh& mesh) {
+    Bounds exit{glm::vec3(std::numeric_limits<float>::infinity()), glm::vec3(-std::numeric_limits<float>::infinity())};
+    for (const glm::vec3& corner : mesh.positions) {
+        const glm::vec3 mapped = portal_point(portal.transform, corner);
+        exit.min = glm::min(exit.min, mapped), exit.max = glm::max(exit.max, mapped);
+    }
+    for (const Region& region : scene.regions) {
+        if (!region.affects_rays()) continue;
+        const Bounds bounds = mesh_bounds(region.mesh);
+        if (glm::all(glm::lessThanEqual(exit.min, bounds.max)) && glm::all(glm::lessThanEqual(bounds.min, exit.max)))
+            return std::nullopt;
+    }
+    return -1;
+}
 
 }  // namespace
 
@@ -262,13 +289,39 @@ LightPathPacket::Tables::Tables(const Scene& scene, const RayScene& rays) {
     step_.assign(geometries, kHandOver);
     first_triangle_.assign(geometries, 0);
     region_.assign(geometries, -1);
+    lands_on_.assign(geometries, RTC_INVALID_GEOMETRY_ID);
+    map_.assign(std::size_t(geometries) * kMapFloats, 0.0f);
     for (unsigned g = 0; g < geometries; ++g) {
+        float* map = &map_[std::size_t(g) * kMapFloats];
+        for (int axis = 0; axis < 3; ++axis) map[kPointMap + 4 * axis] = map[kRotation + 4 * axis] = 1;
+        map[kScale] = 1;
         const Surface& surface = rays.surface(g);
         if (surface.kind == SurfaceKind::Object) step_[g] = kEndOnSolid;
-        if (surface.kind != SurfaceKind::Region || !scene.regions[surface.index].affects_rays()) continue;
-        step_[g] = kCrossBoundary;
+        if (surface.kind == SurfaceKind::Region && scene.regions[surface.index].affects_rays()) {
+            step_[g] = kCrossBoundary;
+            region_[g] = surface.index;
+            lands_on_[g] = g;
+        } else if (surface.kind == SurfaceKind::Portal) {
+            const Portal& portal = scene.portals[surface.index];
+            const std::optional<int> exit_region = portal_exit_region(scene, portal, *surface.mesh);
+            if (!exit_region) continue;
+            step_[g] = kCrossPortal;
+            region_[g] = *exit_region;
+            // The twin's triangles mirror ours.
+            lands_on_[g] = portal.twin >= 0 ? rays.portal_geometry(portal.twin) : RTC_INVALID_GEOMETRY_ID;
+            const glm::dmat3 rotation = glm::mat3_cast(portal.transform.rotation);
+            for (int row = 0; row < 3; ++row) {
+                for (int column = 0; column < 3; ++column) {
+                    map[kPointMap + 3 * row + column] = float(portal.transform.scale * rotation[column][row]);
+                    map[kRotation + 3 * row + column] = float(rotation[column][row]);
+                }
+                map[kTranslation + row] = float(portal.transform.translation[row]);
+            }
+            map[kScale] = float(portal.transform.scale);
+        } else {
+            continue;
+        }
         first_triangle_[g] = int(normals_.size() / 3);
-        region_[g] = surface.index;
         for (std::size_t t = 0; t < surface.mesh->triangles.size(); ++t) {
             const glm::uvec3& triangle = surface.mesh->triangles[t];
             for (unsigned corner : {triangle.x, triangle.y, triangle.z})
@@ -313,37 +366,16 @@ void LightPathPacket::start(std::uint32_t lanes, const glm::vec3& origin, const 
         region_[k] = pick(on, warped_region, region_[k]);
         boundary_crossings_[k] = pick(on, 0, boundary_crossings_[k]);
         boundary_limit_[k] = pick(on, limit, boundary_limit_[k]);
+        scale_[k] = pick(on, 1.0f, scale_[k]);
+        portal_crossings_[k] = pick(on, 0, portal_crossings_[k]);
+        portal_limit_[k] = pick(on, max_portal_crossings, portal_limit_[k]);
         skip_geometry_[k] = pick(on, RTC_INVALID_GEOMETRY_ID, skip_geometry_[k]);
     }
     active_ |= lanes;
     ended_ &= ~lanes;
 }
 
-std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& tables) {
-    alignas(64) int step[kLanes];
-    std::uint32_t handed = 0, ending = 0, crossing = 0;
-    for (int k = 0; k < kLanes; ++k) {
-        const unsigned geometry = hits.hit.geomID[k];
-        if (!(active_ >> k & 1u))
-            step[k] = kInactive;
-        else if (geometry == RTC_INVALID_GEOMETRY_ID)
-            step[k] = kEndInSky;
-        else if (geometry == skip_geometry_[k] && hits.hit.primID[k] == skip_primitive_[k])
-            step[k] = kHandOver;  // met the surface it left: LightPath looks beyond it
-        else if (tables.step_[geometry] == kCrossBoundary && boundary_crossings_[k] >= boundary_limit_[k])
-            step[k] = kHandOver;  // LightPath ends it as exhausted
-        else
-            step[k] = tables.step_[geometry];
-        if (step[k] == kHandOver) handed |= 1u << k;
-        if (step[k] == kEndInSky || step[k] == kEndOnSolid) ending |= 1u << k;
-        if (step[k] == kCrossBoundary) crossing |= 1u << k;
-    }
-    const float* corners = tables.corners_.data();
-    const float* normals = tables.normals_.data();
-    const int* first_triangle = tables.first_triangle_.data();
-    const int* bounded_region = tables.region_.data();
-    const float *factor = tables.warp_factor_.data(), *axis_x = tables.axis_x_.data(), *axis_y = tables.axis_y_.data(),
-                *axis_z = tables.axis_z_.data();
+std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& tables, std::span<const Avatar> avatars) {
     // Copied: GCC finds no vector type for the elements of Embree's aligned member arrays.
     alignas(64) unsigned hit_geometry[kLanes], hit_primitive[kLanes];
     alignas(64) float hit_u[kLanes], hit_v[kLanes], hit_t[kLanes];
@@ -352,85 +384,165 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
     std::memcpy(hit_u, hits.hit.u, sizeof hit_u);
     std::memcpy(hit_v, hits.hit.v, sizeof hit_v);
     std::memcpy(hit_t, hits.ray.tfar, sizeof hit_t);
-    // LightPath::advance for boundaries and for ends, lane by lane in selects, each loop run
-    // only when some lane takes its step: most steps cross no boundary, or end no path.
-    // Crossing lanes mostly cross one triangle (a packet spans a few pixels): then its corners,
-    // normal and region are read once, not gathered lane by lane.
-    auto cross_boundaries = [&](auto geometry_of, auto triangle_of) {
+    alignas(64) int meets_avatar[kLanes] = {};
+    if (!avatars.empty()) {
+        alignas(64) float t_max[kLanes];
+        for (int k = 0; k < kLanes; ++k)
+            t_max[k] = hit_geometry[k] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : hit_t[k];
+        avatars_before(avatars, ox_, oy_, oz_, vx_, vy_, vz_, t_max, meets_avatar);
+    }
+    alignas(64) int step[kLanes];
+    std::uint32_t handed = 0, ending = 0, crossing = 0, through_portals = 0;
+    for (int k = 0; k < kLanes; ++k) {
+        const unsigned geometry = hit_geometry[k];
+        if (!(active_ >> k & 1u))
+            step[k] = kInactive;
+        else if (meets_avatar[k])
+            step[k] = kHandOver;  // LightPath ends it on the avatar
+        else if (geometry == RTC_INVALID_GEOMETRY_ID)
+            step[k] = kEndInSky;
+        else if (geometry == skip_geometry_[k] && hit_primitive[k] == skip_primitive_[k])
+            step[k] = kHandOver;  // met the surface it left: LightPath looks beyond it
+        else if (tables.step_[geometry] == kCrossBoundary && boundary_crossings_[k] >= boundary_limit_[k])
+            step[k] = kEndExhausted;
+        else if (tables.step_[geometry] == kCrossPortal && portal_crossings_[k] == portal_limit_[k])
+            step[k] = kEndExhausted;
+        else
+            step[k] = tables.step_[geometry];
+        if (step[k] == kHandOver) handed |= 1u << k;
+        if (step[k] == kEndInSky || step[k] == kEndOnSolid || step[k] == kEndExhausted) ending |= 1u << k;
+        if (step[k] == kCrossBoundary || step[k] == kCrossPortal) crossing |= 1u << k;
+        if (step[k] == kCrossPortal) through_portals |= 1u << k;
+    }
+    const float* corners = tables.corners_.data();
+    const float* normals = tables.normals_.data();
+    const float* maps = tables.map_.data();
+    const int* first_triangle = tables.first_triangle_.data();
+    const int* region_beyond = tables.region_.data();
+    const unsigned* lands_on = tables.lands_on_.data();
+    const float *factor = tables.warp_factor_.data(), *axis_x = tables.axis_x_.data(), *axis_y = tables.axis_y_.data(),
+                *axis_z = tables.axis_z_.data();
+    // LightPath::advance for portals, boundaries and ends, lane by lane in selects, each loop run
+    // only when some lane takes its step: most steps cross nothing, or end no path. A boundary is
+    // crossed as a portal that maps every point to itself (a map left out where no lane crosses a
+    // portal). Crossing lanes mostly cross one element, often one triangle of it (a packet spans a
+    // few pixels): then what is known of it is read once, not gathered lane by lane.
+    // Inlined, each of its forms (and so is cross, below): a loop left in a function of its own
+    // stores through pointers that may alias its captures, and GCC does not vectorise it.
+    auto cross_elements = [&](auto mapped, auto geometry_of, auto triangle_of) __attribute__((always_inline)) {
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k) {
-            const int cross = step[k] == kCrossBoundary;
+            const int portal = step[k] == kCrossPortal;
+            const int cross = portal | int(step[k] == kCrossBoundary);
             const int geometry = geometry_of(k, cross);
             const int triangle = triangle_of(k, cross, geometry);
             const float u = hit_u[k], v = hit_v[k], w = 1 - u - v;
-            const int c = 9 * triangle;  // an index, not a pointer: GCC gathers through no selected pointers
-            // From the boundary's triangle (the next segment starts there), measured from the
-            // surface left, as LightPath measures.
+            const int c = 9 * triangle;  // indices, not pointers: GCC gathers through no selected pointers
+            // From the element's triangle, measured from the surface left, as LightPath measures.
             const float px = w * corners[c] + u * corners[c + 3] + v * corners[c + 6];
             const float py = w * corners[c + 1] + u * corners[c + 4] + v * corners[c + 7];
             const float pz = w * corners[c + 2] + u * corners[c + 5] + v * corners[c + 8];
             const float ex = px - fx_[k], ey = py - fy_[k], ez = pz - fz_[k];
             const float world = std::sqrt(ex * ex + ey * ey + ez * ez);
             const float intended = world * per_world_[k];
-            apparent_[k] += cross ? std::min(world, intended) : 0.0f;
+            apparent_[k] += cross ? std::min(world, intended) / scale_[k] : 0.0f;
             intended_distance_[k] += cross ? intended : 0.0f;
 
-            // Entering when moving against the boundary's outward normal; then the region's velocity.
-            const float nx = normals[3 * triangle], ny = normals[3 * triangle + 1], nz = normals[3 * triangle + 2];
+            // Through the element: the exit point, and the intended direction and normal there.
+            const int m = Tables::kMapFloats * geometry;
+            float hx = px, hy = py, hz = pz, jx = ix_[k], jy = iy_[k], jz = iz_[k];
+            float nx = normals[3 * triangle], ny = normals[3 * triangle + 1], nz = normals[3 * triangle + 2];
+            float magnify = 1;
+            if constexpr (decltype(mapped)::value) {
+                auto map_point = [&](int row) {
+                    const int r = m + Tables::kPointMap + 3 * row;
+                    return maps[r] * px + maps[r + 1] * py + maps[r + 2] * pz + maps[m + Tables::kTranslation + row];
+                };
+                auto turn = [&](int row, float x, float y, float z) {
+                    const int r = m + Tables::kRotation + 3 * row;
+                    return maps[r] * x + maps[r + 1] * y + maps[r + 2] * z;
+                };
+                hx = map_point(0), hy = map_point(1), hz = map_point(2);
+                jx = turn(0, ix_[k], iy_[k], iz_[k]), jy = turn(1, ix_[k], iy_[k], iz_[k]), jz = turn(2, ix_[k], iy_[k], iz_[k]);
+                const float n0 = nx, n1 = ny, n2 = nz;
+                nx = turn(0, n0, n1, n2), ny = turn(1, n0, n1, n2), nz = turn(2, n0, n1, n2);
+                magnify = maps[m + Tables::kScale];
+            }
+
+            // Beyond a portal, the region its exit lies in. Beyond a boundary, entering (moving
+            // against its outward normal) its region, or leaving it for none; in masks (-1: all
+            // bits), which GCC turns into 32-bit gather indices where selects would become 64-bit ones.
+            const int beyond = region_beyond[geometry];
             const int entering = nx * vx_[k] + ny * vy_[k] + nz * vz_[k] < 0;
-            const int boundary_of = bounded_region[geometry];
-            // Entering the boundary's region, or leaving it for none; in masks (-1: all bits), which
-            // GCC turns into 32-bit gather indices where selects would become 64-bit ones.
-            const int left = region_[k] | -int(region_[k] == boundary_of);
-            const int crossed = (boundary_of & -entering) | (left & ~-entering);
+            const int left = region_[k] | -int(region_[k] == beyond);
+            const int across = (beyond & -entering) | (left & ~-entering);
+            const int crossed = (beyond & -portal) | (across & ~-portal);
             const int region = (crossed & -cross) | (region_[k] & ~-cross);
             const int r = region + 1;
             float wx, wy, wz;
-            Warp<float>::apply(factor[r], axis_x[r], axis_y[r], axis_z[r], ix_[k], iy_[k], iz_[k], wx, wy, wz);
+            Warp<float>::apply(factor[r], axis_x[r], axis_y[r], axis_z[r], jx, jy, jz, wx, wy, wz);
             const float speed = std::sqrt(wx * wx + wy * wy + wz * wz);
-            // Off the boundary on the side the path goes on to.
+            // Off the exit on the side the path goes on to.
             const float side = nx * wx + ny * wy + nz * wz >= 0 ? 1.0f : -1.0f;
-            const float qx = offset_ray_coordinate(px, side * nx), qy = offset_ray_coordinate(py, side * ny),
-                        qz = offset_ray_coordinate(pz, side * nz);
+            const float qx = offset_ray_coordinate(hx, side * nx), qy = offset_ray_coordinate(hy, side * ny),
+                        qz = offset_ray_coordinate(hz, side * nz);
             region_[k] = region;
             const int moved = -cross;
+            ix_[k] = pick(moved, jx, ix_[k]), iy_[k] = pick(moved, jy, iy_[k]), iz_[k] = pick(moved, jz, iz_[k]);
             vx_[k] = pick(moved, wx, vx_[k]), vy_[k] = pick(moved, wy, vy_[k]), vz_[k] = pick(moved, wz, vz_[k]);
             per_world_[k] = pick(moved, 1 / speed, per_world_[k]);
-            fx_[k] = pick(moved, px, fx_[k]), fy_[k] = pick(moved, py, fy_[k]), fz_[k] = pick(moved, pz, fz_[k]);
+            scale_[k] = pick(moved, scale_[k] * magnify, scale_[k]);
+            fx_[k] = pick(moved, hx, fx_[k]), fy_[k] = pick(moved, hy, fy_[k]), fz_[k] = pick(moved, hz, fz_[k]);
             ox_[k] = pick(moved, qx, ox_[k]), oy_[k] = pick(moved, qy, oy_[k]), oz_[k] = pick(moved, qz, oz_[k]);
-            skip_geometry_[k] = pick(moved, hit_geometry[k], skip_geometry_[k]);
+            skip_geometry_[k] = pick(moved, lands_on[geometry], skip_geometry_[k]);
             skip_primitive_[k] = pick(moved, hit_primitive[k], skip_primitive_[k]);
-            boundary_crossings_[k] += cross;
+            boundary_crossings_[k] += cross & ~portal;
+            portal_crossings_[k] += portal;
         }
     };
     if (crossing) {
         const int one = std::countr_zero(crossing);
-        unsigned differ = 0;
-        for (int k = 0; k < kLanes; ++k)
-            differ |= step[k] == kCrossBoundary ? (hit_geometry[k] ^ hit_geometry[one]) | (hit_primitive[k] ^ hit_primitive[one]) : 0u;
-        if (differ == 0) {
-            const int geometry = int(hit_geometry[one]), triangle = first_triangle[geometry] + int(hit_primitive[one]);
-            cross_boundaries([geometry](int, int) { return geometry; }, [triangle](int, int, int) { return triangle; });
+        unsigned other_geometry = 0, other_primitive = 0;
+        for (int k = 0; k < kLanes; ++k) {
+            const bool crosses = crossing >> k & 1u;
+            other_geometry |= crosses ? hit_geometry[k] ^ hit_geometry[one] : 0u;
+            other_primitive |= crosses ? hit_primitive[k] ^ hit_primitive[one] : 0u;
+        }
+        // Indices as int, masked rather than selected: GCC then gathers with 32-bit indices.
+        auto lane_triangle = [&](int k, int crosses, int geometry) {
+            return (first_triangle[geometry] + int(hit_primitive[k])) & -crosses;
+        };
+        const int geometry = int(hit_geometry[one]);
+        auto cross = [&](auto geometry_of, auto triangle_of) __attribute__((always_inline)) {
+            if (through_portals)
+                cross_elements(std::true_type{}, geometry_of, triangle_of);
+            else
+                cross_elements(std::false_type{}, geometry_of, triangle_of);
+        };
+        if (other_geometry == 0 && other_primitive == 0) {
+            const int triangle = first_triangle[geometry] + int(hit_primitive[one]);
+            cross([geometry](int, int) { return geometry; }, [triangle](int, int, int) { return triangle; });
+        } else if (other_geometry == 0) {
+            cross([geometry](int, int) { return geometry; }, lane_triangle);
         } else {
-            // Indices as int, masked rather than selected: GCC then gathers with 32-bit indices.
-            cross_boundaries([&](int k, int crosses) { return int(hit_geometry[k]) & -crosses; },
-                             [&](int k, int crosses, int geometry) { return (first_triangle[geometry] + int(hit_primitive[k])) & -crosses; });
+            cross([&](int k, int crosses) { return int(hit_geometry[k]) & -crosses; }, lane_triangle);
         }
     }
     if (ending) {
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k) {
-            const int solid = step[k] == kEndOnSolid;
+            const int solid = step[k] == kEndOnSolid, sky = step[k] == kEndInSky;
             // Along the ray (only the length travelled is wanted of it), from the surface left.
             const float t = hit_t[k];
             const float ex = ox_[k] + t * vx_[k] - fx_[k], ey = oy_[k] + t * vy_[k] - fy_[k], ez = oz_[k] + t * vz_[k] - fz_[k];
             const float world = std::sqrt(ex * ex + ey * ey + ez * ez);
             const float intended = world * per_world_[k];
-            apparent_[k] += solid ? std::min(world, intended) : 0.0f;
+            apparent_[k] += solid ? std::min(world, intended) / scale_[k] : 0.0f;
             intended_distance_[k] += solid ? intended : 0.0f;
             // Lanes that ended before keep their ends.
-            const int ends = -(solid | int(step[k] == kEndInSky));
-            end_kind_[k] = pick(ends, int(solid ? PathEndKind::Solid : PathEndKind::Sky), end_kind_[k]);
+            const int ends = -(solid | sky | int(step[k] == kEndExhausted));
+            const PathEndKind kind = solid ? PathEndKind::Solid : sky ? PathEndKind::Sky : PathEndKind::Exhausted;
+            end_kind_[k] = pick(ends, int(kind), end_kind_[k]);
             end_geometry_[k] = pick(ends, hit_geometry[k], end_geometry_[k]);
             end_primitive_[k] = pick(ends, hit_primitive[k], end_primitive_[k]);
             end_u_[k] = pick(ends, hit_u[k], end_u_[k]), end_v_[k] = pick(ends, hit_v[k], end_v_[k]);
@@ -442,8 +554,8 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
 }
 
 PathState LightPathPacket::state(int k) const {
-    return {{fx_[k], fy_[k], fz_[k]}, {ox_[k], oy_[k], oz_[k]}, {ix_[k], iy_[k], iz_[k]}, region_[k], apparent_[k],
-            intended_distance_[k], boundary_crossings_[k], skip_geometry_[k], skip_primitive_[k]};
+    return {{fx_[k], fy_[k], fz_[k]}, {ox_[k], oy_[k], oz_[k]}, {ix_[k], iy_[k], iz_[k]}, region_[k], scale_[k], apparent_[k],
+            intended_distance_[k], boundary_crossings_[k], portal_crossings_[k], skip_geometry_[k], skip_primitive_[k]};
 }
 
 void LightPathPacket::segments(const glm::vec3& idle_origin, const float* idle_dx, const float* idle_dy, const float* idle_dz,
@@ -465,7 +577,8 @@ void LightPathPacket::ends(Ends& out) const {
         out.geometry[k] = end_geometry_[k], out.primitive[k] = end_primitive_[k];
         out.u[k] = end_u_[k], out.v[k] = end_v_[k];
         out.dx[k] = vx_[k] * per_world_[k], out.dy[k] = vy_[k] * per_world_[k], out.dz[k] = vz_[k] * per_world_[k];
-        out.apparent_distance[k] = apparent_[k], out.intended_distance[k] = intended_distance_[k];
+        out.apparent_distance[k] = apparent_[k] * scale_[k], out.intended_distance[k] = intended_distance_[k];
+        out.portal_crossings[k] = portal_crossings_[k];
     }
 }
 

@@ -68,10 +68,13 @@ using PathEnd = BasicPathEnd<float>;
 // overlap, so there is at most one).
 int warped_region_at(const Scene& scene, const glm::vec3& point);
 
-// For a packet of rays from one origin (a camera's primary rays), sixteen at a time, in loops the
-// compiler vectorises: meets[k] is -1 where ray k, origin + t * (dx[k], dy[k], dz[k]) for
-// t < t_max[k], enters one of the avatars (from outside: seen from within, one is not drawn), else 0.
+// For a packet of rays, sixteen at a time, in loops the compiler vectorises: meets[k] is -1 where
+// ray k, (ox, oy, oz)[k] + t * (dx, dy, dz)[k] for t < t_max[k], enters one of the avatars (from
+// outside: seen from within, one is not drawn), else 0. The second form for rays from one origin
+// (a camera's primary rays).
 inline constexpr int kAvatarTestLanes = 16;
+void avatars_before(std::span<const Avatar> avatars, const float* ox, const float* oy, const float* oz, const float* dx,
+                    const float* dy, const float* dz, const float* t_max, int* meets);
 void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
                     const float* dz, const float* t_max, int* meets);
 
@@ -80,8 +83,9 @@ struct PathState {
     glm::vec3 from{0}, origin{0};  // as BasicLightPath's from_ and origin_
     glm::vec3 intended{0};         // unit
     int region = -1;
+    float scale = 1;
     float apparent_distance = 0, intended_distance = 0;
-    int boundary_crossings = 0;
+    int boundary_crossings = 0, portal_crossings = 0;
     unsigned skip_geometry = RTC_INVALID_GEOMETRY_ID, skip_primitive = 0;
 };
 
@@ -94,7 +98,7 @@ public:
     BasicLightPath(const Scene& scene, const RayScene& rays, const BasicRayStart<T>& start, int max_portal_crossings,
                    std::span<const Avatar> avatars);
 
-    // Takes on a path another stepper brought this far (no portal crossed yet, at scale 1).
+    // Takes on a path another stepper brought this far.
     BasicLightPath(const Scene& scene, const RayScene& rays, const PathState& state, int max_portal_crossings,
                    std::span<const Avatar> avatars) requires std::is_same_v<T, float>;
 
@@ -135,35 +139,42 @@ private:
 using LightPath = BasicLightPath<float>;
 
 // Sixteen light paths stepped together in structure-of-arrays loops that the compiler
-// vectorises, for the steps most paths take: ending on a solid or in the sky, and crossing the
-// boundary of a warped region. Every other step (a portal, a triangle to look beyond, the
-// boundary crossing limit) is LightPath's: the packet hands the lane over, with its state, and a
-// LightPath takes the step and the rest of the path. No avatars: with avatars, use LightPath.
+// vectorises, for the steps most paths take: ending on a solid or in the sky, crossing a portal
+// or the boundary of a warped region, running out of crossings. Every other step (a triangle to
+// look beyond, an avatar in the way, a portal whose exit is partly inside a warped region) is
+// LightPath's: the packet hands the lane over, with its state, and a LightPath takes the step
+// and the rest of the path.
 class LightPathPacket {
 public:
     static constexpr int kLanes = 16;
 
     // What the packet needs of a scene, flattened once, so that each lane's lookups are gathers:
-    // per geometry its kind, and for warped region boundaries their triangles' corners, normals
-    // and region; per region (shifted by one: index 0 is "no region") its warp.
+    // per geometry its kind, and for portals and warped region boundaries their triangles'
+    // corners and normals, how crossing them maps points and directions, and the region beyond;
+    // per region (shifted by one: index 0 is "no region") its warp.
     class Tables {
     public:
         Tables(const Scene& scene, const RayScene& rays);
 
     private:
         friend class LightPathPacket;
+        // What crossing a geometry does: points go to k R p + t, directions and normals to R d,
+        // lengths to k l (k R and R stored row by row). A boundary's map is the identity.
+        static constexpr int kPointMap = 0, kTranslation = 9, kRotation = 12, kScale = 21, kMapFloats = 22;
         std::vector<std::uint8_t> step_;         // per geometry: what the packet does on meeting it
         std::vector<int> first_triangle_;        // per geometry, into corners_ and normals_
-        std::vector<int> region_;                // per geometry: the warped region it bounds
-        std::vector<float> corners_, normals_;   // 9 and 3 floats per boundary triangle
+        std::vector<int> region_;                // per geometry: the region a boundary bounds, or a portal's exit lies in
+        std::vector<unsigned> lands_on_;         // per geometry: whose triangle a crossing leaves it on (a portal's twin)
+        std::vector<float> map_;                 // per geometry, kMapFloats
+        std::vector<float> corners_, normals_;   // 9 and 3 floats per crossed triangle
         std::vector<float> warp_factor_, axis_x_, axis_y_, axis_z_;  // per region + 1: sigma * i, a
         int regions_ = 0;
     };
 
     // Starts the paths of the lanes set in `lanes` from origin, lane k's along the unit
-    // direction (dx, dy, dz)[k], in the warped region (-1: none), at scale 1, within the
-    // boundary crossing limit of a LightPath allowed max_portal_crossings. Other lanes keep what
-    // they had; after clear(), they are inactive.
+    // direction (dx, dy, dz)[k], in the warped region (-1: none), at scale 1, allowed
+    // max_portal_crossings and the boundary crossing limit that goes with it in a LightPath.
+    // Other lanes keep what they had; after clear(), they are inactive.
     void start(std::uint32_t lanes, const glm::vec3& origin, const float* dx, const float* dy, const float* dz,
                int warped_region, int max_portal_crossings, const Tables& tables);
     void clear() { active_ = ended_ = 0; }
@@ -178,18 +189,20 @@ public:
                   float* oy, float* oz, float* dx, float* dy, float* dz) const;
 
     // Takes the step of every active lane whose segment's nearest hit is in hits (Embree's
-    // 16-wide result). Returns the lanes handed over: they are no longer active, and state(lane)
-    // is where a LightPath takes them on, with this same hit.
-    std::uint32_t advance(const RTCRayHit16& hits, const Tables& tables);
+    // 16-wide result), or hands it over where one of the avatars is nearer. Returns the lanes
+    // handed over: they are no longer active, and state(lane) is where a LightPath with the same
+    // avatars takes them on, with this same hit.
+    std::uint32_t advance(const RTCRayHit16& hits, const Tables& tables, std::span<const Avatar> avatars = {});
     PathState state(int lane) const;
     // Where the ended lanes' paths end (other lanes': unused), all sixteen copied at once: read
     // one by one straight from the packet, they would wait on the vector stores that wrote them.
     struct Ends {
-        alignas(64) int kind[kLanes];  // PathEndKind: Solid or Sky
+        alignas(64) int kind[kLanes];  // PathEndKind: Solid, Sky or Exhausted
         alignas(64) unsigned geometry[kLanes], primitive[kLanes];
         alignas(64) float u[kLanes], v[kLanes];                     // a solid's hit (its position left out)
         alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];       // unit direction of travel at the end
-        alignas(64) float apparent_distance[kLanes], intended_distance[kLanes];
+        alignas(64) float apparent_distance[kLanes], intended_distance[kLanes];  // the first times the end's scale
+        alignas(64) int portal_crossings[kLanes];
     };
     void ends(Ends& out) const;
 
@@ -199,8 +212,9 @@ private:
     alignas(64) float ox_[kLanes], oy_[kLanes], oz_[kLanes];  // origin
     alignas(64) float vx_[kLanes], vy_[kLanes], vz_[kLanes];  // velocity
     alignas(64) float ix_[kLanes], iy_[kLanes], iz_[kLanes];  // intended
-    alignas(64) float per_world_[kLanes], apparent_[kLanes], intended_distance_[kLanes];
+    alignas(64) float per_world_[kLanes], scale_[kLanes], apparent_[kLanes], intended_distance_[kLanes];
     alignas(64) int region_[kLanes], boundary_crossings_[kLanes], boundary_limit_[kLanes];
+    alignas(64) int portal_crossings_[kLanes], portal_limit_[kLanes];
     alignas(64) unsigned skip_geometry_[kLanes], skip_primitive_[kLanes];
     alignas(64) int end_kind_[kLanes];
     alignas(64) unsigned end_geometry_[kLanes], end_primitive_[kLanes];

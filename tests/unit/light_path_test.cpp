@@ -421,8 +421,8 @@ TEST(LightPath, SkippingTheSurfaceLeftEndsWhereEmbreeRoundsTheHitBeforeTnear) {
 }
 
 // The packet's steps against LightPath's: sixteen rays at a time from eyes inside and outside
-// the scene's elements, each packet path followed to its end (a LightPath taking over where
-// the packet hands a lane over), against the same ray traced alone.
+// the scene's elements, every other packet among avatars, each packet path followed to its end
+// (a LightPath taking over where the packet hands a lane over), against the same ray traced alone.
 class PacketPaths : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
@@ -446,16 +446,32 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
     std::vector<Bounds> eye_boxes{bounds};
     for (const Region& region : scene.regions)
         if (region.affects_rays()) eye_boxes.push_back(mesh_bounds(region.mesh));
+    // Half the packets aim at a portal or region, where random directions would seldom go.
+    std::vector<Bounds> targets;
+    for (const Portal& portal : scene.portals) targets.push_back(mesh_bounds(portal.mesh));
+    for (const Region& region : scene.regions)
+        if (region.affects_rays()) targets.push_back(mesh_bounds(region.mesh));
     std::mt19937 random(12);
     std::uniform_real_distribution<float> unit(0, 1), sym(-1, 1);
-    int compared = 0, handed_over = 0, crossed = 0, differing = 0;
+    int compared = 0, handed_over = 0, crossed = 0, on_avatars = 0, differing = 0;
     for (int packet_index = 0; packet_index < 400; ++packet_index) {
         const Bounds& box = eye_boxes[packet_index % eye_boxes.size()];
         const glm::vec3 eye = box.min + glm::vec3(unit(random), unit(random), unit(random)) * (box.max - box.min);
+        std::vector<Avatar> avatars;
+        for (int a = 0; a < 3 * (packet_index % 2); ++a) {
+            const glm::vec3 centre = bounds.min + glm::vec3(unit(random), unit(random), unit(random)) * (bounds.max - bounds.min);
+            avatars.push_back({centre, 0.05f * glm::length(bounds.max - bounds.min)});
+        }
         const int region = warped_region_at(scene, eye);
+        glm::vec3 aim(0, 0, -0.5f), spread(1);
+        if (packet_index % 4 >= 2) {
+            const Bounds& target = targets[std::size_t(packet_index / 4) % targets.size()];
+            aim = glm::normalize(target.min + glm::vec3(unit(random), unit(random), unit(random)) * (target.max - target.min) - eye);
+            spread = glm::vec3(0.1f);
+        }
         alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
         for (int k = 0; k < kLanes; ++k) {
-            glm::vec3 d = glm::normalize(glm::vec3(sym(random), sym(random), sym(random)) + glm::vec3(0, 0, -0.5f));
+            glm::vec3 d = glm::normalize(glm::vec3(sym(random), sym(random), sym(random)) * spread + aim);
             dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
         }
         LightPathPacket packet;
@@ -472,13 +488,13 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
             intersect_packet(active, rays.handle(), context, hits);
             for (int k = 0; k < kLanes; ++k)
                 if (active[k] && hits.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&
-                    rays.surface(hits.hit.geomID[k]).kind == SurfaceKind::Region)
+                    rays.surface(hits.hit.geomID[k]).kind != SurfaceKind::Object)
                     ++crossed;
-            const std::uint32_t handed = packet.advance(hits, tables);
+            const std::uint32_t handed = packet.advance(hits, tables, avatars);
             for (int k = 0; k < kLanes; ++k) {
                 if (!(handed >> k & 1u)) continue;
                 ++handed_over;
-                LightPath path(scene, rays, packet.state(k), depth, {});
+                LightPath path(scene, rays, packet.state(k), depth, avatars);
                 const unsigned geometry = hits.hit.geomID[k];
                 if (geometry != RTC_INVALID_GEOMETRY_ID && path.skips(geometry, hits.hit.primID[k]))
                     path.advance_single(context);
@@ -500,13 +516,15 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
                 end.direction = {packet_ends.dx[k], packet_ends.dy[k], packet_ends.dz[k]};
                 end.apparent_distance = packet_ends.apparent_distance[k];
                 end.intended_distance = packet_ends.intended_distance[k];
+                end.portal_crossings = packet_ends.portal_crossings[k];
                 ends[k] = end;
             }
             const glm::vec3 d(dx[k], dy[k], dz[k]);
-            const PathEnd alone = trace_light_path(scene, rays, {eye, d, region, 1}, depth, context);
+            const PathEnd alone = trace_light_path(scene, rays, {eye, d, region, 1}, depth, context, avatars);
             ++compared;
+            on_avatars += alone.kind == PathEndKind::Avatar;
             // Embree's one-ray and sixteen-ray kernels may round a hit on an edge either way.
-            if (ends[k]->kind != alone.kind || ends[k]->geometry != alone.geometry) {
+            if (ends[k]->kind != alone.kind || ends[k]->geometry != alone.geometry || ends[k]->avatar != alone.avatar) {
                 ++differing;
                 continue;
             }
@@ -520,16 +538,19 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
             EXPECT_EQ(ends[k]->portal_crossings, alone.portal_crossings);
         }
     }
-    std::printf("[ packet ] %s: %d paths, %d boundary crossings in the packet, %d handed over, %d ends differ\n", GetParam(),
-                compared, crossed, handed_over, differing);
+    std::printf("[ packet ] %s: %d paths, %d portal and boundary crossings in the packet, %d handed over, %d on avatars, "
+                "%d ends differ\n",
+                GetParam(), compared, crossed, handed_over, on_avatars, differing);
     EXPECT_LE(differing, compared / 1000);
-    EXPECT_GT(compared, 0);
+    EXPECT_GT(crossed, compared / 50);
+    EXPECT_GT(on_avatars, compared / 200);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, PacketPaths,
-                         ::testing::Values("thesis/3-infinite-tunnel.json", "thesis/4-compressed-tunnel.json",
-                                           "thesis/5-expanded-tunnel.json", "thesis/8-rotating-tunnel-2.json",
-                                           "showcase/small-door-giant-room.json"));
+                         ::testing::Values("thesis/1-3d-portal.json", "thesis/2-simple-portal.json",
+                                           "thesis/3-infinite-tunnel.json", "thesis/4-compressed-tunnel.json",
+                                           "thesis/5-expanded-tunnel.json", "showcase/small-door-giant-room.json",
+                                           "showcase/door-onto-ceiling.json", "showcase/bigger-inside.json"));
 
 }  // namespace
 }  // namespace bolyai

@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
 #include <numbers>
 
 #include "render/colour.h"
 #include "render/lane_math.h"
 #include "render/renderer.h"
+#include "scene/load.h"
 #include "scene/mesh.h"
 
 namespace bolyai {
@@ -241,6 +243,57 @@ TEST(Render, PacketsThatMeetOneTriangleShadeAsTheirRaysOneByOne) {
                 for (int c = 0; c < 3; ++c)
                     ASSERT_NEAR(image.at(x, y)[c], linear_to_srgb8(single[c]), 1) << height << ": " << x << "," << y;
             }
+    }
+}
+
+TEST(Render, PortalViewsAmongAvatarsShadeAsTheirRaysOneByOne) {
+    // Through the thesis' portals (a cube that moves what enters it 550 units on; a tunnel whose
+    // views run out of crossings), with avatars before the portal and beyond it: the packets'
+    // paths must end where each pixel's ray, traced alone, ends.
+    struct View {
+        const char* scene;
+        glm::dvec3 eye;
+        std::vector<Avatar> avatars;
+    };
+    const Avatar red{{-190, 0, 520}, 20, {0.9f, 0.1f, 0.1f}}, green{{-130, -20, -420}, 30, {0.1f, 0.9f, 0.1f}},
+        blue{{0, -60, 200}, 120, {0.1f, 0.1f, 0.9f}};  // behind the eye: seen through the far portal only
+    const View views[] = {{"thesis/1-3d-portal.json", {-150, 0, 700}, {red, green}}, {"thesis/3-infinite-tunnel.json", {0, 0, 0}, {blue}}};
+    for (const View& view : views) {
+        SCOPED_TRACE(view.scene);
+        auto loaded = load_scene(std::filesystem::path(BOLYAI_SOURCE_DIR) / "scenes" / view.scene);
+        ASSERT_TRUE(loaded.ok()) << loaded.error();
+        const Scene& scene = loaded.value();
+        Renderer renderer(scene);
+        Camera camera;
+        camera.position = view.eye - scene.anchor;
+        camera.fov_deg = scene.fov_deg;
+        std::vector<Avatar> avatars = view.avatars;
+        for (Avatar& avatar : avatars) avatar.centre -= glm::vec3(scene.anchor);
+        RenderSettings settings;
+        settings.width = 80;
+        settings.height = 60;
+        settings.shading = Shading::Phong;
+        const Image8 image = renderer.render(camera, settings, avatars), without = renderer.render(camera, settings);
+        const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
+        const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
+        const float footprint = 2 * tan_half_fov / float(settings.height);
+        int differing = 0, on_avatars = 0;
+        for (int y = 0; y < settings.height; ++y)
+            for (int x = 0; x < settings.width; ++x) {
+                glm::vec3 direction = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, settings.width,
+                                                                                     settings.height, tan_half_fov));
+                glm::vec3 single = renderer.trace(glm::vec3(camera.position), direction, footprint, Shading::Phong, -1, -1, avatars);
+                bool same = true, changed = false;
+                for (int c = 0; c < 3; ++c) {
+                    same = same && std::abs(int(image.at(x, y)[c]) - int(linear_to_srgb8(single[c]))) <= 1;
+                    changed = changed || image.at(x, y)[c] != without.at(x, y)[c];
+                }
+                differing += !same;
+                on_avatars += changed;
+            }
+        // Embree's one-ray and packet kernels may round a hit on an edge either way.
+        EXPECT_LE(differing, settings.width * settings.height / 200);
+        EXPECT_GT(on_avatars, 20);
     }
 }
 
