@@ -284,13 +284,15 @@ void Renderer::sample_textures(ShadingPoints& points) const {
                      points.albedo_b);
 }
 
-void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const {
+void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const glm::vec3& position, const glm::vec3& direction,
+                              const Avatar& avatar) const {
     // A sphere in the viewer's colour, lit by the lights where it stands.
     const int k = points.count++;
     points.lane[k] = lane;
-    points.px[k] = end.position.x, points.py[k] = end.position.y, points.pz[k] = end.position.z;
-    points.nx[k] = end.normal.x, points.ny[k] = end.normal.y, points.nz[k] = end.normal.z;
-    points.vx[k] = -end.direction.x, points.vy[k] = -end.direction.y, points.vz[k] = -end.direction.z;
+    const glm::vec3 normal = glm::normalize(position - avatar.centre);
+    points.px[k] = position.x, points.py[k] = position.y, points.pz[k] = position.z;
+    points.nx[k] = normal.x, points.ny[k] = normal.y, points.nz[k] = normal.z;
+    points.vx[k] = -direction.x, points.vy[k] = -direction.y, points.vz[k] = -direction.z;
     points.albedo_r[k] = avatar.colour.x, points.albedo_g[k] = avatar.colour.y, points.albedo_b[k] = avatar.colour.z;
     points.ka[k] = 1, points.kd[k] = 0.9f, points.ks[k] = 0.4f, points.ns[k] = 30;
     points.cache_cell[k] = {};  // avatars move: not in the cache
@@ -421,7 +423,7 @@ glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shadi
         case PathEnd::Kind::Exhausted:
             return scene_.exhausted_colour;
         case PathEnd::Kind::Avatar:
-            add_avatar_hit(point, 0, end, avatars[end.avatar]);
+            add_avatar_hit(point, 0, end.position, end.direction, avatars[end.avatar]);
             break;
         case PathEnd::Kind::Solid:
             add_solid_hit<true>(point, 0, end.geometry, end.primitive, end.u, end.v, end.direction,
@@ -646,11 +648,12 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         };
         intersect_primary();
         alignas(64) float t_max[kLanes];
-        alignas(64) int meets_avatar[kLanes];
+        alignas(64) int avatar[kLanes];
+        alignas(64) float avatar_t[kLanes];
         for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
-        avatars_before(frame.avatars, frame.origin, vx, vy, vz, t_max, meets_avatar);
+        avatars_before(frame.avatars, frame.origin, vx, vy, vz, t_max, avatar, avatar_t);
         bool meets_none = true;
-        for (int i = 0; i < kLanes; ++i) meets_none = meets_none && !meets_avatar[i];
+        for (int i = 0; i < kLanes; ++i) meets_none = meets_none && avatar[i] < 0;
         const bool one_solid_triangle =
             all_valid && meets_none && on_one_triangle(packet.hit.geomID, packet.hit.primID) && is_solid(packet.hit.geomID[0]);
         if (one_solid_triangle) {
@@ -666,7 +669,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         for (int i = 0; i < kLanes && !one_solid_triangle; ++i) {
             if (!valid[i]) continue;
             unsigned geometry = packet.hit.geomID[i];
-            bool simple = !meets_avatar[i];
+            bool simple = avatar[i] < 0;
             const glm::vec3 unit(vx[i] * per_world[i], vy[i] * per_world[i], vz[i] * per_world[i]);
             if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
                 sky.add(i, unit);
@@ -722,6 +725,8 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 if (PathEndKind(ends.kind[i]) == PathEndKind::Solid)
                     add_solid_hit<kTextures>(points, i, ends.geometry[i], ends.primitive[i], ends.u[i], ends.v[i], end_direction,
                                              ends.apparent_distance[i], frame.footprint, frame.cached_shadows);
+                else if (PathEndKind(ends.kind[i]) == PathEndKind::Avatar)
+                    add_avatar_hit(points, i, {ends.px[i], ends.py[i], ends.pz[i]}, end_direction, frame.avatars[ends.avatar[i]]);
                 else if (PathEndKind(ends.kind[i]) == PathEndKind::Sky)
                     sky.add(i, end_direction);
                 else
@@ -735,7 +740,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 add_solid_hit<kTextures>(points, i, end.geometry, end.primitive, end.u, end.v, end.direction,
                                          end.apparent_distance * end.scale, frame.footprint, frame.cached_shadows);
             else if (end.kind == PathEnd::Kind::Avatar)  // shaded with the others: its shadow rays in their packets
-                add_avatar_hit(points, i, end, frame.avatars[end.avatar]);
+                add_avatar_hit(points, i, end.position, end.direction, frame.avatars[end.avatar]);
             else if (end.kind == PathEnd::Kind::Sky)
                 sky.add(i, end.direction);
             else

@@ -126,7 +126,9 @@ private:
                            float footprint, bool cached_shadows) const;
     // Replaces the albedo of textured points by their textures' colours.
     void sample_textures(ShadingPoints& points) const;
-    void add_avatar_hit(ShadingPoints& points, int lane, const PathEnd& end, const Avatar& avatar) const;
+    // A light path's end on the avatar at position, travelling along the unit direction.
+    void add_avatar_hit(ShadingPoints& points, int lane, const glm::vec3& position, const glm::vec3& direction,
+                        const Avatar& avatar) const;
     // Lambert or Phong with hard shadows for up to sixteen points at once, in linear RGB.
     template <bool kSpecular>
     void shade_points(ShadingPoints& points, Shading shading, glm::vec3* colours) const;

@@ -72,32 +72,39 @@ std::optional<AvatarHit<T>> nearest_avatar(std::span<const Avatar> avatars, cons
 }  // namespace
 
 void avatars_before(std::span<const Avatar> avatars, const float* ox, const float* oy, const float* oz, const float* dx,
-                    const float* dy, const float* dz, const float* t_max, int* meets) {
+                    const float* dy, const float* dz, const float* t_max, int* nearest, float* t_hit) {
     constexpr int n = kAvatarTestLanes;
-    for (int k = 0; k < n; ++k) meets[k] = 0;
-    for (const Avatar& avatar : avatars) {
+    alignas(64) float a[n];
+    #pragma omp simd
+    for (int k = 0; k < n; ++k) {
+        nearest[k] = -1, t_hit[k] = t_max[k];
+        a[k] = dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k];
+    }
+    for (std::size_t i = 0; i < avatars.size(); ++i) {
         // nearest_avatar's test.
+        const Avatar& avatar = avatars[i];
         const float cx = avatar.centre.x, cy = avatar.centre.y, cz = avatar.centre.z, r2 = avatar.radius * avatar.radius;
+        const int index = int(i);
         #pragma omp simd
         for (int k = 0; k < n; ++k) {
             float mx = ox[k] - cx, my = oy[k] - cy, mz = oz[k] - cz;
-            float a = dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k];
             float b = mx * dx[k] + my * dy[k] + mz * dz[k];
             float c = mx * mx + my * my + mz * mz - r2;
-            float discriminant = b * b - a * c;
-            float t = (-b - std::sqrt(std::max(discriminant, 0.0f))) / a;
-            bool meets_it = !((c > 0) & (b > 0)) & (discriminant >= 0) & (t >= 0) & (t < t_max[k]);
-            meets[k] = meets_it ? -1 : meets[k];
+            float discriminant = b * b - a[k] * c;
+            float t = (-b - std::sqrt(std::max(discriminant, 0.0f))) / a[k];
+            bool nearer = !((c > 0) & (b > 0)) & (discriminant >= 0) & (t >= 0) & (t < t_hit[k]);
+            nearest[k] = nearer ? index : nearest[k];
+            t_hit[k] = nearer ? t : t_hit[k];
         }
     }
 }
 
 void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
-                    const float* dz, const float* t_max, int* meets) {
+                    const float* dz, const float* t_max, int* nearest, float* t_hit) {
     alignas(64) float ox[kAvatarTestLanes], oy[kAvatarTestLanes], oz[kAvatarTestLanes];
     std::fill_n(ox, kAvatarTestLanes, origin.x), std::fill_n(oy, kAvatarTestLanes, origin.y),
         std::fill_n(oz, kAvatarTestLanes, origin.z);
-    avatars_before(avatars, ox, oy, oz, dx, dy, dz, t_max, meets);
+    avatars_before(avatars, ox, oy, oz, dx, dy, dz, t_max, nearest, t_hit);
 }
 
 int warped_region_at(const Scene& scene, const glm::vec3& point) {
@@ -263,7 +270,9 @@ T pick(int mask, T a, T b) {
 }
 
 // What LightPathPacket::advance does with a lane, by what its segment met.
-enum PacketStep : std::uint8_t { kInactive, kEndInSky, kEndOnSolid, kEndExhausted, kCrossBoundary, kCrossPortal, kHandOver };
+enum PacketStep : std::uint8_t {
+    kInactive, kEndInSky, kEndOnSolid, kEndOnAvatar, kEndExhausted, kCrossBoundary, kCrossPortal, kHandOver
+};
 
 // The region all of a portal's exit lies in: -1 where its mapped triangles' bounds meet no warped
 // region's bounds (warped_region_at then finds none for any exit point); otherwise unknown.
@@ -384,12 +393,15 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
     std::memcpy(hit_u, hits.hit.u, sizeof hit_u);
     std::memcpy(hit_v, hits.hit.v, sizeof hit_v);
     std::memcpy(hit_t, hits.ray.tfar, sizeof hit_t);
-    alignas(64) int meets_avatar[kLanes] = {};
+    alignas(64) int avatar[kLanes];
+    alignas(64) float avatar_t[kLanes];
     if (!avatars.empty()) {
         alignas(64) float t_max[kLanes];
         for (int k = 0; k < kLanes; ++k)
             t_max[k] = hit_geometry[k] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : hit_t[k];
-        avatars_before(avatars, ox_, oy_, oz_, vx_, vy_, vz_, t_max, meets_avatar);
+        avatars_before(avatars, ox_, oy_, oz_, vx_, vy_, vz_, t_max, avatar, avatar_t);
+    } else {
+        std::fill_n(avatar, kLanes, -1);
     }
     alignas(64) int step[kLanes];
     std::uint32_t handed = 0, ending = 0, crossing = 0, through_portals = 0;
@@ -397,8 +409,8 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
         const unsigned geometry = hit_geometry[k];
         if (!(active_ >> k & 1u))
             step[k] = kInactive;
-        else if (meets_avatar[k])
-            step[k] = kHandOver;  // LightPath ends it on the avatar
+        else if (avatar[k] >= 0)
+            step[k] = kEndOnAvatar;
         else if (geometry == RTC_INVALID_GEOMETRY_ID)
             step[k] = kEndInSky;
         else if (geometry == skip_geometry_[k] && hit_primitive[k] == skip_primitive_[k])
@@ -410,7 +422,8 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
         else
             step[k] = tables.step_[geometry];
         if (step[k] == kHandOver) handed |= 1u << k;
-        if (step[k] == kEndInSky || step[k] == kEndOnSolid || step[k] == kEndExhausted) ending |= 1u << k;
+        if (step[k] == kEndInSky || step[k] == kEndOnSolid || step[k] == kEndOnAvatar || step[k] == kEndExhausted)
+            ending |= 1u << k;
         if (step[k] == kCrossBoundary || step[k] == kCrossPortal) crossing |= 1u << k;
         if (step[k] == kCrossPortal) through_portals |= 1u << k;
     }
@@ -531,21 +544,29 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
     if (ending) {
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k) {
-            const int solid = step[k] == kEndOnSolid, sky = step[k] == kEndInSky;
-            // Along the ray (only the length travelled is wanted of it), from the surface left.
-            const float t = hit_t[k];
-            const float ex = ox_[k] + t * vx_[k] - fx_[k], ey = oy_[k] + t * vy_[k] - fy_[k], ez = oz_[k] + t * vz_[k] - fz_[k];
+            const int solid = step[k] == kEndOnSolid, on_avatar = step[k] == kEndOnAvatar, sky = step[k] == kEndInSky;
+            // Along the ray (only the length travelled is wanted of it on a solid, where the
+            // point comes from the triangle), from the surface left.
+            const float t = on_avatar ? avatar_t[k] : hit_t[k];
+            const float px = ox_[k] + t * vx_[k], py = oy_[k] + t * vy_[k], pz = oz_[k] + t * vz_[k];
+            const float ex = px - fx_[k], ey = py - fy_[k], ez = pz - fz_[k];
             const float world = std::sqrt(ex * ex + ey * ey + ez * ez);
             const float intended = world * per_world_[k];
-            apparent_[k] += solid ? std::min(world, intended) / scale_[k] : 0.0f;
-            intended_distance_[k] += solid ? intended : 0.0f;
+            const int covered = solid | on_avatar;
+            apparent_[k] += covered ? std::min(world, intended) / scale_[k] : 0.0f;
+            intended_distance_[k] += covered ? intended : 0.0f;
             // Lanes that ended before keep their ends.
-            const int ends = -(solid | sky | int(step[k] == kEndExhausted));
-            const PathEndKind kind = solid ? PathEndKind::Solid : sky ? PathEndKind::Sky : PathEndKind::Exhausted;
+            const int ends = -(covered | sky | int(step[k] == kEndExhausted));
+            const PathEndKind kind = solid       ? PathEndKind::Solid
+                                     : on_avatar ? PathEndKind::Avatar
+                                     : sky       ? PathEndKind::Sky
+                                                 : PathEndKind::Exhausted;
             end_kind_[k] = pick(ends, int(kind), end_kind_[k]);
             end_geometry_[k] = pick(ends, hit_geometry[k], end_geometry_[k]);
             end_primitive_[k] = pick(ends, hit_primitive[k], end_primitive_[k]);
             end_u_[k] = pick(ends, hit_u[k], end_u_[k]), end_v_[k] = pick(ends, hit_v[k], end_v_[k]);
+            end_avatar_[k] = pick(ends, avatar[k], end_avatar_[k]);
+            end_x_[k] = pick(ends, px, end_x_[k]), end_y_[k] = pick(ends, py, end_y_[k]), end_z_[k] = pick(ends, pz, end_z_[k]);
         }
     }
     active_ &= ~(handed | ending);
@@ -574,6 +595,8 @@ void LightPathPacket::ends(Ends& out) const {
     #pragma omp simd
     for (int k = 0; k < kLanes; ++k) {
         out.kind[k] = end_kind_[k];
+        out.avatar[k] = end_avatar_[k];
+        out.px[k] = end_x_[k], out.py[k] = end_y_[k], out.pz[k] = end_z_[k];
         out.geometry[k] = end_geometry_[k], out.primitive[k] = end_primitive_[k];
         out.u[k] = end_u_[k], out.v[k] = end_v_[k];
         out.dx[k] = vx_[k] * per_world_[k], out.dy[k] = vy_[k] * per_world_[k], out.dz[k] = vz_[k] * per_world_[k];

@@ -68,15 +68,15 @@ using PathEnd = BasicPathEnd<float>;
 // overlap, so there is at most one).
 int warped_region_at(const Scene& scene, const glm::vec3& point);
 
-// For a packet of rays, sixteen at a time, in loops the compiler vectorises: meets[k] is -1 where
-// ray k, (ox, oy, oz)[k] + t * (dx, dy, dz)[k] for t < t_max[k], enters one of the avatars (from
-// outside: seen from within, one is not drawn), else 0. The second form for rays from one origin
-// (a camera's primary rays).
+// For a packet of rays, sixteen at a time, in loops the compiler vectorises: nearest[k] is the
+// avatar that ray k, (ox, oy, oz)[k] + t * (dx, dy, dz)[k] for t < t_max[k], enters first (from
+// outside: seen from within, one is not drawn), at t = t_hit[k], or -1 where it enters none. The
+// second form for rays from one origin (a camera's primary rays).
 inline constexpr int kAvatarTestLanes = 16;
 void avatars_before(std::span<const Avatar> avatars, const float* ox, const float* oy, const float* oz, const float* dx,
-                    const float* dy, const float* dz, const float* t_max, int* meets);
+                    const float* dy, const float* dz, const float* t_max, int* nearest, float* t_hit);
 void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
-                    const float* dz, const float* t_max, int* meets);
+                    const float* dz, const float* t_max, int* nearest, float* t_hit);
 
 // Where a path stands between two segments, as LightPathPacket hands a lane over to a LightPath.
 struct PathState {
@@ -139,10 +139,9 @@ private:
 using LightPath = BasicLightPath<float>;
 
 // Sixteen light paths stepped together in structure-of-arrays loops that the compiler
-// vectorises, for the steps most paths take: ending on a solid or in the sky, crossing a portal
-// or the boundary of a warped region, running out of crossings. Every other step (a triangle to
-// look beyond, an avatar in the way, a portal whose exit is partly inside a warped region) is
-// LightPath's: the packet hands the lane over, with its state, and a LightPath takes the step
+// vectorises, for the steps most paths take: ending on a solid, an avatar or in the sky,
+// crossing a portal or the boundary of a warped region, running out of crossings. Every other
+// step (a triangle to look beyond, a portal whose exit may lie in a warped region) is LightPath's: the packet hands the lane over, with its state, and a LightPath takes the step
 // and the rest of the path.
 class LightPathPacket {
 public:
@@ -189,7 +188,7 @@ public:
                   float* oy, float* oz, float* dx, float* dy, float* dz) const;
 
     // Takes the step of every active lane whose segment's nearest hit is in hits (Embree's
-    // 16-wide result), or hands it over where one of the avatars is nearer. Returns the lanes
+    // 16-wide result), or ends it on one of the avatars where that is nearer. Returns the lanes
     // handed over: they are no longer active, and state(lane) is where a LightPath with the same
     // avatars takes them on, with this same hit.
     std::uint32_t advance(const RTCRayHit16& hits, const Tables& tables, std::span<const Avatar> avatars = {});
@@ -197,7 +196,9 @@ public:
     // Where the ended lanes' paths end (other lanes': unused), all sixteen copied at once: read
     // one by one straight from the packet, they would wait on the vector stores that wrote them.
     struct Ends {
-        alignas(64) int kind[kLanes];  // PathEndKind: Solid, Sky or Exhausted
+        alignas(64) int kind[kLanes];  // PathEndKind: Solid, Avatar, Sky or Exhausted
+        alignas(64) int avatar[kLanes];
+        alignas(64) float px[kLanes], py[kLanes], pz[kLanes];       // an avatar's hit
         alignas(64) unsigned geometry[kLanes], primitive[kLanes];
         alignas(64) float u[kLanes], v[kLanes];                     // a solid's hit (its position left out)
         alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];       // unit direction of travel at the end
@@ -216,7 +217,8 @@ private:
     alignas(64) int region_[kLanes], boundary_crossings_[kLanes], boundary_limit_[kLanes];
     alignas(64) int portal_crossings_[kLanes], portal_limit_[kLanes];
     alignas(64) unsigned skip_geometry_[kLanes], skip_primitive_[kLanes];
-    alignas(64) int end_kind_[kLanes];
+    alignas(64) int end_kind_[kLanes], end_avatar_[kLanes];
+    alignas(64) float end_x_[kLanes], end_y_[kLanes], end_z_[kLanes];
     alignas(64) unsigned end_geometry_[kLanes], end_primitive_[kLanes];
     alignas(64) float end_u_[kLanes], end_v_[kLanes];
 };

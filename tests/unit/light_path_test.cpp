@@ -57,15 +57,31 @@ TEST(LightPath, PacketOfRaysMeetsAnAvatarWhereTheClosedFormSays) {
         glm::vec3 d = glm::normalize(rays[k].direction);
         dx[k] = d.x, dy[k] = d.y, dz[k] = d.z, t_max[k] = rays[k].t_max;
     }
-    int meets[kAvatarTestLanes];
-    avatars_before(std::span(&avatar, 1), {0, 0, 0}, dx, dy, dz, t_max, meets);
-    for (int k = 0; k < kAvatarTestLanes; ++k) EXPECT_EQ(meets[k] != 0, rays[k].meets) << "ray " << k;
+    int nearest[kAvatarTestLanes];
+    float t[kAvatarTestLanes];
+    avatars_before(std::span(&avatar, 1), {0, 0, 0}, dx, dy, dz, t_max, nearest, t);
+    for (int k = 0; k < kAvatarTestLanes; ++k) {
+        EXPECT_EQ(nearest[k], rays[k].meets ? 0 : -1) << "ray " << k;
+        // Where it meets the sphere, the point at t is on it.
+        const glm::vec3 point = t[k] * glm::vec3(dx[k], dy[k], dz[k]);
+        if (rays[k].meets) {
+            EXPECT_NEAR(glm::length(point - avatar.centre), avatar.radius, 1e-4f) << "ray " << k;
+        }
+    }
+
+    // Of two in a row, the nearer.
+    const Avatar row[] = {{avatar.centre * 2.0f, avatar.radius}, avatar};
+    avatars_before(row, {0, 0, 0}, dx, dy, dz, t_max, nearest, t);
+    for (int k = 0; k < kAvatarTestLanes; ++k)
+        if (rays[k].meets && rays[k].direction == glm::vec3(0, 0, -1)) {
+            EXPECT_EQ(nearest[k], 1) << "ray " << k;
+        }
 
     // From inside the sphere no ray meets it, and with no avatars none meets anything.
-    avatars_before(std::span(&avatar, 1), avatar.centre, dx, dy, dz, t_max, meets);
-    for (int k = 0; k < kAvatarTestLanes; ++k) EXPECT_EQ(meets[k], 0) << "ray " << k;
-    avatars_before({}, {0, 0, 0}, dx, dy, dz, t_max, meets);
-    for (int k = 0; k < kAvatarTestLanes; ++k) EXPECT_EQ(meets[k], 0) << "ray " << k;
+    avatars_before(std::span(&avatar, 1), avatar.centre, dx, dy, dz, t_max, nearest, t);
+    for (int k = 0; k < kAvatarTestLanes; ++k) EXPECT_EQ(nearest[k], -1) << "ray " << k;
+    avatars_before({}, {0, 0, 0}, dx, dy, dz, t_max, nearest, t);
+    for (int k = 0; k < kAvatarTestLanes; ++k) EXPECT_EQ(nearest[k], -1) << "ray " << k;
 }
 
 TEST(LightPath, ThesisPortalShiftsTheRayByExitMinusCentre) {
@@ -517,6 +533,10 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
                 end.apparent_distance = packet_ends.apparent_distance[k];
                 end.intended_distance = packet_ends.intended_distance[k];
                 end.portal_crossings = packet_ends.portal_crossings[k];
+                if (end.kind == PathEndKind::Avatar) {
+                    end.avatar = packet_ends.avatar[k];
+                    end.position = {packet_ends.px[k], packet_ends.py[k], packet_ends.pz[k]};
+                }
                 ends[k] = end;
             }
             const glm::vec3 d(dx[k], dy[k], dz[k]);
@@ -536,6 +556,9 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
             EXPECT_NEAR(ends[k]->apparent_distance * ends[k]->scale, alone.apparent_distance * alone.scale, tolerance);
             EXPECT_NEAR(ends[k]->intended_distance, alone.intended_distance, tolerance);
             EXPECT_EQ(ends[k]->portal_crossings, alone.portal_crossings);
+            if (alone.kind == PathEndKind::Avatar) {
+                EXPECT_LT(glm::length(ends[k]->position - alone.position), tolerance);
+            }
         }
     }
     std::printf("[ packet ] %s: %d paths, %d portal and boundary crossings in the packet, %d handed over, %d on avatars, "
