@@ -141,7 +141,8 @@ using LightPath = BasicLightPath<float>;
 // Sixteen light paths stepped together in structure-of-arrays loops that the compiler
 // vectorises, for the steps most paths take: ending on a solid, an avatar or in the sky,
 // crossing a portal or the boundary of a warped region, running out of crossings. Every other
-// step (a triangle to look beyond, a portal whose exit may lie in a warped region) is LightPath's: the packet hands the lane over, with its state, and a LightPath takes the step
+// step (a triangle to look beyond, a portal whose exit may lie in a warped region) is
+// LightPath's: the packet hands the lane over, with its state, and a LightPath takes the step
 // and the rest of the path.
 class LightPathPacket {
 public:
