@@ -621,9 +621,9 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         // avatar) follow it in packets of their own; where they end on a solid, they join the
         // others for shading. From an eye inside a warped region, a primary ray that meets a
         // solid before the boundary needs no path: it is a straight warped segment.
-        // Paths step in the structure-of-arrays packet while they meet solids, the sky, portals
-        // and region boundaries; a lane that meets anything else (an avatar, say) goes on as a
-        // LightPath. Per thread, so that packets allocate none; emplaced, so that a path is built
+        // Paths step in the structure-of-arrays packet while they meet solids, avatars, the sky,
+        // portals and region boundaries; a lane that meets anything else (the surface it left,
+        // say) goes on as a LightPath. Per thread, so that packets allocate none; emplaced, so that a path is built
         // where it lives rather than copied there.
         thread_local LightPathPacket in_packet;
         thread_local std::optional<LightPath> paths[kLanes];
@@ -680,9 +680,11 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 starting |= 1u << i;
             }
         }
+        // The avatars each lane's segment meets, for the packet: for the primary rays, those above.
+        const bool avatars = !frame.avatars.empty();
         if (starting) {
             in_packet.start(starting, frame.origin, dx, dy, dz, frame.eye_region, frame.max_portal_depth, path_tables_);
-            take_over(in_packet.advance(packet, path_tables_, frame.avatars));
+            take_over(in_packet.advance(packet, path_tables_, avatars ? avatar : nullptr, avatar_t));
         }
         // Paths that go on (through portals and warped regions) are advanced sixteen at a time;
         // each one's crossings are bounded, so this ends.
@@ -706,7 +708,12 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             intersect_packet(active, rays_.handle(), coherent, packet);
             for (int i = 0; i < kLanes; ++i)
                 if (on_paths >> i & 1u) step(i);
-            if (in_packet.active()) take_over(in_packet.advance(packet, path_tables_, frame.avatars));
+            if (!in_packet.active()) continue;
+            if (avatars) {
+                for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
+                avatars_before(frame.avatars, ox, oy, oz, sx, sy, sz, t_max, avatar, avatar_t);
+            }
+            take_over(in_packet.advance(packet, path_tables_, avatars ? avatar : nullptr, avatar_t));
         }
         if (in_packet.ended()) {
             LightPathPacket::Ends ends;

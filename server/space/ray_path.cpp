@@ -384,7 +384,8 @@ void LightPathPacket::start(std::uint32_t lanes, const glm::vec3& origin, const 
     ended_ &= ~lanes;
 }
 
-std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& tables, std::span<const Avatar> avatars) {
+std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& tables, const int* avatar_met,
+                                       const float* avatar_met_t) {
     // Copied: GCC finds no vector type for the elements of Embree's aligned member arrays.
     alignas(64) unsigned hit_geometry[kLanes], hit_primitive[kLanes];
     alignas(64) float hit_u[kLanes], hit_v[kLanes], hit_t[kLanes];
@@ -395,13 +396,11 @@ std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& ta
     std::memcpy(hit_t, hits.ray.tfar, sizeof hit_t);
     alignas(64) int avatar[kLanes];
     alignas(64) float avatar_t[kLanes];
-    if (!avatars.empty()) {
-        alignas(64) float t_max[kLanes];
-        for (int k = 0; k < kLanes; ++k)
-            t_max[k] = hit_geometry[k] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : hit_t[k];
-        avatars_before(avatars, ox_, oy_, oz_, vx_, vy_, vz_, t_max, avatar, avatar_t);
+    if (avatar_met) {
+        std::memcpy(avatar, avatar_met, sizeof avatar);
+        std::memcpy(avatar_t, avatar_met_t, sizeof avatar_t);
     } else {
-        std::fill_n(avatar, kLanes, -1);
+        std::fill_n(avatar, kLanes, -1), std::fill_n(avatar_t, kLanes, 0.0f);
     }
     alignas(64) int step[kLanes];
     std::uint32_t handed = 0, ending = 0, crossing = 0, through_portals = 0;

@@ -189,10 +189,12 @@ public:
                   float* oy, float* oz, float* dx, float* dy, float* dz) const;
 
     // Takes the step of every active lane whose segment's nearest hit is in hits (Embree's
-    // 16-wide result), or ends it on one of the avatars where that is nearer. Returns the lanes
-    // handed over: they are no longer active, and state(lane) is where a LightPath with the same
-    // avatars takes them on, with this same hit.
-    std::uint32_t advance(const RTCRayHit16& hits, const Tables& tables, std::span<const Avatar> avatars = {});
+    // 16-wide result), or ends it on the avatar avatar[k] at avatar_t[k] where it meets one first
+    // (avatars_before of the segments, up to the hits; null where there are no avatars). Returns
+    // the lanes handed over: they are no longer active, and state(lane) is where a LightPath
+    // with the same avatars takes them on, with this same hit.
+    std::uint32_t advance(const RTCRayHit16& hits, const Tables& tables, const int* avatar = nullptr,
+                          const float* avatar_t = nullptr);
     PathState state(int lane) const;
     // Where the ended lanes' paths end (other lanes': unused), all sixteen copied at once: read
     // one by one straight from the packet, they would wait on the vector stores that wrote them.

@@ -506,7 +506,12 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
                 if (active[k] && hits.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&
                     rays.surface(hits.hit.geomID[k]).kind != SurfaceKind::Object)
                     ++crossed;
-            const std::uint32_t handed = packet.advance(hits, tables, avatars);
+            alignas(64) int avatar[kLanes];
+            alignas(64) float t_max[kLanes], avatar_t[kLanes];
+            for (int k = 0; k < kLanes; ++k)
+                t_max[k] = hits.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : hits.ray.tfar[k];
+            avatars_before(avatars, ox, oy, oz, vx, vy, vz, t_max, avatar, avatar_t);
+            const std::uint32_t handed = packet.advance(hits, tables, avatars.empty() ? nullptr : avatar, avatar_t);
             for (int k = 0; k < kLanes; ++k) {
                 if (!(handed >> k & 1u)) continue;
                 ++handed_over;
