@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -166,6 +167,12 @@ namespace {
 // w a + u b + v c, rounded alike in scalar code and in vector loops (where the compiler would
 // otherwise fuse the products differently): a point's last bit decides a shadow ray that grazes
 // an occluder's edge.
+// f(lane) for each lane whose bit is set, lowest first.
+template <typename F>
+void for_each_lane(std::uint32_t lanes, F f) {
+    for (; lanes != 0; lanes &= lanes - 1) f(std::countr_zero(lanes));
+}
+
 float barycentric(float w, float u, float v, float a, float b, float c) { return std::fma(v, c, std::fma(u, b, w * a)); }
 
 // A pixel's footprint in texels of level 0, isotropic: its width at this distance, widened by the
@@ -300,7 +307,8 @@ void Renderer::add_avatar_hit(ShadingPoints& points, int lane, const glm::vec3& 
 }
 
 template <bool kSpecular>
-void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* colours) const {
+void Renderer::shade_points(ShadingPoints& points, Shading shading, float* __restrict red, float* __restrict green,
+                            float* __restrict blue) const {
     // Read now, the last moment, for the lines located while the points were added to arrive.
     points.read_cached_shadows();
     const int n = points.count;
@@ -346,19 +354,22 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
         alignas(64) int lit[kLanes];
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k) lit[k] = (cosine[k] > 0) & ((points.visible[k] & cached_bit) != 0) ? -1 : 0;
-        alignas(64) int traced[kLanes] = {};
-        bool any_traced = false;
-        empty_packet_rays(shadows);
-        for (int k = 0; k < n; ++k) {
-            bool certain = cached_bit != 0 && (points.uncertain[k] & cached_bit) == 0;
-            if (cosine[k] <= 0 || certain) continue;
-            traced[k] = -1;
-            any_traced = true;
-            // Portal and region surfaces cast no shadows.
-            glm::vec3 from = offset_ray_origin({points.px[k], points.py[k], points.pz[k]}, {points.nx[k], points.ny[k], points.nz[k]});
-            set_packet_ray(shadows, k, from, {tx[k], ty[k], tz[k]}, distance[k], kSolidMask);
+        alignas(64) int traced[kLanes];
+        int any_traced = 0;
+        #pragma omp simd reduction(| : any_traced)
+        for (int k = 0; k < kLanes; ++k) {
+            const bool certain = cached_bit != 0 && (points.uncertain[k] & cached_bit) == 0;
+            traced[k] = (k < n) & (cosine[k] > 0) & !certain ? -1 : 0;
+            any_traced |= traced[k];
         }
         if (any_traced) {
+            empty_packet_rays(shadows);
+            for (int k = 0; k < n; ++k) {
+                if (!traced[k]) continue;
+                // Portal and region surfaces cast no shadows.
+                glm::vec3 from = offset_ray_origin({points.px[k], points.py[k], points.pz[k]}, {points.nx[k], points.ny[k], points.nz[k]});
+                set_packet_ray(shadows, k, from, {tx[k], ty[k], tz[k]}, distance[k], kSolidMask);
+            }
             occluded_packet(traced, rays_.handle(), incoherent, shadows);
             for (int k = 0; k < n; ++k)
                 if (traced[k]) lit[k] = shadows.tfar[k] >= 0 ? -1 : 0;  // -inf when occluded
@@ -395,7 +406,6 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
         }
     }
     const glm::vec3 ambient = scene_.ambient;
-    alignas(64) float red[kLanes], green[kLanes], blue[kLanes];
     if (!phong) {
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k)
@@ -411,7 +421,6 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, glm::vec3* c
                 red[k] += points.ks[k] * specular_r[k], green[k] += points.ks[k] * specular_g[k], blue[k] += points.ks[k] * specular_b[k];
         }
     }
-    for (int k = 0; k < n; ++k) colours[k] = glm::vec3(red[k], green[k], blue[k]);
 }
 
 glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars,
@@ -432,9 +441,9 @@ glm::vec3 Renderer::shade_end(const PathEnd& end, float footprint, Shading shadi
     }
     point.zero_unused_lanes();
     sample_textures(point);
-    glm::vec3 colour;
-    shade_points<true>(point, shading, &colour);
-    return colour;
+    alignas(64) float red[kLanes], green[kLanes], blue[kLanes];
+    shade_points<true>(point, shading, red, green, blue);
+    return {red[0], green[0], blue[0]};
 }
 
 glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
@@ -576,11 +585,9 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             per_world[i] = apparent_per_t[i] = 1;
         }
     }
-    auto add = [&](int lane, const glm::vec3& colour) {
-        int x = bx + lane % kPacketSide, y = by + lane / kPacketSide;
-        glm::vec3& sum = sums[std::size_t(y) * frame.width + x];
-        sum = sample == 0 ? colour : sum + colour;  // every lane is added once per sample
-    };
+    // Each valid lane's colour, set once, added to the sums when the packet is done.
+    alignas(64) float out_r[kLanes], out_g[kLanes], out_b[kLanes];
+    auto add = [&](int lane, const glm::vec3& colour) { out_r[lane] = colour.x, out_g[lane] = colour.y, out_b[lane] = colour.z; };
     ShadingPoints points;
     SkyRays sky;
 
@@ -639,12 +646,11 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
         };
         auto take_over = [&](std::uint32_t handed) {
-            for (int i = 0; i < kLanes; ++i) {
-                if (!(handed >> i & 1u)) continue;
+            for_each_lane(handed, [&](int i) {
                 paths[i].emplace(scene_, rays_, in_packet.state(i), frame.max_portal_depth, frame.avatars);
                 following |= 1u << i;
                 step(i);
-            }
+            });
         };
         intersect_primary();
         alignas(64) float t_max[kLanes];
@@ -668,17 +674,17 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         }
         for (int i = 0; i < kLanes && !one_solid_triangle; ++i) {
             if (!valid[i]) continue;
-            unsigned geometry = packet.hit.geomID[i];
-            bool simple = avatar[i] < 0;
-            const glm::vec3 unit(vx[i] * per_world[i], vy[i] * per_world[i], vz[i] * per_world[i]);
-            if (simple && geometry == RTC_INVALID_GEOMETRY_ID) {
-                sky.add(i, unit);
-            } else if (simple && rays_.surface(geometry).kind == SurfaceKind::Object) {
-                add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
-                                         unit, t_max[i] * apparent_per_t[i], frame.footprint, frame.cached_shadows);
-            } else {
+            const unsigned geometry = packet.hit.geomID[i];
+            if (avatar[i] >= 0 || (geometry != RTC_INVALID_GEOMETRY_ID && rays_.surface(geometry).kind != SurfaceKind::Object)) {
                 starting |= 1u << i;
+                continue;
             }
+            const glm::vec3 unit(vx[i] * per_world[i], vy[i] * per_world[i], vz[i] * per_world[i]);
+            if (geometry == RTC_INVALID_GEOMETRY_ID)
+                sky.add(i, unit);
+            else
+                add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], unit,
+                                         t_max[i] * apparent_per_t[i], frame.footprint, frame.cached_shadows);
         }
         // The avatars each lane's segment meets, for the packet: for the primary rays, those above.
         const bool avatars = !frame.avatars.empty();
@@ -695,19 +701,19 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             // kernels, which check every lane (set_packet_queries gives them an empty interval).
             in_packet.segments(frame.origin, dx, dy, dz, ox, oy, oz, sx, sy, sz);
             std::uint32_t on_paths = 0;
-            for (int i = 0; i < kLanes; ++i) {
-                const bool on_path = (following >> i & 1u) && !paths[i]->done();
-                on_paths |= std::uint32_t(on_path) << i;
-                active[i] = on_path || (in_packet.active() >> i & 1u) ? -1 : 0;
-                if (!on_path) continue;
+            for_each_lane(following, [&](int i) {
+                if (paths[i]->done()) return;
+                on_paths |= 1u << i;
                 const glm::vec3 origin = paths[i]->origin(), velocity = paths[i]->velocity();
                 ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, sx[i] = velocity.x, sy[i] = velocity.y, sz[i] = velocity.z;
-            }
-            if (!on_paths && !in_packet.active()) break;
+            });
+            const std::uint32_t tracing = on_paths | in_packet.active();
+            if (!tracing) break;
+            #pragma omp simd
+            for (int i = 0; i < kLanes; ++i) active[i] = -int(tracing >> i & 1u);
             set_packet_queries(packet, active, ox, oy, oz, sx, sy, sz, kLightMask);
             intersect_packet(active, rays_.handle(), coherent, packet);
-            for (int i = 0; i < kLanes; ++i)
-                if (on_paths >> i & 1u) step(i);
+            for_each_lane(on_paths, step);
             if (!in_packet.active()) continue;
             if (avatars) {
                 for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
@@ -726,8 +732,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                                              ends.dz, ends.apparent_distance, frame.footprint, frame.cached_shadows);
                 ended = 0;
             }
-            for (int i = 0; i < kLanes; ++i) {
-                if (!(ended >> i & 1u)) continue;
+            for_each_lane(ended, [&](int i) {
                 const glm::vec3 end_direction(ends.dx[i], ends.dy[i], ends.dz[i]);
                 if (PathEndKind(ends.kind[i]) == PathEndKind::Solid)
                     add_solid_hit<kTextures>(points, i, ends.geometry[i], ends.primitive[i], ends.u[i], ends.v[i], end_direction,
@@ -738,10 +743,9 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                     sky.add(i, end_direction);
                 else
                     add(i, scene_.exhausted_colour);
-            }
+            });
         }
-        for (int i = 0; i < kLanes; ++i) {
-            if (!(following >> i & 1u)) continue;
+        for_each_lane(following, [&](int i) {
             const PathEnd& end = paths[i]->end();
             if (end.kind == PathEnd::Kind::Solid)
                 add_solid_hit<kTextures>(points, i, end.geometry, end.primitive, end.u, end.v, end.direction,
@@ -752,7 +756,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 sky.add(i, end.direction);
             else
                 add(i, shade_end(end, frame.footprint, frame.shading, frame.avatars));
-        }
+        });
     }
     if (sky.count > 0) {
         sky.zero_unused_lanes();
@@ -760,12 +764,25 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         sky_.lookup(sky.dx, sky.dy, sky.dz, red, green, blue);
         for (int k = 0; k < sky.count; ++k) add(sky.lane[k], glm::vec3(red[k], green[k], blue[k]));
     }
-    if (points.count == 0) return;
-    points.zero_unused_lanes();
-    if constexpr (kTextures) sample_textures(points);
-    glm::vec3 colours[kLanes];
-    shade_points<kSpecular>(points, frame.shading, colours);
-    for (int k = 0; k < points.count; ++k) add(points.lane[k], colours[k]);
+    if (points.count > 0) {
+        points.zero_unused_lanes();
+        if constexpr (kTextures) sample_textures(points);
+        alignas(64) float red[kLanes], green[kLanes], blue[kLanes];
+        shade_points<kSpecular>(points, frame.shading, red, green, blue);
+        for (int k = 0; k < points.count; ++k) {
+            const int lane = points.lane[k];
+            out_r[lane] = red[k], out_g[lane] = green[k], out_b[lane] = blue[k];
+        }
+    }
+    const int columns = std::min(kPacketSide, frame.width - bx), rows = std::min(kPacketSide, frame.height - by);
+    for (int row = 0; row < rows; ++row) {
+        glm::vec3* sum = &sums[std::size_t(by + row) * frame.width + bx];
+        for (int column = 0; column < columns; ++column) {
+            const int lane = row * kPacketSide + column;
+            const glm::vec3 colour(out_r[lane], out_g[lane], out_b[lane]);
+            sum[column] = sample == 0 ? colour : sum[column] + colour;
+        }
+    }
 }
 
 glm::ivec2 traced_size(const RenderSettings& settings) {

@@ -129,9 +129,10 @@ private:
     // A light path's end on the avatar at position, travelling along the unit direction.
     void add_avatar_hit(ShadingPoints& points, int lane, const glm::vec3& position, const glm::vec3& direction,
                         const Avatar& avatar) const;
-    // Lambert or Phong with hard shadows for up to sixteen points at once, in linear RGB.
+    // Lambert or Phong with hard shadows for up to sixteen points at once, in linear RGB: point k's
+    // colour is (red[k], green[k], blue[k]).
     template <bool kSpecular>
-    void shade_points(ShadingPoints& points, Shading shading, glm::vec3* colours) const;
+    void shade_points(ShadingPoints& points, Shading shading, float* red, float* green, float* blue) const;
     glm::vec3 shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars,
                         bool cached_shadows = true) const;
 

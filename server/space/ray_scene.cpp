@@ -35,9 +35,11 @@ RayScene::RayScene(const Scene& scene) : scene_(rtcNewScene(embree_device())) {
         add(scene.objects[i].mesh, SurfaceKind::Object, int(i), kSolidMask);
     for (std::size_t i = 0; i < scene.portals.size(); ++i)
         portal_geometry_.push_back(add(scene.portals[i].mesh, SurfaceKind::Portal, int(i), kPortalMask));
+    // Only the regions that bend light: bodies meet the others in BodySpace's own list of
+    // elements, and here their boundaries, which enclose the solids inside them, would only be
+    // rays' work to pass through.
     for (std::size_t i = 0; i < scene.regions.size(); ++i)
-        add(scene.regions[i].mesh, SurfaceKind::Region, int(i),
-            scene.regions[i].affects_rays() ? kWarpedRegionMask : kBodyRegionMask);
+        if (scene.regions[i].affects_rays()) add(scene.regions[i].mesh, SurfaceKind::Region, int(i), kWarpedRegionMask);
     rtcCommitScene(scene_);
 }
 

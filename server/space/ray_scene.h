@@ -1,5 +1,6 @@
 // The scene as Embree sees it: one device for the process, one committed Embree scene per
-// loaded scene, and a table from Embree geometry IDs back to our objects, portals and regions.
+// loaded scene, and a table from Embree geometry IDs back to our objects, portals and the regions
+// that bend light.
 #pragma once
 
 #include <cstdint>
@@ -12,14 +13,13 @@
 namespace bolyai {
 
 // Ray masks: shadow rays see only solids; rays of light also see portals and the boundaries of
-// regions that bend them; bodies see every surface.
+// regions that bend them. Regions that act on bodies only (scaling, rotating) are not in the
+// Embree scene: bodies meet elements in BodySpace.
 enum RayMask : unsigned {
     kSolidMask = 1u,
     kPortalMask = 2u,
     kWarpedRegionMask = 4u,
-    kBodyRegionMask = 8u,  // scaling and rotating regions, which act on bodies only
     kLightMask = kSolidMask | kPortalMask | kWarpedRegionMask,
-    kBodyMask = kSolidMask | kPortalMask | kWarpedRegionMask | kBodyRegionMask,
 };
 
 enum class SurfaceKind : std::uint8_t { Object, Portal, Region };
