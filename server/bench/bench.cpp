@@ -109,7 +109,7 @@ void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width,
         for (std::size_t b = task * kBlocksPerTask; b < std::min((task + 1) * kBlocksPerTask, std::size_t(blocks_x) * blocks_y); ++b) {
             int bx = int(b % blocks_x) * 4, by = int(b / blocks_x) * 4;
             alignas(64) int valid[16];
-            RTCRayHit16 packet;
+            PacketHits hits;
             alignas(64) float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16];
             for (int i = 0; i < 16; ++i) {
                 int x = bx + i % 4, y = by + i / 4;
@@ -117,18 +117,17 @@ void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width,
                 glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, width, height, tan_half_fov));
                 ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
             }
-            set_packet_queries(packet, valid, ox, oy, oz, dx, dy, dz, kLightMask);
-            intersect_packet(valid, loaded.world.rays.handle(), coherent, packet);
+            intersect_packet(valid, loaded.world.rays.handle(), coherent, {ox, oy, oz, dx, dy, dz}, kLightMask, hits);
             RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
             for (const Light& light : scene.lights) {
                 alignas(64) int shadow_valid[16];
                 empty_packet_rays(shadows);
                 for (int i = 0; i < 16; ++i) {
-                    const bool hit = valid[i] && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+                    const bool hit = valid[i] && hits.geometry[i] != RTC_INVALID_GEOMETRY_ID;
                     shadow_valid[i] = hit ? -1 : 0;
                     if (!hit) continue;
-                    glm::vec3 p = origin + packet.ray.tfar[i] * glm::vec3(packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]);
-                    glm::vec3 n = glm::normalize(glm::vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]));
+                    glm::vec3 p = origin + hits.t[i] * glm::vec3(dx[i], dy[i], dz[i]);
+                    glm::vec3 n = loaded.world.rays.surface(hits.geometry[i]).normals[hits.primitive[i]];
                     glm::vec3 to_light = light.kind == Light::Kind::Distant ? -light.direction : glm::normalize(light.position - p);
                     float distance = light.kind == Light::Kind::Distant ? std::numeric_limits<float>::infinity()
                                                                         : glm::length(light.position - p);

@@ -594,32 +594,31 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     RTCIntersectContext coherent;
     rtcInitIntersectContext(&coherent);
     coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    RTCRayHit16 packet;
+    PacketHits hits;
     auto intersect_primary = [&] {
         alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes];
         for (int i = 0; i < kLanes; ++i) ox[i] = frame.origin.x, oy[i] = frame.origin.y, oz[i] = frame.origin.z;
-        set_packet_queries(packet, valid, ox, oy, oz, vx, vy, vz, kLightMask);
-        intersect_packet(valid, rays_.handle(), coherent, packet);
+        intersect_packet(valid, rays_.handle(), coherent, {ox, oy, oz, vx, vy, vz}, kLightMask, hits);
     };
     auto is_solid = [&](unsigned geometry) { return geometry < solids_.size() && solids_[geometry].material; };
     auto hit_distance = [&](int i) {
-        return packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : packet.ray.tfar[i];
+        return hits.geometry[i] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : hits.t[i];
     };
 
     if constexpr (!kElements) {
         // Nothing bends light here: a primary ray ends on a solid or in the sky.
         intersect_primary();
-        if (all_valid && on_one_triangle(packet.hit.geomID, packet.hit.primID) && is_solid(packet.hit.geomID[0])) {
-            add_triangle_hits<kTextures>(points, packet.hit.geomID[0], packet.hit.primID[0], packet.hit.u, packet.hit.v, dx, dy,
-                                         dz, packet.ray.tfar, frame.footprint, frame.cached_shadows);
+        if (all_valid && on_one_triangle(hits.geometry, hits.primitive) && is_solid(hits.geometry[0])) {
+            add_triangle_hits<kTextures>(points, hits.geometry[0], hits.primitive[0], hits.u, hits.v, dx, dy,
+                                         dz, hits.t, frame.footprint, frame.cached_shadows);
         } else {
             for (int i = 0; i < kLanes; ++i) {
                 if (!valid[i]) continue;
-                if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID)
+                if (hits.geometry[i] == RTC_INVALID_GEOMETRY_ID)
                     sky.add(i, direction(i));
                 else
-                    add_solid_hit<kTextures>(points, i, packet.hit.geomID[i], packet.hit.primID[i], packet.hit.u[i],
-                                             packet.hit.v[i], direction(i), packet.ray.tfar[i], frame.footprint,
+                    add_solid_hit<kTextures>(points, i, hits.geometry[i], hits.primitive[i], hits.u[i],
+                                             hits.v[i], direction(i), hits.t[i], frame.footprint,
                                              frame.cached_shadows);
             }
         }
@@ -639,11 +638,11 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         std::uint32_t starting = 0;   // lanes whose paths start in the packet
         // The step a LightPath lane takes with the hit just traced for it.
         auto step = [&](int i) {
-            unsigned geometry = packet.hit.geomID[i];
-            if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i]->skips(geometry, packet.hit.primID[i]))
+            unsigned geometry = hits.geometry[i];
+            if (geometry != RTC_INVALID_GEOMETRY_ID && paths[i]->skips(geometry, hits.primitive[i]))
                 paths[i]->advance_single(coherent);  // met the surface it left: look beyond it, alone
             else
-                paths[i]->advance(geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], packet.ray.tfar[i]);
+                paths[i]->advance(geometry, hits.primitive[i], hits.u[i], hits.v[i], hits.t[i]);
         };
         auto take_over = [&](std::uint32_t handed) {
             for_each_lane(handed, [&](int i) {
@@ -661,7 +660,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         bool meets_none = true;
         for (int i = 0; i < kLanes; ++i) meets_none = meets_none && avatar[i] < 0;
         const bool one_solid_triangle =
-            all_valid && meets_none && on_one_triangle(packet.hit.geomID, packet.hit.primID) && is_solid(packet.hit.geomID[0]);
+            all_valid && meets_none && on_one_triangle(hits.geometry, hits.primitive) && is_solid(hits.geometry[0]);
         if (one_solid_triangle) {
             alignas(64) float ux[kLanes], uy[kLanes], uz[kLanes], apparent[kLanes];
             #pragma omp simd
@@ -669,12 +668,12 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                 ux[i] = vx[i] * per_world[i], uy[i] = vy[i] * per_world[i], uz[i] = vz[i] * per_world[i];
                 apparent[i] = t_max[i] * apparent_per_t[i];
             }
-            add_triangle_hits<kTextures>(points, packet.hit.geomID[0], packet.hit.primID[0], packet.hit.u, packet.hit.v, ux, uy,
+            add_triangle_hits<kTextures>(points, hits.geometry[0], hits.primitive[0], hits.u, hits.v, ux, uy,
                                          uz, apparent, frame.footprint, frame.cached_shadows);
         }
         for (int i = 0; i < kLanes && !one_solid_triangle; ++i) {
             if (!valid[i]) continue;
-            const unsigned geometry = packet.hit.geomID[i];
+            const unsigned geometry = hits.geometry[i];
             if (avatar[i] >= 0 || (geometry != RTC_INVALID_GEOMETRY_ID && rays_.surface(geometry).kind != SurfaceKind::Object)) {
                 starting |= 1u << i;
                 continue;
@@ -683,14 +682,14 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             if (geometry == RTC_INVALID_GEOMETRY_ID)
                 sky.add(i, unit);
             else
-                add_solid_hit<kTextures>(points, i, geometry, packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i], unit,
+                add_solid_hit<kTextures>(points, i, geometry, hits.primitive[i], hits.u[i], hits.v[i], unit,
                                          t_max[i] * apparent_per_t[i], frame.footprint, frame.cached_shadows);
         }
         // The avatars each lane's segment meets, for the packet: for the primary rays, those above.
         const bool avatars = !frame.avatars.empty();
         if (starting) {
             in_packet.start(starting, frame.origin, dx, dy, dz, frame.eye_region, frame.max_portal_depth, path_tables_);
-            take_over(in_packet.advance(packet, path_tables_, avatars ? avatar : nullptr, avatar_t));
+            take_over(in_packet.advance(hits, path_tables_, avatars ? avatar : nullptr, avatar_t));
         }
         // Paths that go on (through portals and warped regions) are advanced sixteen at a time;
         // each one's crossings are bounded, so this ends.
@@ -698,7 +697,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             alignas(64) int active[kLanes];
             alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], sx[kLanes], sy[kLanes], sz[kLanes];
             // Lanes neither path needs keep their primary ray, well-formed for Embree's narrower
-            // kernels, which check every lane (set_packet_queries gives them an empty interval).
+            // kernels, which check every lane (intersect_packet gives them an empty interval).
             in_packet.segments(frame.origin, dx, dy, dz, ox, oy, oz, sx, sy, sz);
             std::uint32_t on_paths = 0;
             for_each_lane(following, [&](int i) {
@@ -711,15 +710,14 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             if (!tracing) break;
             #pragma omp simd
             for (int i = 0; i < kLanes; ++i) active[i] = -int(tracing >> i & 1u);
-            set_packet_queries(packet, active, ox, oy, oz, sx, sy, sz, kLightMask);
-            intersect_packet(active, rays_.handle(), coherent, packet);
+            intersect_packet(active, rays_.handle(), coherent, {ox, oy, oz, sx, sy, sz}, kLightMask, hits);
             for_each_lane(on_paths, step);
             if (!in_packet.active()) continue;
             if (avatars) {
                 for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
                 avatars_before(frame.avatars, ox, oy, oz, sx, sy, sz, t_max, avatar, avatar_t);
             }
-            take_over(in_packet.advance(packet, path_tables_, avatars ? avatar : nullptr, avatar_t));
+            take_over(in_packet.advance(hits, path_tables_, avatars ? avatar : nullptr, avatar_t));
         }
         if (in_packet.ended()) {
             LightPathPacket::Ends ends;

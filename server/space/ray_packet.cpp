@@ -1,6 +1,8 @@
 #include "space/ray_packet.h"
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 
 #include "space/ray_scene.h"
 
@@ -28,6 +30,35 @@ void take_half(const RTCRay16& from, int half, RTCRay8& to) {
     copy_half(to.mask, from.mask + first), copy_half(to.id, from.id + first), copy_half(to.flags, from.flags + first);
 }
 
+// Lanes first .. first + N - 1 of the rays as Embree's N-wide query; those valid leaves out get
+// the empty interval (empty_packet_rays).
+template <int N, typename RayHitN>
+void set_queries(const int* valid, const PacketRays& rays, int first, unsigned mask, RayHitN& query) {
+    constexpr float kInfinity = std::numeric_limits<float>::infinity();
+    #pragma omp simd
+    for (int k = 0; k < N; ++k) {
+        query.ray.org_x[k] = rays.ox[first + k], query.ray.org_y[k] = rays.oy[first + k], query.ray.org_z[k] = rays.oz[first + k];
+        query.ray.dir_x[k] = rays.dx[first + k], query.ray.dir_y[k] = rays.dy[first + k], query.ray.dir_z[k] = rays.dz[first + k];
+        query.ray.tnear[k] = 0;
+        query.ray.tfar[k] = valid[first + k] ? kInfinity : -kInfinity;
+        query.ray.mask[k] = mask;
+        query.ray.time[k] = 0;
+        query.ray.flags[k] = 0;
+        query.ray.id[k] = unsigned(k);
+        query.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        query.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+}
+
+template <int N, typename RayHitN>
+void take_hits(const RayHitN& query, int first, PacketHits& hits) {
+    #pragma omp simd
+    for (int k = 0; k < N; ++k) {
+        hits.geometry[first + k] = query.hit.geomID[k], hits.primitive[first + k] = query.hit.primID[k];
+        hits.u[first + k] = query.hit.u[k], hits.v[first + k] = query.hit.v[k], hits.t[first + k] = query.ray.tfar[k];
+    }
+}
+
 // trace_half(half, its first lane) for each half of the packet that has a lane to trace.
 template <typename TraceHalf>
 void for_each_live_half(const int* valid, TraceHalf trace_half) {
@@ -40,24 +71,29 @@ void for_each_live_half(const int* valid, TraceHalf trace_half) {
 
 }  // namespace
 
-void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRayHit16& packet) {
+void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, const PacketRays& rays,
+                      unsigned mask, PacketHits& hits) {
     if (traces_16_natively()) {
-        rtcIntersect16(valid, scene, &context, &packet);
+        RTCRayHit16 query;
+        set_queries<16>(valid, rays, 0, mask, query);
+        rtcIntersect16(valid, scene, &context, &query);
+        take_hits<16>(query, 0, hits);
         return;
     }
-    for_each_live_half(valid, [&](int half, int first) {
-        RTCRayHit8 part;
-        take_half(packet.ray, half, part.ray);
-        copy_half(part.hit.geomID, packet.hit.geomID + first);
-        copy_half(part.hit.instID[0], packet.hit.instID[0] + first);
-        rtcIntersect8(valid + first, scene, &context, &part);
-        copy_half(packet.ray.tfar + first, part.ray.tfar);
-        copy_half(packet.hit.Ng_x + first, part.hit.Ng_x), copy_half(packet.hit.Ng_y + first, part.hit.Ng_y);
-        copy_half(packet.hit.Ng_z + first, part.hit.Ng_z);
-        copy_half(packet.hit.u + first, part.hit.u), copy_half(packet.hit.v + first, part.hit.v);
-        copy_half(packet.hit.primID + first, part.hit.primID), copy_half(packet.hit.geomID + first, part.hit.geomID);
-        copy_half(packet.hit.instID[0] + first, part.hit.instID[0]);
-    });
+    for (int half = 0; half < 2; ++half) {
+        const int first = half * kHalf;
+        int any = 0;
+        for (int k = 0; k < kHalf; ++k) any |= valid[first + k];
+        if (!any) {
+            std::fill_n(hits.geometry + first, kHalf, RTC_INVALID_GEOMETRY_ID);
+            std::fill_n(hits.t + first, kHalf, -std::numeric_limits<float>::infinity());
+            continue;
+        }
+        RTCRayHit8 query;
+        set_queries<kHalf>(valid, rays, first, mask, query);
+        rtcIntersect8(valid + first, scene, &context, &query);
+        take_hits<kHalf>(query, first, hits);
+    }
 }
 
 void occluded_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRay16& rays) {

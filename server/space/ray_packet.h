@@ -1,5 +1,5 @@
-// Filling Embree 16-wide packets: the renderer and the benchmark's bare loop fill theirs the
-// same way.
+// Sixteen rays at a time through Embree: the renderer, the light cache and the benchmark's bare
+// loop trace theirs the same way.
 #pragma once
 
 #include <limits>
@@ -21,11 +21,28 @@ inline void set_packet_ray(RTCRay16& ray, int lane, const glm::vec3& origin, con
     ray.id[lane] = unsigned(lane);
 }
 
+// Sixteen rays, lane k's from (ox, oy, oz)[k] along (dx, dy, dz)[k] (t counts lengths of the
+// direction), as structure-of-arrays.
+struct PacketRays {
+    const float *ox, *oy, *oz, *dx, *dy, *dz;
+};
+
+// A packet's nearest hits, lane by lane: the geometry met (RTC_INVALID_GEOMETRY_ID: none), its
+// triangle, barycentric u and v, and t there (infinity where nothing was met, -infinity in lanes
+// left out). Ours rather than Embree's RTCRayHit16, which on AVX2 is traced in two halves: the
+// queries are built in those halves and only what the renderer reads comes back.
+struct PacketHits {
+    alignas(64) unsigned geometry[16], primitive[16];
+    alignas(64) float u[16], v[16], t[16];
+};
+
 // Tracing 16-wide packets: rtcIntersect16 and rtcOccluded16 where Embree has 16-wide kernels
 // (AVX-512); elsewhere, with 8-wide ones (AVX2), the packet's two halves one after the other.
 // Given a 16-wide packet there, Embree splits it itself, through its general ray-stream path,
 // which took 1.25 times as long for primary rays as the halves do, copies included.
-void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRayHit16& packet);
+// intersect_packet traces the lanes valid sets (-1) with the ray mask mask.
+void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, const PacketRays& rays,
+                      unsigned mask, PacketHits& hits);
 void occluded_packet(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRay16& rays);
 
 // That stream path traces every lane whose tnear <= tfar, whatever the valid mask says, and so
@@ -36,28 +53,6 @@ inline void empty_packet_rays(RTCRay16& ray) {
     for (int lane = 0; lane < 16; ++lane) {
         ray.tnear[lane] = 0;
         ray.tfar[lane] = -std::numeric_limits<float>::infinity();
-    }
-}
-
-// All sixteen lanes at once from structure-of-arrays origins and directions, in one loop of
-// vector stores: Embree reads the packet in vectors, which lane-by-lane stores make wait.
-// Lanes outside valid get the empty interval (above).
-inline void set_packet_queries(RTCRayHit16& packet, const int* valid, const float* ox, const float* oy, const float* oz,
-                               const float* dx, const float* dy, const float* dz, unsigned mask) {
-    RTCRay16& ray = packet.ray;
-    constexpr float kInfinity = std::numeric_limits<float>::infinity();
-    #pragma omp simd
-    for (int lane = 0; lane < 16; ++lane) {
-        ray.org_x[lane] = ox[lane], ray.org_y[lane] = oy[lane], ray.org_z[lane] = oz[lane];
-        ray.dir_x[lane] = dx[lane], ray.dir_y[lane] = dy[lane], ray.dir_z[lane] = dz[lane];
-        ray.tnear[lane] = 0;
-        ray.tfar[lane] = valid[lane] ? kInfinity : -kInfinity;
-        ray.mask[lane] = mask;
-        ray.time[lane] = 0;
-        ray.flags[lane] = 0;
-        ray.id[lane] = unsigned(lane);
-        packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
     }
 }
 

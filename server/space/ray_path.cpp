@@ -385,16 +385,16 @@ void LightPathPacket::start(std::uint32_t lanes, const glm::vec3& origin, const 
     ended_ &= ~lanes;
 }
 
-std::uint32_t LightPathPacket::advance(const RTCRayHit16& hits, const Tables& tables, const int* avatar_met,
+std::uint32_t LightPathPacket::advance(const PacketHits& hits, const Tables& tables, const int* avatar_met,
                                        const float* avatar_met_t) {
-    // Copied: GCC finds no vector type for the elements of Embree's aligned member arrays.
+    // Copied, so that GCC knows the packet's stores cannot change them.
     alignas(64) unsigned hit_geometry[kLanes], hit_primitive[kLanes];
     alignas(64) float hit_u[kLanes], hit_v[kLanes], hit_t[kLanes];
-    std::memcpy(hit_geometry, hits.hit.geomID, sizeof hit_geometry);
-    std::memcpy(hit_primitive, hits.hit.primID, sizeof hit_primitive);
-    std::memcpy(hit_u, hits.hit.u, sizeof hit_u);
-    std::memcpy(hit_v, hits.hit.v, sizeof hit_v);
-    std::memcpy(hit_t, hits.ray.tfar, sizeof hit_t);
+    std::memcpy(hit_geometry, hits.geometry, sizeof hit_geometry);
+    std::memcpy(hit_primitive, hits.primitive, sizeof hit_primitive);
+    std::memcpy(hit_u, hits.u, sizeof hit_u);
+    std::memcpy(hit_v, hits.v, sizeof hit_v);
+    std::memcpy(hit_t, hits.t, sizeof hit_t);
     alignas(64) int avatar[kLanes];
     alignas(64) float avatar_t[kLanes];
     if (avatar_met) {

@@ -13,6 +13,7 @@
 
 #include "scene/scene.h"
 #include "space/laws.h"
+#include "space/ray_packet.h"
 #include "space/ray_scene.h"
 
 namespace bolyai {
@@ -188,12 +189,12 @@ public:
     void segments(const glm::vec3& idle_origin, const float* idle_dx, const float* idle_dy, const float* idle_dz, float* ox,
                   float* oy, float* oz, float* dx, float* dy, float* dz) const;
 
-    // Takes the step of every active lane whose segment's nearest hit is in hits (Embree's
-    // 16-wide result), or ends it on the avatar avatar[k] at avatar_t[k] where it meets one first
-    // (avatars_before of the segments, up to the hits; null where there are no avatars). Returns
+    // Takes the step of every active lane whose segment's nearest hit is in hits, or ends it on
+    // the avatar avatar[k] at avatar_t[k] where it meets one first (avatars_before of the
+    // segments, up to the hits; null where there are no avatars). Returns
     // the lanes handed over: they are no longer active, and state(lane) is where a LightPath
     // with the same avatars takes them on, with this same hit.
-    std::uint32_t advance(const RTCRayHit16& hits, const Tables& tables, const int* avatar = nullptr,
+    std::uint32_t advance(const PacketHits& hits, const Tables& tables, const int* avatar = nullptr,
                           const float* avatar_t = nullptr);
     PathState state(int lane) const;
     // Where the ended lanes' paths end (other lanes': unused), all sixteen copied at once: read

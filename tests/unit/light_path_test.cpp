@@ -499,28 +499,27 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
             packet.segments(eye, dx, dy, dz, ox, oy, oz, vx, vy, vz);
             alignas(64) int active[kLanes];
             for (int k = 0; k < kLanes; ++k) active[k] = packet.active() >> k & 1u ? -1 : 0;
-            RTCRayHit16 hits;
-            set_packet_queries(hits, active, ox, oy, oz, vx, vy, vz, kLightMask);
-            intersect_packet(active, rays.handle(), context, hits);
+            PacketHits hits;
+            intersect_packet(active, rays.handle(), context, {ox, oy, oz, vx, vy, vz}, kLightMask, hits);
             for (int k = 0; k < kLanes; ++k)
-                if (active[k] && hits.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID &&
-                    rays.surface(hits.hit.geomID[k]).kind != SurfaceKind::Object)
+                if (active[k] && hits.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
+                    rays.surface(hits.geometry[k]).kind != SurfaceKind::Object)
                     ++crossed;
             alignas(64) int avatar[kLanes];
             alignas(64) float t_max[kLanes], avatar_t[kLanes];
             for (int k = 0; k < kLanes; ++k)
-                t_max[k] = hits.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : hits.ray.tfar[k];
+                t_max[k] = hits.geometry[k] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : hits.t[k];
             avatars_before(avatars, ox, oy, oz, vx, vy, vz, t_max, avatar, avatar_t);
             const std::uint32_t handed = packet.advance(hits, tables, avatars.empty() ? nullptr : avatar, avatar_t);
             for (int k = 0; k < kLanes; ++k) {
                 if (!(handed >> k & 1u)) continue;
                 ++handed_over;
                 LightPath path(scene, rays, packet.state(k), depth, avatars);
-                const unsigned geometry = hits.hit.geomID[k];
-                if (geometry != RTC_INVALID_GEOMETRY_ID && path.skips(geometry, hits.hit.primID[k]))
+                const unsigned geometry = hits.geometry[k];
+                if (geometry != RTC_INVALID_GEOMETRY_ID && path.skips(geometry, hits.primitive[k]))
                     path.advance_single(context);
                 else
-                    path.advance(geometry, hits.hit.primID[k], hits.hit.u[k], hits.hit.v[k], hits.ray.tfar[k]);
+                    path.advance(geometry, hits.primitive[k], hits.u[k], hits.v[k], hits.t[k]);
                 while (!path.done()) path.advance_single(context);
                 ends[k] = path.end();
             }

@@ -53,13 +53,12 @@ TEST(RayPacket, PacketsMeetWhatTheirRaysMeetOneByOneAndLeaveLanesOutUntouched) {
     std::mt19937 random(7);
     for (int round = 0; round < 50; ++round) {
         const Rays r = scattered_rays(random);
-        RTCRayHit16 packet;
-        set_packet_queries(packet, r.valid, r.ox, r.oy, r.oz, r.dx, r.dy, r.dz, kLightMask);
-        intersect_packet(r.valid, room.rays.handle(), room.context, packet);
+        PacketHits hits;
+        intersect_packet(r.valid, room.rays.handle(), room.context, {r.ox, r.oy, r.oz, r.dx, r.dy, r.dz}, kLightMask, hits);
         for (int k = 0; k < kLanes; ++k) {
             if (!r.valid[k]) {
-                EXPECT_EQ(packet.hit.geomID[k], RTC_INVALID_GEOMETRY_ID) << k;
-                EXPECT_EQ(packet.ray.tfar[k], -std::numeric_limits<float>::infinity()) << k;
+                EXPECT_EQ(hits.geometry[k], RTC_INVALID_GEOMETRY_ID) << k;
+                EXPECT_EQ(hits.t[k], -std::numeric_limits<float>::infinity()) << k;
                 continue;
             }
             RTCRayHit single{};
@@ -70,15 +69,12 @@ TEST(RayPacket, PacketsMeetWhatTheirRaysMeetOneByOneAndLeaveLanesOutUntouched) {
             single.hit.geomID = RTC_INVALID_GEOMETRY_ID;
             rtcIntersect1(room.rays.handle(), &room.context, &single);
             ASSERT_NE(single.hit.geomID, RTC_INVALID_GEOMETRY_ID);  // inside a closed room
-            EXPECT_EQ(packet.hit.geomID[k], single.hit.geomID) << round << ", lane " << k;
-            EXPECT_EQ(packet.hit.primID[k], single.hit.primID) << round << ", lane " << k;
+            EXPECT_EQ(hits.geometry[k], single.hit.geomID) << round << ", lane " << k;
+            EXPECT_EQ(hits.primitive[k], single.hit.primID) << round << ", lane " << k;
             // Packet and single-ray kernels round differently, by a few bits.
-            EXPECT_NEAR(packet.ray.tfar[k], single.ray.tfar, 1e-5f * single.ray.tfar) << round << ", lane " << k;
-            EXPECT_NEAR(packet.hit.u[k], single.hit.u, 1e-4f) << round << ", lane " << k;
-            EXPECT_NEAR(packet.hit.v[k], single.hit.v, 1e-4f) << round << ", lane " << k;
-            const glm::vec3 packet_normal(packet.hit.Ng_x[k], packet.hit.Ng_y[k], packet.hit.Ng_z[k]);
-            const glm::vec3 single_normal(single.hit.Ng_x, single.hit.Ng_y, single.hit.Ng_z);
-            EXPECT_GT(glm::dot(glm::normalize(packet_normal), glm::normalize(single_normal)), 0.9999f) << round << ", lane " << k;
+            EXPECT_NEAR(hits.t[k], single.ray.tfar, 1e-5f * single.ray.tfar) << round << ", lane " << k;
+            EXPECT_NEAR(hits.u[k], single.hit.u, 1e-4f) << round << ", lane " << k;
+            EXPECT_NEAR(hits.v[k], single.hit.v, 1e-4f) << round << ", lane " << k;
         }
     }
 }
