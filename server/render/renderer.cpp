@@ -775,11 +775,11 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     const int columns = std::min(kPacketSide, frame.width - bx), rows = std::min(kPacketSide, frame.height - by);
     for (int row = 0; row < rows; ++row) {
         glm::vec3* sum = &sums[std::size_t(by + row) * frame.width + bx];
-        for (int column = 0; column < columns; ++column) {
-            const int lane = row * kPacketSide + column;
-            const glm::vec3 colour(out_r[lane], out_g[lane], out_b[lane]);
-            sum[column] = sample == 0 ? colour : sum[column] + colour;
-        }
+        const float *red = out_r + row * kPacketSide, *green = out_g + row * kPacketSide, *blue = out_b + row * kPacketSide;
+        if (sample == 0)
+            for (int column = 0; column < columns; ++column) sum[column] = {red[column], green[column], blue[column]};
+        else
+            for (int column = 0; column < columns; ++column) sum[column] += glm::vec3(red[column], green[column], blue[column]);
     }
 }
 
