@@ -170,6 +170,30 @@ Region warped_box(glm::vec3 min, glm::vec3 max, bool compressed, double intensit
     return region;
 }
 
+// Light meets only the regions that bend it: a rotating region's boundary, which bodies meet in
+// BodySpace, would only be in the way of every ray near it.
+TEST(RayScene, HoldsTheRegionsThatBendLightAndNoOthers) {
+    Fixture f{with_material(), {}};
+    Region rotating = warped_box({-100, -100, -600}, {100, 100, -100}, true, 1);
+    rotating.kind = Region::Kind::Rotating;
+    rotating.rotating = {{0, 0, -1}, 180, {0, 0, -1}, 500};
+    f.scene.regions.push_back(rotating);
+    f.scene.regions.push_back(warped_box({-100, -100, -1000}, {100, 100, -700}, true, 3));
+    f.scene.objects.push_back({"end wall", make_quad({-500, -500, -1100}, {500, 500, -1100}, 2, true, 0), 0});
+    f.build();
+    ASSERT_EQ(f.rays->geometry_count(), 2u);
+    for (unsigned g = 0; g < 2; ++g) {
+        const Surface& surface = f.rays->surface(g);
+        const bool the_wall = surface.kind == SurfaceKind::Object && surface.index == 0;
+        const bool the_warped_region = surface.kind == SurfaceKind::Region && surface.index == 1;
+        EXPECT_TRUE(the_wall || the_warped_region) << "geometry " << g;
+    }
+    // Through the rotating region as if it were not there, then compressed by the warped one.
+    PathEnd end = f.trace({0, 0, 0}, {0, 0, -1});
+    ASSERT_EQ(end.kind, PathEnd::Kind::Solid);
+    EXPECT_NEAR(end.intended_distance, 700 + 300.0 / 4 + 100, 1e-2);
+}
+
 TEST(LightPath, CompressedRegionShortensTheIntendedDistanceAlongItsAxis) {
     for (bool compressed : {true, false}) {
         double i = compressed ? 3 : 0.8;
