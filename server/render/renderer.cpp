@@ -354,22 +354,19 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, float* __res
         alignas(64) int lit[kLanes];
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k) lit[k] = (cosine[k] > 0) & ((points.visible[k] & cached_bit) != 0) ? -1 : 0;
-        alignas(64) int traced[kLanes];
-        int any_traced = 0;
-        #pragma omp simd reduction(| : any_traced)
-        for (int k = 0; k < kLanes; ++k) {
-            const bool certain = cached_bit != 0 && (points.uncertain[k] & cached_bit) == 0;
-            traced[k] = (k < n) & (cosine[k] > 0) & !certain ? -1 : 0;
-            any_traced |= traced[k];
+        alignas(64) int traced[kLanes] = {};
+        bool any_traced = false;
+        empty_packet_rays(shadows);
+        for (int k = 0; k < n; ++k) {
+            bool certain = cached_bit != 0 && (points.uncertain[k] & cached_bit) == 0;
+            if (cosine[k] <= 0 || certain) continue;
+            traced[k] = -1;
+            any_traced = true;
+            // Portal and region surfaces cast no shadows.
+            glm::vec3 from = offset_ray_origin({points.px[k], points.py[k], points.pz[k]}, {points.nx[k], points.ny[k], points.nz[k]});
+            set_packet_ray(shadows, k, from, {tx[k], ty[k], tz[k]}, distance[k], kSolidMask);
         }
         if (any_traced) {
-            empty_packet_rays(shadows);
-            for (int k = 0; k < n; ++k) {
-                if (!traced[k]) continue;
-                // Portal and region surfaces cast no shadows.
-                glm::vec3 from = offset_ray_origin({points.px[k], points.py[k], points.pz[k]}, {points.nx[k], points.ny[k], points.nz[k]});
-                set_packet_ray(shadows, k, from, {tx[k], ty[k], tz[k]}, distance[k], kSolidMask);
-            }
             occluded_packet(traced, rays_.handle(), incoherent, shadows);
             for (int k = 0; k < n; ++k)
                 if (traced[k]) lit[k] = shadows.tfar[k] >= 0 ? -1 : 0;  // -inf when occluded

@@ -295,8 +295,7 @@ std::optional<int> portal_exit_region(const Scene& scene, const Portal& portal, 
 
 LightPathPacket::Tables::Tables(const Scene& scene, const RayScene& rays) {
     const unsigned geometries = rays.geometry_count();
-    // One entry at least: lanes that met nothing read entry 0, unused, to keep advance's loop branch-free.
-    step_.assign(std::max(geometries, 1u), kHandOver);
+    step_.assign(geometries, kHandOver);
     first_triangle_.assign(geometries, 0);
     region_.assign(geometries, -1);
     lands_on_.assign(geometries, RTC_INVALID_GEOMETRY_ID);
@@ -403,30 +402,29 @@ std::uint32_t LightPathPacket::advance(const PacketHits& hits, const Tables& tab
     } else {
         std::fill_n(avatar, kLanes, -1), std::fill_n(avatar_t, kLanes, 0.0f);
     }
-    // Each lane's step, the first that applies of: inactive, on an avatar, in the sky, on the
-    // surface it left (LightPath looks beyond it), out of crossings, the geometry's own step.
-    // In selects, from last to first, so that the loop vectorises.
     alignas(64) int step[kLanes];
-    const int* geometry_step = tables.step_.data();
     std::uint32_t handed = 0, ending = 0, crossing = 0, through_portals = 0;
-    #pragma omp simd reduction(| : handed, ending, crossing, through_portals)
     for (int k = 0; k < kLanes; ++k) {
         const unsigned geometry = hit_geometry[k];
-        const bool none = geometry == RTC_INVALID_GEOMETRY_ID;
-        const int own = geometry_step[none ? 0u : geometry];
-        const bool exhausted = (own == kCrossBoundary && boundary_crossings_[k] >= boundary_limit_[k]) ||
-                               (own == kCrossPortal && portal_crossings_[k] == portal_limit_[k]);
-        int taken = exhausted ? int(kEndExhausted) : own;
-        taken = geometry == skip_geometry_[k] && hit_primitive[k] == skip_primitive_[k] ? int(kHandOver) : taken;
-        taken = none ? int(kEndInSky) : taken;
-        taken = avatar[k] >= 0 ? int(kEndOnAvatar) : taken;
-        taken = active_ >> k & 1u ? taken : int(kInactive);
-        step[k] = taken;
-        const std::uint32_t lane = 1u << k;
-        handed |= taken == kHandOver ? lane : 0u;
-        ending |= taken >= kEndInSky && taken <= kEndExhausted ? lane : 0u;
-        crossing |= taken == kCrossBoundary || taken == kCrossPortal ? lane : 0u;
-        through_portals |= taken == kCrossPortal ? lane : 0u;
+        if (!(active_ >> k & 1u))
+            step[k] = kInactive;
+        else if (avatar[k] >= 0)
+            step[k] = kEndOnAvatar;
+        else if (geometry == RTC_INVALID_GEOMETRY_ID)
+            step[k] = kEndInSky;
+        else if (geometry == skip_geometry_[k] && hit_primitive[k] == skip_primitive_[k])
+            step[k] = kHandOver;  // met the surface it left: LightPath looks beyond it
+        else if (tables.step_[geometry] == kCrossBoundary && boundary_crossings_[k] >= boundary_limit_[k])
+            step[k] = kEndExhausted;
+        else if (tables.step_[geometry] == kCrossPortal && portal_crossings_[k] == portal_limit_[k])
+            step[k] = kEndExhausted;
+        else
+            step[k] = tables.step_[geometry];
+        if (step[k] == kHandOver) handed |= 1u << k;
+        if (step[k] == kEndInSky || step[k] == kEndOnSolid || step[k] == kEndOnAvatar || step[k] == kEndExhausted)
+            ending |= 1u << k;
+        if (step[k] == kCrossBoundary || step[k] == kCrossPortal) crossing |= 1u << k;
+        if (step[k] == kCrossPortal) through_portals |= 1u << k;
     }
     const float* corners = tables.corners_.data();
     const float* normals = tables.normals_.data();
