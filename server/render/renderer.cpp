@@ -164,15 +164,15 @@ struct Renderer::SkyRays {
 
 namespace {
 
-// w a + u b + v c, rounded alike in scalar code and in vector loops (where the compiler would
-// otherwise fuse the products differently): a point's last bit decides a shadow ray that grazes
-// an occluder's edge.
 // f(lane) for each lane whose bit is set, lowest first.
 template <typename F>
 void for_each_lane(std::uint32_t lanes, F f) {
     for (; lanes != 0; lanes &= lanes - 1) f(std::countr_zero(lanes));
 }
 
+// w a + u b + v c, rounded alike in scalar code and in vector loops (where the compiler would
+// otherwise fuse the products differently): a point's last bit decides a shadow ray that grazes
+// an occluder's edge.
 float barycentric(float w, float u, float v, float a, float b, float c) { return std::fma(v, c, std::fma(u, b, w * a)); }
 
 // A pixel's footprint in texels of level 0, isotropic: its width at this distance, widened by the

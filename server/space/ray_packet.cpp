@@ -59,14 +59,17 @@ void take_hits(const RayHitN& query, int first, PacketHits& hits) {
     }
 }
 
+bool half_has_lane(const int* valid, int first) {
+    int any = 0;
+    for (int k = 0; k < kHalf; ++k) any |= valid[first + k];
+    return any != 0;
+}
+
 // trace_half(half, its first lane) for each half of the packet that has a lane to trace.
 template <typename TraceHalf>
 void for_each_live_half(const int* valid, TraceHalf trace_half) {
-    for (int half = 0; half < 2; ++half) {
-        int any = 0;
-        for (int k = 0; k < kHalf; ++k) any |= valid[half * kHalf + k];
-        if (any) trace_half(half, half * kHalf);
-    }
+    for (int half = 0; half < 2; ++half)
+        if (half_has_lane(valid, half * kHalf)) trace_half(half, half * kHalf);
 }
 
 }  // namespace
@@ -82,9 +85,7 @@ void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& con
     }
     for (int half = 0; half < 2; ++half) {
         const int first = half * kHalf;
-        int any = 0;
-        for (int k = 0; k < kHalf; ++k) any |= valid[first + k];
-        if (!any) {
+        if (!half_has_lane(valid, first)) {  // as Embree leaves lanes it was not asked to trace
             std::fill_n(hits.geometry + first, kHalf, RTC_INVALID_GEOMETRY_ID);
             std::fill_n(hits.t + first, kHalf, -std::numeric_limits<float>::infinity());
             continue;

@@ -191,9 +191,9 @@ public:
 
     // Takes the step of every active lane whose segment's nearest hit is in hits, or ends it on
     // the avatar avatar[k] at avatar_t[k] where it meets one first (avatars_before of the
-    // segments, up to the hits; null where there are no avatars). Returns
-    // the lanes handed over: they are no longer active, and state(lane) is where a LightPath
-    // with the same avatars takes them on, with this same hit.
+    // segments, up to the hits; null where there are no avatars). Returns the lanes handed over:
+    // they are no longer active, and state(lane) is where a LightPath with the same avatars takes
+    // them on, with this same hit.
     std::uint32_t advance(const PacketHits& hits, const Tables& tables, const int* avatar = nullptr,
                           const float* avatar_t = nullptr);
     PathState state(int lane) const;
