@@ -75,7 +75,12 @@ void write_srgb(const glm::vec3* sums, int n, int samples, std::uint8_t* out) {
 
 
 Renderer::Renderer(const Scene& scene)
-    : scene_(scene), rays_(scene), light_cache_(scene, rays_), sky_(scene.sky), path_tables_(scene, rays_) {
+    : scene_(scene),
+      rays_(scene),
+      light_cache_(scene, rays_),
+      sky_(scene.sky),
+      path_tables_(scene, rays_),
+      primary_visibility_(rays_) {
     for (const auto& texture : scene.textures) textures_.add(texture.image);
     features_.textures = false;
     features_.specular = false;
@@ -511,6 +516,16 @@ bool Renderer::accumulate_strips(const Camera& camera, const RenderSettings& set
         features.elements = features.elements || !avatars.empty() || frame.eye_region >= 0;
     }
     const PacketKernel kernel = kernel_for(features);
+    thread_local PrimaryVisibility::View primary_view;  // its arrays kept from frame to frame
+    if (primary_visibility_.serves()) {
+        glm::mat3 warp(1);
+        if (frame.eye_region >= 0) {
+            const Warp<float> eye_warp(scene_.regions[frame.eye_region].warped);
+            for (int axis = 0; axis < 3; ++axis) warp[axis] = eye_warp(warp[axis]);
+        }
+        primary_visibility_.prepare({frame.origin, frame.to_world, warp, width, height, frame.tan_half_fov}, primary_view);
+        if (primary_view.serves()) frame.primary_view = &primary_view;
+    }
 
     sums.resize(std::size_t(width) * height);
     // Sample s of a pixel filters textures over 1/(s+1) of its area: n samples spread evenly
@@ -594,6 +609,7 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     PacketHits hits;
     auto intersect_primary = [&] {
         alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes];
+        if (frame.primary_view && primary_visibility_.intersect(*frame.primary_view, bx, by, valid, vx, vy, vz, hits)) return;
         for (int i = 0; i < kLanes; ++i) ox[i] = frame.origin.x, oy[i] = frame.origin.y, oz[i] = frame.origin.z;
         intersect_packet(valid, rays_.handle(), coherent, {ox, oy, oz, vx, vy, vz}, kLightMask, hits);
     };

@@ -1,7 +1,8 @@
 // Renders images of a loaded scene: Embree for visibility, Lambert or Phong shading with hard
 // shadows, trilinear textures, a cube-map sky, linear shading written as sRGB.
 //
-// Rays go sixteen at a time (4x4 pixels) through one fused kernel: generate, intersect, follow
+// Rays go sixteen at a time (4x4 pixels) through one fused kernel: generate, intersect (in scenes
+// of few triangles, primary rays without Embree: render/primary_visibility.h), follow
 // the lanes that meet portals or warped regions, shade in structure-of-arrays loops, write. The
 // kernel is compiled in variants without texture, specular or element work, and each scene is
 // rendered by the leanest variant that still draws it exactly (the same image as the general
@@ -17,6 +18,7 @@
 #include "image/image.h"
 #include "render/camera.h"
 #include "render/light_cache.h"
+#include "render/primary_visibility.h"
 #include "render/shading.h"
 #include "render/sky.h"
 #include "render/texture.h"
@@ -102,6 +104,8 @@ private:
         Shading shading;
         bool cached_shadows;
         std::span<const Avatar> avatars;
+        // The primary rays' hits without Embree, where the scene is small enough (null: Embree's).
+        const PrimaryVisibility::View* primary_view = nullptr;
     };
     // accumulate, and with resolved (an image of traced_size(settings)) each strip of packets
     // written to it as sRGB as soon as it is traced.
@@ -141,6 +145,7 @@ private:
     LightVisibilityCache light_cache_;
     SkyMap sky_;
     LightPathPacket::Tables path_tables_;
+    PrimaryVisibility primary_visibility_;
     TextureSet textures_;
     // What shading needs of a solid, one lookup away from its Embree geometry id rather than a
     // chain of them through the scene: a hit costs a few hundred instructions, and this saves tens.

@@ -1,0 +1,99 @@
+// What a frame's primary rays meet first, found without Embree in scenes of few triangles.
+//
+// Every primary ray leaves the eye. Seen from there, a triangle with corners a, b, c (relative to
+// the eye) is the cone of directions d = alpha a + beta b + gamma c with alpha, beta, gamma >= 0,
+// and by Cramer's rule alpha = d.(b x c) / det, beta = d.(c x a) / det, gamma = d.(a x b) / det,
+// det = a.(b x c). The three edge normals and det depend on the eye alone, so they are worked out
+// once per frame; a ray then costs three dot products per triangle, and meets the plane at
+// t = 1 / (alpha + beta + gamma), with Embree's barycentrics u = beta t and v = gamma t.
+//
+// Watertight along edges, and the same on both sides of an edge at any scale: a ray within a
+// few roundings of an edge (kEdgeTolerance) counts as inside the triangles on both sides, and
+// where two triangles are met at the same distance (within kSameDistance, as at their shared
+// edge), the one listed first in the scene is taken. Rays through pixel centres pass exactly
+// through edges more often than chance suggests (the thesis scenes' round coordinates and the
+// benchmark's paths put edges on pixel rows): left to rounding, which triangle they meet would
+// change with the scene's scale and from one engine to another. Each packet tests only the triangles
+// whose image (their corners projected, in pixels) overlaps it, listed per strip of packets, and
+// nearest first: once every ray has met something nearer than the rest could be, it stops.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "space/ray_packet.h"
+#include "space/ray_scene.h"
+
+namespace bolyai {
+
+class PrimaryVisibility {
+public:
+    static constexpr int kLanes = 16;  // a 4x4 packet of pixels
+    static constexpr int kPacketSide = 4;
+    // Beyond this many triangles the per-frame work and the packets' lists would outgrow Embree's
+    // traversal: such scenes keep Embree for their primary rays.
+    static constexpr std::size_t kMaxTriangles = 1024;
+    // A packet whose image overlaps more triangles than this goes to Embree instead: scene 4's
+    // tunnel mouth (its walls' and warped region's boxes in one place) ran at 1.13 of the time
+    // with 64, 1.04 with 16, 1.01 with 24, its other scenes at 0.73-0.96 (/tmp/ab2.sh, session 12).
+    static constexpr int kMaxCandidates = 24;
+    // An edge's dot product is within a few float roundings of the exact one, relative to the
+    // sizes of its normal and of the direction (8 units in the last place).
+    static constexpr float kEdgeTolerance = 1e-6f;
+    // Distances along one ray to one point of two triangles agree to about this (ten times the
+    // roundings of t = det / sum).
+    static constexpr float kSameDistance = 1e-5f;
+
+    // Every triangle of every geometry of the rays' Embree scene (all of which rays of light see),
+    // when there are at most kMaxTriangles of them; otherwise none, and serves() is false.
+    explicit PrimaryVisibility(const RayScene& rays);
+    bool serves() const { return !geometry_.empty(); }
+
+    // How the frame's primary rays leave the eye: a ray through image point (x, y) (pixels) has
+    // a direction proportional to to_world * camera_ray_direction(x, y), warped by warp (the
+    // identity, or the warp of the region the eye is in).
+    struct Eye {
+        glm::vec3 origin;
+        glm::mat3 to_world;
+        glm::mat3 warp;
+        int width, height;
+        float tan_half_fov;
+    };
+    // A frame's triangles, seen from its eye; reused from frame to frame.
+    class View {
+    public:
+        // Whether intersect can answer for this frame: not when the eye's warp flattens space.
+        bool serves() const { return serves_; }
+
+    private:
+        friend class PrimaryVisibility;
+        bool serves_ = false;
+        // Per triangle seen, nearest first: its index among the scene's, its edge normals
+        // (oriented so that the inside of every edge is >= 0), |det|, the least t at which a ray
+        // can meet it, its edges' slack, and its image's columns of packets.
+        std::vector<std::int32_t> triangle_;
+        std::vector<float> n0x_, n0y_, n0z_, n1x_, n1y_, n1z_, n2x_, n2y_, n2z_, det_, nearest_t_;
+        std::vector<float> slack0_, slack1_, slack2_;  // kEdgeTolerance times each normal's length
+        std::vector<std::int32_t> first_column_, last_column_;
+        // The triangles seen in each strip of packets (rows by / kPacketSide): strip_start_[s] ..
+        // strip_start_[s + 1] in strip_triangles_.
+        std::vector<std::int32_t> strip_start_, strip_triangles_;
+    };
+    void prepare(const Eye& eye, View& view) const;
+
+    // The nearest hits of the packet whose top left pixel is (bx, by), lanes valid (-1), along
+    // the directions (dx, dy, dz) the frame's eye gave them, as intersect_packet would return
+    // them. False, with hits untouched, when the packet overlaps more than kMaxCandidates
+    // triangles.
+    bool intersect(const View& view, int bx, int by, const int* valid, const float* dx, const float* dy, const float* dz,
+                   PacketHits& hits) const;
+
+private:
+    // Per scene triangle: its corners, its Embree geometry and primitive.
+    std::vector<glm::vec3> corners_;
+    std::vector<unsigned> geometry_, primitive_;
+};
+
+}  // namespace bolyai

@@ -1,0 +1,223 @@
+// Primary rays without Embree (render/primary_visibility.h) against Embree's own answers for the
+// same rays, and against gaps between triangles that share an edge.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "render/camera.h"
+#include "render/primary_visibility.h"
+#include "scene/load.h"
+#include "scene/mesh.h"
+#include "space/laws.h"
+#include "space/ray_packet.h"
+#include "space/ray_path.h"
+#include "space/ray_scene.h"
+
+namespace bolyai {
+namespace {
+
+constexpr int kLanes = PrimaryVisibility::kLanes, kSide = PrimaryVisibility::kPacketSide;
+
+// One frame's primary rays, packet by packet, as the renderer makes them (pixel centres, or
+// jittered within the pixel), warped by the region the eye is in.
+struct Frame {
+    PrimaryVisibility::Eye eye;
+    Warp<float> warp;
+    bool warped;
+    float jitter;
+};
+
+struct PacketRaysOf {
+    alignas(64) int valid[kLanes];
+    alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], dx[kLanes], dy[kLanes], dz[kLanes];
+};
+
+PacketRaysOf packet_rays(const Frame& frame, int bx, int by, std::mt19937& random) {
+    std::uniform_real_distribution<float> within(-frame.jitter, frame.jitter);
+    PacketRaysOf rays;
+    for (int k = 0; k < kLanes; ++k) {
+        const int x = bx + k % kSide, y = by + k / kSide;
+        rays.valid[k] = x < frame.eye.width && y < frame.eye.height ? -1 : 0;
+        const glm::vec3 c = camera_ray_direction(float(x) + 0.5f + within(random), float(y) + 0.5f + within(random),
+                                                 frame.eye.width, frame.eye.height, frame.eye.tan_half_fov);
+        glm::vec3 d = glm::normalize(frame.eye.to_world * c);
+        if (frame.warped) d = frame.warp(d);
+        rays.ox[k] = frame.eye.origin.x, rays.oy[k] = frame.eye.origin.y, rays.oz[k] = frame.eye.origin.z;
+        rays.dx[k] = d.x, rays.dy[k] = d.y, rays.dz[k] = d.z;
+    }
+    return rays;
+}
+
+Frame frame_at(const Scene& scene, const glm::vec3& eye, double yaw_deg, double pitch_deg, int width, int height, float jitter) {
+    const int region = warped_region_at(scene, eye);
+    const Warp<float> warp(region >= 0 ? scene.regions[region].warped : WarpedRegion{});
+    Frame frame{{eye, glm::mat3_cast(glm::quat(orientation_from_yaw_pitch(yaw_deg, pitch_deg))), glm::mat3(1), width, height,
+                 float(std::tan(glm::radians(scene.fov_deg) / 2))},
+                warp, region >= 0, jitter};
+    if (frame.warped)
+        for (int axis = 0; axis < 3; ++axis) frame.eye.warp[axis] = warp(frame.eye.warp[axis]);
+    return frame;
+}
+
+struct Agreement {
+    int rays = 0, other_triangle = 0, served = 0, packets = 0;
+};
+
+// Every packet of the frame both ways: the same triangle with the same u, v and t, or, at an edge
+// both triangles share a point of, another triangle at the same t.
+Agreement compare_with_embree(const RayScene& rays, const PrimaryVisibility& visibility, const Frame& frame, std::mt19937& random) {
+    PrimaryVisibility::View view;
+    visibility.prepare(frame.eye, view);
+    EXPECT_TRUE(view.serves());
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    Agreement agreement;
+    for (int by = 0; by < frame.eye.height; by += kSide) {
+        for (int bx = 0; bx < frame.eye.width; bx += kSide) {
+            const PacketRaysOf r = packet_rays(frame, bx, by, random);
+            PacketHits ours, embree;
+            ++agreement.packets;
+            if (!visibility.intersect(view, bx, by, r.valid, r.dx, r.dy, r.dz, ours)) continue;
+            ++agreement.served;
+            intersect_packet(r.valid, rays.handle(), context, {r.ox, r.oy, r.oz, r.dx, r.dy, r.dz}, kLightMask, embree);
+            for (int k = 0; k < kLanes; ++k) {
+                SCOPED_TRACE(testing::Message() << "packet (" << bx << ", " << by << ") lane " << k);
+                if (!r.valid[k]) {
+                    EXPECT_EQ(ours.geometry[k], RTC_INVALID_GEOMETRY_ID);
+                    EXPECT_EQ(ours.t[k], -std::numeric_limits<float>::infinity());
+                    continue;
+                }
+                ++agreement.rays;
+                // Embree leaves the primitive of a ray that met nothing as it was.
+                const bool same = ours.geometry[k] == embree.geometry[k] &&
+                                  (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID || ours.primitive[k] == embree.primitive[k]);
+                if (!same) ++agreement.other_triangle;
+                if (embree.geometry[k] == RTC_INVALID_GEOMETRY_ID || ours.geometry[k] == RTC_INVALID_GEOMETRY_ID) {
+                    EXPECT_TRUE(same) << "one of the two met nothing: ours " << ours.geometry[k] << ", Embree " << embree.geometry[k];
+                    continue;
+                }
+                const float t = embree.t[k];
+                EXPECT_NEAR(ours.t[k], t, 1e-4f * t) << (same ? "same triangle" : "another triangle");
+                if (!same) continue;
+                EXPECT_NEAR(ours.u[k], embree.u[k], 1e-4f);
+                EXPECT_NEAR(ours.v[k], embree.v[k], 1e-4f);
+            }
+        }
+    }
+    return agreement;
+}
+
+// Along each scene's benchmark path, frames looking ahead and turned, their rays jittered within
+// their pixels: the hits are Embree's, but for at most one ray in ten thousand, met at an edge
+// (where Embree, with its own rounding, may pick the triangle on the edge's other side). Rays
+// through pixel centres are left out: on these paths many pass exactly through an edge (a tunnel's
+// roof at z = 0 seen from z = 145.45... on pixel row 37.5), where either side is right.
+TEST(PrimaryVisibility, MeetsWhatEmbreeMeetsInEveryThesisAndShowcaseScene) {
+    struct Path {
+        const char* scene;
+        glm::vec3 from, to;
+    };
+    const Path paths[] = {
+        {"thesis/1-3d-portal.json", {-150, 0, 700}, {-150, 0, 300}},
+        {"thesis/2-simple-portal.json", {0, 0, 0}, {0, 0, -300}},
+        {"thesis/3-infinite-tunnel.json", {0, 0, 0}, {0, 0, -600}},
+        {"thesis/4-compressed-tunnel.json", {650, 0, 400}, {650, 0, -300}},
+        {"thesis/5-expanded-tunnel.json", {650, 0, 400}, {650, 0, -300}},
+        {"thesis/6-shrinking-tunnel.json", {650, 0, 400}, {650, 0, -200}},
+        {"thesis/7-rotating-tunnel.json", {650, 0, 400}, {650, 0, -300}},
+        {"thesis/8-rotating-tunnel-2.json", {750, 0, 400}, {750, 0, -300}},
+        {"showcase/door-onto-ceiling.json", {0, 0, 300}, {0, 0, -300}},
+        {"showcase/small-door-giant-room.json", {0, 0, 400}, {0, 0, -200}},
+        {"showcase/bigger-inside.json", {0, 0, 400}, {0, 0, -500}},
+    };
+    std::mt19937 random(11);
+    for (const Path& path : paths) {
+        SCOPED_TRACE(path.scene);
+        auto loaded = load_scene(std::filesystem::path(BOLYAI_SOURCE_DIR) / "scenes" / path.scene);
+        ASSERT_TRUE(loaded.ok()) << loaded.error();
+        const Scene& scene = loaded.value();
+        const RayScene rays(scene);
+        const PrimaryVisibility visibility(rays);
+        ASSERT_TRUE(visibility.serves());
+        Agreement all;
+        bool eye_warped = false;
+        for (int step = 0; step < 5; ++step) {
+            const glm::vec3 eye = glm::vec3(glm::dvec3(path.from + (path.to - path.from) * (float(step) / 4)) - scene.anchor);
+            for (const auto& [yaw, pitch] : {std::pair{0.0, 0.0}, {35.0, -20.0}}) {
+                const Frame frame = frame_at(scene, eye, yaw, pitch, 160, 120, 0.5f);
+                eye_warped = eye_warped || frame.warped;
+                const Agreement one = compare_with_embree(rays, visibility, frame, random);
+                all.rays += one.rays, all.other_triangle += one.other_triangle, all.served += one.served,
+                    all.packets += one.packets;
+            }
+        }
+        EXPECT_LE(all.other_triangle, all.rays / 10000) << "of " << all.rays << " rays";
+        EXPECT_GT(all.served, all.packets / 2) << "packets left to Embree";
+        if (scene.regions.size() == 1 && scene.regions[0].affects_rays() && scene.portals.empty()) {
+            EXPECT_TRUE(eye_warped) << "the path was to reach the warped region";
+        }
+    }
+}
+
+// A square of 2 x 3 x 3 triangles, seen from anywhere in front of it: rays aimed at points on the
+// edges inside it, where two triangles meet, meet one of them: none slips between.
+TEST(PrimaryVisibility, NoRayPassesBetweenTrianglesThatShareAnEdge) {
+    Scene scene;
+    scene.materials.push_back({});
+    TriangleMesh grid;
+    constexpr int kCells = 3;
+    for (int y = 0; y <= kCells; ++y)
+        for (int x = 0; x <= kCells; ++x) grid.positions.push_back({float(x) / kCells * 2 - 1, float(y) / kCells * 2 - 1, 0.0f});
+    auto corner = [](int x, int y) { return unsigned(y * (kCells + 1) + x); };
+    for (int y = 0; y < kCells; ++y)
+        for (int x = 0; x < kCells; ++x) {
+            grid.triangles.push_back({corner(x, y), corner(x + 1, y), corner(x + 1, y + 1)});
+            grid.triangles.push_back({corner(x, y), corner(x + 1, y + 1), corner(x, y + 1)});
+        }
+    grid.uvs.assign(grid.positions.size(), glm::vec2(0));
+    scene.objects.push_back({"grid", grid, 0});
+    const RayScene rays(scene);
+    const PrimaryVisibility visibility(rays);
+    ASSERT_TRUE(visibility.serves());
+    std::mt19937 random(5);
+    std::uniform_real_distribution<float> sym(-1, 1), unit(0, 1);
+    std::uniform_int_distribution<int> inner(1, kCells - 1), any(0, kCells - 1);
+    int rays_aimed = 0;
+    for (int view = 0; view < 200; ++view) {
+        // One packet, its image wide enough to hold the square: every triangle is a candidate.
+        const PrimaryVisibility::Eye eye{{0.9f * sym(random), 0.9f * sym(random), 1.5f + sym(random)}, glm::mat3(1),
+                                         glm::mat3(1), kSide, kSide, 10.0f};
+        PrimaryVisibility::View seen;
+        visibility.prepare(eye, seen);
+        alignas(64) int valid[kLanes];
+        alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
+        for (int k = 0; k < kLanes; ++k) {
+            // A point on an inner line of the grid: across it, along it or on a diagonal. (Not yet
+            // its inner corners, where six triangles meet: each edge's rounding is its own there,
+            // and a ray through the corner itself can miss all six.)
+            const float along = unit(random), at = float(inner(random)) / kCells * 2 - 1, cell = float(any(random));
+            glm::vec3 point;
+            switch (k % 3) {
+                case 0: point = {at, along * 2 - 1, 0}; break;
+                case 1: point = {along * 2 - 1, at, 0}; break;
+                default: point = {(cell + along) / kCells * 2 - 1, (float(any(random)) + along) / kCells * 2 - 1, 0}; break;
+            }
+            const glm::vec3 d = point - eye.origin;
+            valid[k] = -1, dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
+        }
+        PacketHits hits;
+        ASSERT_TRUE(visibility.intersect(seen, 0, 0, valid, dx, dy, dz, hits));
+        for (int k = 0; k < kLanes; ++k) {
+            ++rays_aimed;
+            EXPECT_NE(hits.geometry[k], RTC_INVALID_GEOMETRY_ID) << "view " << view << " lane " << k;
+            EXPECT_NEAR(hits.t[k], 1.0f, 1e-5f) << "aimed at a point one direction's length away";
+        }
+    }
+    EXPECT_EQ(rays_aimed, 200 * kLanes);
+}
+
+}  // namespace
+}  // namespace bolyai
