@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <bit>
-#include <type_traits>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace bolyai {
 namespace {
@@ -45,8 +45,9 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
     // A point's camera-space position: the direction that reaches it, unwarped and turned back
     // into the camera's frame, whose projection is the pixel its ray passes.
     const glm::dmat3 to_camera = glm::transpose(glm::dmat3(eye.to_world)) * glm::inverse(warp);
-    // A ray covers at most this much distance per unit of t: its unit direction, warped.
-    const double fastest = std::max({glm::length(warp[0]), glm::length(warp[1]), glm::length(warp[2])}) * std::sqrt(3.0);
+    // A ray covers at most this much distance per unit of t: its unit direction, warped (the
+    // Frobenius norm bounds how far the warp stretches any unit vector).
+    const double fastest = warp == glm::dmat3(1) ? 1 : std::sqrt(glm::dot(warp[0], warp[0]) + glm::dot(warp[1], warp[1]) + glm::dot(warp[2], warp[2]));
     const double width = eye.width, height = eye.height, aspect = width / height, tan_half_fov = eye.tan_half_fov;
     const int columns = (eye.width + kPacketSide - 1) / kPacketSide, strips = (eye.height + kPacketSide - 1) / kPacketSide;
     struct Seen {
@@ -84,6 +85,7 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
                 first = 0, last = count - 1;
                 return true;
             }
+            // Clamped before they become integers: a corner near the eye's plane projects far off the image.
             const double lowest = std::max(0.0, std::floor((from - 1) / kPacketSide));
             const double highest = std::min(double(count - 1), std::floor((to + 1) / kPacketSide));
             first = std::int32_t(std::min(lowest, double(count))), last = std::int32_t(std::max(highest, -1.0));

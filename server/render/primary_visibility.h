@@ -7,8 +7,9 @@
 // once per frame; a ray then costs three dot products per triangle, and meets the plane at
 // t = 1 / (alpha + beta + gamma), with Embree's barycentrics u = beta t and v = gamma t.
 //
-// Watertight along edges, and the same on both sides of an edge at any scale: a ray within a
-// few roundings of an edge (kEdgeTolerance) counts as inside the triangles on both sides, and
+// Watertight along edges and at corners, and the same on both sides of an edge at any scale: a
+// ray within a few roundings of an edge (kEdgeTolerance) counts as inside the triangles on both
+// sides (the normals, worked out in double and rounded, are exactly opposite there), and
 // where two triangles are met at the same distance (within kSameDistance, as at their shared
 // edge), the one listed first in the scene is taken. Rays through pixel centres pass exactly
 // through edges more often than chance suggests (the thesis scenes' round coordinates and the
@@ -35,9 +36,9 @@ public:
     // Beyond this many triangles the per-frame work and the packets' lists would outgrow Embree's
     // traversal: such scenes keep Embree for their primary rays.
     static constexpr std::size_t kMaxTriangles = 1024;
-    // A packet whose image overlaps more triangles than this goes to Embree instead: scene 4's
-    // tunnel mouth (its walls' and warped region's boxes in one place) ran at 1.13 of the time
-    // with 64, 1.04 with 16, 1.01 with 24, its other scenes at 0.73-0.96 (/tmp/ab2.sh, session 12).
+    // A packet whose image overlaps more triangles than this goes to Embree instead. Measured
+    // side by side (bolyai bench, scene 4, whose tunnel mouth has its walls' and warped region's
+    // boxes in one place): 1.13 of Embree's render time with 64, 1.04 with 16, 1.01 with 24.
     static constexpr int kMaxCandidates = 24;
     // An edge's dot product is within a few float roundings of the exact one, relative to the
     // sizes of its normal and of the direction (8 units in the last place).

@@ -163,7 +163,8 @@ TEST(PrimaryVisibility, MeetsWhatEmbreeMeetsInEveryThesisAndShowcaseScene) {
 }
 
 // A square of 2 x 3 x 3 triangles, seen from anywhere in front of it: rays aimed at points on the
-// edges inside it, where two triangles meet, meet one of them: none slips between.
+// edges inside it, where two triangles meet, or at its inner corners, where six do, meet one of
+// them: none slips between.
 TEST(PrimaryVisibility, NoRayPassesBetweenTrianglesThatShareAnEdge) {
     Scene scene;
     scene.materials.push_back({});
@@ -186,7 +187,7 @@ TEST(PrimaryVisibility, NoRayPassesBetweenTrianglesThatShareAnEdge) {
     std::uniform_real_distribution<float> sym(-1, 1), unit(0, 1);
     std::uniform_int_distribution<int> inner(1, kCells - 1), any(0, kCells - 1);
     int rays_aimed = 0;
-    for (int view = 0; view < 200; ++view) {
+    for (int view = 0; view < 2000; ++view) {
         // One packet, its image wide enough to hold the square: every triangle is a candidate.
         const PrimaryVisibility::Eye eye{{0.9f * sym(random), 0.9f * sym(random), 1.5f + sym(random)}, glm::mat3(1),
                                          glm::mat3(1), kSide, kSide, 10.0f};
@@ -195,15 +196,15 @@ TEST(PrimaryVisibility, NoRayPassesBetweenTrianglesThatShareAnEdge) {
         alignas(64) int valid[kLanes];
         alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
         for (int k = 0; k < kLanes; ++k) {
-            // A point on an inner line of the grid: across it, along it or on a diagonal. (Not yet
-            // its inner corners, where six triangles meet: each edge's rounding is its own there,
-            // and a ray through the corner itself can miss all six.)
+            // A point on an inner line of the grid (across it, along it or on a diagonal), or an
+            // inner corner, where six triangles meet.
             const float along = unit(random), at = float(inner(random)) / kCells * 2 - 1, cell = float(any(random));
             glm::vec3 point;
-            switch (k % 3) {
+            switch (k % 4) {
                 case 0: point = {at, along * 2 - 1, 0}; break;
                 case 1: point = {along * 2 - 1, at, 0}; break;
-                default: point = {(cell + along) / kCells * 2 - 1, (float(any(random)) + along) / kCells * 2 - 1, 0}; break;
+                case 2: point = {(cell + along) / kCells * 2 - 1, (float(any(random)) + along) / kCells * 2 - 1, 0}; break;
+                default: point = {at, float(inner(random)) / kCells * 2 - 1, 0}; break;
             }
             const glm::vec3 d = point - eye.origin;
             valid[k] = -1, dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
@@ -216,7 +217,7 @@ TEST(PrimaryVisibility, NoRayPassesBetweenTrianglesThatShareAnEdge) {
             EXPECT_NEAR(hits.t[k], 1.0f, 1e-5f) << "aimed at a point one direction's length away";
         }
     }
-    EXPECT_EQ(rays_aimed, 200 * kLanes);
+    EXPECT_EQ(rays_aimed, 2000 * kLanes);
 }
 
 }  // namespace
