@@ -1,24 +1,12 @@
 #include "render/primary_visibility.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <limits>
-#include <type_traits>
+
+#include "util/lane_select.h"
 
 namespace bolyai {
-namespace {
-
-// a where mask is all ones, b where it is zero, in bit operations: GCC makes a select in a loop a
-// masked store, which stalls the next loop's loads of the same lanes.
-template <typename T>
-T pick(int mask, T a, T b) {
-    using Bits = std::conditional_t<std::is_same_v<T, float>, std::int32_t, T>;
-    return std::bit_cast<T>(Bits((std::bit_cast<Bits>(a) & Bits(mask)) | (std::bit_cast<Bits>(b) & ~Bits(mask))));
-}
-
-}  // namespace
-
 PrimaryVisibility::PrimaryVisibility(const RayScene& rays) {
     std::size_t triangles = 0;
     for (unsigned g = 0; g < rays.geometry_count(); ++g) triangles += rays.surface(g).mesh->triangles.size();
@@ -85,11 +73,12 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
                 first = 0, last = count - 1;
                 return true;
             }
-            // Clamped before they become integers: a corner near the eye's plane projects far off the image.
+            // Compared before they become integers: a corner near the eye's plane projects far off the image.
             const double lowest = std::max(0.0, std::floor((from - 1) / kPacketSide));
             const double highest = std::min(double(count - 1), std::floor((to + 1) / kPacketSide));
-            first = std::int32_t(std::min(lowest, double(count))), last = std::int32_t(std::max(highest, -1.0));
-            return first <= last;
+            if (lowest > highest) return false;
+            first = std::int32_t(lowest), last = std::int32_t(highest);
+            return true;
         };
         Seen triangle{std::int32_t(i), 0, 0, 0, 0, n0, n1, n2, det, 0};
         if (!packets(x0, x1, columns, triangle.first_column, triangle.last_column) ||
@@ -146,11 +135,12 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
     constexpr float kInfinity = std::numeric_limits<float>::infinity();
     // Lanes left out start met at -infinity: nothing is nearer, and they hold up no early end.
     alignas(64) float nearest_t[kLanes], nearest_u[kLanes], nearest_v[kLanes], length[kLanes];
-    alignas(64) std::int32_t nearest[kLanes], nearest_triangle[kLanes];
+    constexpr std::int32_t kNone = std::numeric_limits<std::int32_t>::max();  // above every triangle's index
+    alignas(64) std::int32_t nearest_triangle[kLanes];
     #pragma omp simd
     for (int k = 0; k < kLanes; ++k) {
         nearest_t[k] = valid[k] ? kInfinity : -kInfinity, nearest_u[k] = nearest_v[k] = 0;
-        nearest[k] = -1, nearest_triangle[k] = std::numeric_limits<std::int32_t>::max();
+        nearest_triangle[k] = kNone;
         length[k] = std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
     }
     for (int c = 0; c < count; ++c) {
@@ -176,7 +166,6 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
             nearest_t[k] = pick(nearer, t, nearest_t[k]);
             nearest_u[k] = pick(nearer, w1 * per_sum, nearest_u[k]);
             nearest_v[k] = pick(nearer, w2 * per_sum, nearest_v[k]);
-            nearest[k] = pick(nearer, seen, nearest[k]);
             nearest_triangle[k] = pick(nearer, triangle, nearest_triangle[k]);
             farthest = std::max(farthest, nearest_t[k]);
         }
@@ -184,8 +173,8 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
         if (c + 1 < count && farthest <= view.nearest_t_[candidates[c + 1]]) break;
     }
     for (int k = 0; k < kLanes; ++k) {
-        const bool met = valid[k] && nearest[k] >= 0;
-        const std::int32_t triangle = met ? view.triangle_[nearest[k]] : 0;
+        const bool met = valid[k] && nearest_triangle[k] != kNone;
+        const std::int32_t triangle = met ? nearest_triangle[k] : 0;
         hits.geometry[k] = met ? geometry_[triangle] : RTC_INVALID_GEOMETRY_ID;
         hits.primitive[k] = met ? primitive_[triangle] : RTC_INVALID_GEOMETRY_ID;
         hits.u[k] = nearest_u[k], hits.v[k] = nearest_v[k];

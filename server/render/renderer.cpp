@@ -23,7 +23,7 @@ namespace {
 constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
 constexpr int kLanes = kPacketSide * kPacketSide;
 static_assert(kLanes == kMathLanes && kLanes == kAvatarTestLanes && kLanes == TextureSet::kLanes && kLanes == SkyMap::kLanes &&
-              kLanes == LightPathPacket::kLanes);
+              kLanes == LightPathPacket::kLanes && kPacketSide == PrimaryVisibility::kPacketSide);
 
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const TextureSet& textures, int texture) {
     const auto& tri = mesh.triangles[t];

@@ -9,6 +9,7 @@
 #include "space/ray_offset.h"
 #include "scene/mesh.h"
 #include "space/laws.h"
+#include "util/lane_select.h"
 
 namespace bolyai {
 namespace {
@@ -259,15 +260,6 @@ BasicPathEnd<T> trace_light_path(const Scene& scene, const RayScene& rays, const
 
 
 namespace {
-
-// a where mask is all ones, b where it is zero. Bit operations, so that a loop of them stores
-// whole vectors: the masked stores a select becomes stall the next loads of the same lanes.
-template <typename T>
-T pick(int mask, T a, T b) {
-    using Bits = std::conditional_t<std::is_same_v<T, float>, std::int32_t, T>;
-    const auto m = Bits(mask);
-    return std::bit_cast<T>(Bits((std::bit_cast<Bits>(a) & m) | (std::bit_cast<Bits>(b) & ~m)));
-}
 
 // What LightPathPacket::advance does with a lane, by what its segment met.
 enum PacketStep : std::uint8_t {
