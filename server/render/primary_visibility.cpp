@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "scene/mesh.h"
+#include "space/sweep.h"
 #include "util/lane_select.h"
 
 namespace bolyai {
@@ -13,7 +15,9 @@ PrimaryVisibility::PrimaryVisibility(const RayScene& rays) {
     if (triangles > kMaxTriangles) return;
     for (unsigned g = 0; g < rays.geometry_count(); ++g) {
         const TriangleMesh& mesh = *rays.surface(g).mesh;
+        const int winding = convex_winding(mesh);
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+            convex_winding_.push_back(winding);
             for (int corner = 0; corner < 3; ++corner) corners_.push_back(mesh.positions[mesh.triangles[t][corner]]);
             geometry_.push_back(g);
             primitive_.push_back(unsigned(t));
@@ -24,55 +28,61 @@ PrimaryVisibility::PrimaryVisibility(const RayScene& rays) {
 void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
     const glm::dmat3 warp(eye.warp);
     view.serves_ = serves() && glm::determinant(warp) > 0;
-    view.triangle_.clear();
-    for (auto* values : {&view.n0x_, &view.n0y_, &view.n0z_, &view.n1x_, &view.n1y_, &view.n1z_, &view.n2x_, &view.n2y_,
-                         &view.n2z_, &view.det_, &view.nearest_t_, &view.slack0_, &view.slack1_, &view.slack2_})
-        values->clear();
-    view.first_column_.clear(), view.last_column_.clear();
+    view.seen_.clear(), view.first_column_.clear(), view.last_column_.clear();
     if (!view.serves_) return;
     // A point's camera-space position: the direction that reaches it, unwarped and turned back
     // into the camera's frame, whose projection is the pixel its ray passes.
     const glm::dmat3 to_camera = glm::transpose(glm::dmat3(eye.to_world)) * glm::inverse(warp);
-    // A ray covers at most this much distance per unit of t: its unit direction, warped (the
-    // Frobenius norm bounds how far the warp stretches any unit vector).
-    const double fastest = warp == glm::dmat3(1) ? 1 : std::sqrt(glm::dot(warp[0], warp[0]) + glm::dot(warp[1], warp[1]) + glm::dot(warp[2], warp[2]));
     const double width = eye.width, height = eye.height, aspect = width / height, tan_half_fov = eye.tan_half_fov;
     const int columns = (eye.width + kPacketSide - 1) / kPacketSide, strips = (eye.height + kPacketSide - 1) / kPacketSide;
-    struct Seen {
+    struct Projected {
         std::int32_t triangle, first_column, last_column, first_strip, last_strip;
         glm::dvec3 n0, n1, n2;
-        double det, nearest_t;
+        double det, nearest;
     };
-    thread_local std::vector<Seen> seen;
+    thread_local std::vector<Projected> seen;
     seen.clear();
+    // Per geometry: whether the eye is outside its convex solid (if it is one), on the outer side
+    // of one of its triangles' planes.
+    thread_local std::vector<char> outside;
+    outside.assign(std::size_t(geometry_.back()) + 1, 0);
     const glm::dvec3 origin(eye.origin);
     for (std::size_t i = 0; i < geometry_.size(); ++i) {
         const glm::dvec3 a = glm::dvec3(corners_[3 * i]) - origin, b = glm::dvec3(corners_[3 * i + 1]) - origin,
                          c = glm::dvec3(corners_[3 * i + 2]) - origin;
         const glm::dvec3 n0 = glm::cross(b, c), n1 = glm::cross(c, a), n2 = glm::cross(a, b);
         const double det = glm::dot(a, n0);
+        // det = (a - eye).((b - a) x (c - a)): < 0 where the eye is in front of the triangle.
+        if (convex_winding_[i] * det < 0) outside[geometry_[i]] = 1;
         if (det == 0) continue;  // the eye in the triangle's plane: no ray meets it
-        // Its image in packets: its corners' projections (a pixel more, for rounding and the
-        // samples' jitter within their pixels), or all of it when it reaches behind the eye.
+        // Its image in packets: its corners' projections, a pixel more (for rounding and the
+        // samples' jitter within their pixels). Where it reaches behind the eye, the part in front
+        // runs off to infinity towards where its edges cross the eye's plane.
         double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-        int behind = 0;
-        for (const glm::dvec3& corner : {a, b, c}) {
-            const glm::dvec3 q = to_camera * corner;
+        const glm::dvec3 in_camera[3] = {to_camera * a, to_camera * b, to_camera * c};
+        bool in_front = false;
+        for (int corner = 0; corner < 3; ++corner) {
+            const glm::dvec3& q = in_camera[corner];
             const double depth = -q.z;
-            if (depth <= 0) {
-                ++behind;
-                continue;
-            }
+            if (depth <= 0) continue;
+            in_front = true;
             const double x = width / 2 * (1 + q.x / (depth * aspect * tan_half_fov));
             const double y = height / 2 * (1 - q.y / (depth * tan_half_fov));
             x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-        }
-        if (behind == 3) continue;
-        auto packets = [&](double from, double to, int count, std::int32_t& first, std::int32_t& last) {
-            if (behind > 0) {
-                first = 0, last = count - 1;
-                return true;
+            for (int other : {(corner + 1) % 3, (corner + 2) % 3}) {
+                const glm::dvec3& behind = in_camera[other];
+                if (-behind.z > 0) continue;
+                // Points of the edge just in front of where it crosses the eye's plane project
+                // ever farther out in the direction of the crossing.
+                const glm::dvec3 crossing = q + (behind - q) * (depth / (depth + behind.z));
+                if (crossing.x >= 0) x1 = std::numeric_limits<double>::infinity();
+                if (crossing.x <= 0) x0 = -std::numeric_limits<double>::infinity();
+                if (crossing.y >= 0) y0 = -std::numeric_limits<double>::infinity();
+                if (crossing.y <= 0) y1 = std::numeric_limits<double>::infinity();
             }
+        }
+        if (!in_front) continue;
+        auto packets = [&](double from, double to, int count, std::int32_t& first, std::int32_t& last) {
             // Compared before they become integers: a corner near the eye's plane projects far off the image.
             const double lowest = std::max(0.0, std::floor((from - 1) / kPacketSide));
             const double highest = std::min(double(count - 1), std::floor((to + 1) / kPacketSide));
@@ -80,37 +90,32 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
             first = std::int32_t(lowest), last = std::int32_t(highest);
             return true;
         };
-        Seen triangle{std::int32_t(i), 0, 0, 0, 0, n0, n1, n2, det, 0};
+        Projected triangle{std::int32_t(i), 0, 0, 0, 0, n0, n1, n2, det, 0};
         if (!packets(x0, x1, columns, triangle.first_column, triangle.last_column) ||
             !packets(y0, y1, strips, triangle.first_strip, triangle.last_strip))
             continue;
-        // No nearer than its plane (whose normal is n0 + n1 + n2), and a ray covers that distance
-        // no sooner than at its fastest; a tenth less, for the rays' rounding.
-        triangle.nearest_t = 0.9 * std::abs(det) / glm::length(n0 + n1 + n2) / fastest;
+        // No nearer than its point nearest the eye; a tenth less, for the rays' rounding.
+        triangle.nearest = 0.9 * glm::length(closest_point_on_triangle(glm::dvec3(0), {a, b, c}));
         seen.push_back(triangle);
     }
-    std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) {
-        return a.nearest_t < b.nearest_t || (a.nearest_t == b.nearest_t && a.triangle < b.triangle);
+    std::erase_if(seen, [&](const Projected& triangle) {
+        return outside[geometry_[triangle.triangle]] && convex_winding_[triangle.triangle] * triangle.det > 0;
     });
-    for (const Seen& triangle : seen) {
-        const double sign = triangle.det > 0 ? 1 : -1;
-        view.triangle_.push_back(triangle.triangle);
-        auto add = [sign](const glm::dvec3& n, std::vector<float>& x, std::vector<float>& y, std::vector<float>& z) {
-            x.push_back(float(sign * n.x)), y.push_back(float(sign * n.y)), z.push_back(float(sign * n.z));
-        };
-        add(triangle.n0, view.n0x_, view.n0y_, view.n0z_);
-        add(triangle.n1, view.n1x_, view.n1y_, view.n1z_);
-        add(triangle.n2, view.n2x_, view.n2y_, view.n2z_);
-        view.det_.push_back(float(std::abs(triangle.det)));
-        view.nearest_t_.push_back(float(triangle.nearest_t));
-        view.slack0_.push_back(float(kEdgeTolerance * glm::length(triangle.n0)));
-        view.slack1_.push_back(float(kEdgeTolerance * glm::length(triangle.n1)));
-        view.slack2_.push_back(float(kEdgeTolerance * glm::length(triangle.n2)));
+    std::sort(seen.begin(), seen.end(), [](const Projected& a, const Projected& b) {
+        return a.nearest < b.nearest || (a.nearest == b.nearest && a.triangle < b.triangle);
+    });
+    for (const Projected& triangle : seen) {
+        const glm::dvec3 sign(triangle.det > 0 ? 1 : -1), n0 = sign * triangle.n0, n1 = sign * triangle.n1, n2 = sign * triangle.n2;
+        auto slack = [](const glm::dvec3& n) { return float(kEdgeTolerance * glm::length(n)); };
+        view.seen_.push_back({float(n0.x), float(n0.y), float(n0.z), float(n1.x), float(n1.y), float(n1.z), float(n2.x),
+                              float(n2.y), float(n2.z), slack(n0), slack(n1), slack(n2), float(std::abs(triangle.det)),
+                              float((triangle.det < 0 ? 1 : -1) / glm::length(n0 + n1 + n2)), float(triangle.nearest),
+                              triangle.triangle});
         view.first_column_.push_back(triangle.first_column), view.last_column_.push_back(triangle.last_column);
     }
     // Strip lists in the same order, nearest first.
     view.strip_start_.assign(std::size_t(strips) + 1, 0);
-    for (const Seen& triangle : seen)
+    for (const Projected& triangle : seen)
         for (int s = triangle.first_strip; s <= triangle.last_strip; ++s) ++view.strip_start_[s + 1];
     for (int s = 0; s < strips; ++s) view.strip_start_[s + 1] += view.strip_start_[s];
     view.strip_triangles_.resize(std::size_t(view.strip_start_[strips]));
@@ -134,43 +139,55 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
     }
     constexpr float kInfinity = std::numeric_limits<float>::infinity();
     // Lanes left out start met at -infinity: nothing is nearer, and they hold up no early end.
-    alignas(64) float nearest_t[kLanes], nearest_u[kLanes], nearest_v[kLanes], length[kLanes];
+    alignas(64) float nearest_t[kLanes], nearest_u[kLanes], nearest_v[kLanes], nearest_facing[kLanes];
+    // Distances are compared along unit directions, so that they can be bounded by the
+    // triangles' distances from the eye; t is returned in units of the direction given.
+    alignas(64) float ux[kLanes], uy[kLanes], uz[kLanes], per_speed[kLanes];
     constexpr std::int32_t kNone = std::numeric_limits<std::int32_t>::max();  // above every triangle's index
     alignas(64) std::int32_t nearest_triangle[kLanes];
     #pragma omp simd
     for (int k = 0; k < kLanes; ++k) {
-        nearest_t[k] = valid[k] ? kInfinity : -kInfinity, nearest_u[k] = nearest_v[k] = 0;
+        nearest_t[k] = valid[k] ? kInfinity : -kInfinity, nearest_u[k] = nearest_v[k] = nearest_facing[k] = 0;
         nearest_triangle[k] = kNone;
-        length[k] = std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
+        per_speed[k] = 1 / std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
+        ux[k] = dx[k] * per_speed[k], uy[k] = dy[k] * per_speed[k], uz[k] = dz[k] * per_speed[k];
     }
-    for (int c = 0; c < count; ++c) {
-        const std::int32_t seen = candidates[c], triangle = view.triangle_[seen];
-        const float n0x = view.n0x_[seen], n0y = view.n0y_[seen], n0z = view.n0z_[seen];
-        const float n1x = view.n1x_[seen], n1y = view.n1y_[seen], n1z = view.n1z_[seen];
-        const float n2x = view.n2x_[seen], n2y = view.n2y_[seen], n2z = view.n2z_[seen];
-        const float det = view.det_[seen], slack0 = view.slack0_[seen], slack1 = view.slack1_[seen], slack2 = view.slack2_[seen];
-        float farthest = -kInfinity;
-        #pragma omp simd reduction(max : farthest)
-        for (int k = 0; k < kLanes; ++k) {
-            // det times alpha, beta, gamma: all >= 0 inside the triangle's cone.
-            const float s0 = n0x * dx[k] + n0y * dy[k] + n0z * dz[k];
-            const float s1 = n1x * dx[k] + n1y * dy[k] + n1z * dz[k];
-            const float s2 = n2x * dx[k] + n2y * dy[k] + n2z * dz[k];
-            const int inside = int(s0 >= -slack0 * length[k]) & int(s1 >= -slack1 * length[k]) & int(s2 >= -slack2 * length[k]);
-            // Within the slack, a weight a hair below 0 counts as 0: u and v stay on the triangle.
-            const float w0 = std::max(s0, 0.0f), w1 = std::max(s1, 0.0f), w2 = std::max(s2, 0.0f);
-            const float sum = w0 + w1 + w2, per_sum = 1 / sum, t = det * per_sum;
-            const int same = int(t <= nearest_t[k] * (1 + kSameDistance)) & int(t >= nearest_t[k] * (1 - kSameDistance));
-            const int closer = (int(t < nearest_t[k]) & (same ^ 1)) | (same & int(triangle < nearest_triangle[k]));
-            const int nearer = -(inside & int(sum > 0) & closer);
-            nearest_t[k] = pick(nearer, t, nearest_t[k]);
-            nearest_u[k] = pick(nearer, w1 * per_sum, nearest_u[k]);
-            nearest_v[k] = pick(nearer, w2 * per_sum, nearest_v[k]);
-            nearest_triangle[k] = pick(nearer, triangle, nearest_triangle[k]);
-            farthest = std::max(farthest, nearest_t[k]);
+    // Each half of the packet (a vector register of lanes) goes through the candidates on its
+    // own: its state fits in registers, and it stops as soon as its own rays are done.
+    constexpr int kHalf = kLanes / 2;
+    for (int half = 0; half < kLanes; half += kHalf) {
+        bool any_valid = false;
+        for (int k = half; k < half + kHalf; ++k) any_valid = any_valid || valid[k];
+        for (int c = 0; c < count && any_valid; ++c) {
+            const View::Seen& triangle = view.seen_[candidates[c]];
+            float farthest = -kInfinity;
+            #pragma omp simd reduction(max : farthest)
+            for (int k = half; k < half + kHalf; ++k) {
+                // det times alpha, beta, gamma: all >= 0 inside the triangle's cone.
+                const float s0 = triangle.n0x * ux[k] + triangle.n0y * uy[k] + triangle.n0z * uz[k];
+                const float s1 = triangle.n1x * ux[k] + triangle.n1y * uy[k] + triangle.n1z * uz[k];
+                const float s2 = triangle.n2x * ux[k] + triangle.n2y * uy[k] + triangle.n2z * uz[k];
+                const int inside = int(s0 >= -triangle.slack0) & int(s1 >= -triangle.slack1) & int(s2 >= -triangle.slack2);
+                // Within the slack, a weight a hair below 0 counts as 0: u and v stay on the triangle.
+                const float w0 = std::max(s0, 0.0f), w1 = std::max(s1, 0.0f), w2 = std::max(s2, 0.0f);
+                const float sum = w0 + w1 + w2, per_sum = 1 / sum, t = triangle.det * per_sum;
+                // The cosine of the ray's angle with its normal, < 0 from behind.
+                const float facing = sum * triangle.per_normal;
+                const int same = int(t <= nearest_t[k] * (1 + kSameDistance)) & int(t >= nearest_t[k] * (1 - kSameDistance));
+                const int squarer = int(facing > nearest_facing[k]) |
+                                    (int(facing == nearest_facing[k]) & int(triangle.triangle < nearest_triangle[k]));
+                const int closer = (int(t < nearest_t[k]) & (same ^ 1)) | (same & squarer);
+                const int nearer = -(inside & int(sum > 0) & closer);
+                nearest_t[k] = pick(nearer, t, nearest_t[k]);
+                nearest_u[k] = pick(nearer, w1 * per_sum, nearest_u[k]);
+                nearest_v[k] = pick(nearer, w2 * per_sum, nearest_v[k]);
+                nearest_facing[k] = pick(nearer, facing, nearest_facing[k]);
+                nearest_triangle[k] = pick(nearer, triangle.triangle, nearest_triangle[k]);
+                farthest = std::max(farthest, nearest_t[k]);
+            }
+            // The rest are no nearer than the next could be.
+            if (c + 1 < count && farthest <= view.seen_[candidates[c + 1]].nearest) break;
         }
-        // The rest are no nearer than the next could be.
-        if (c + 1 < count && farthest <= view.nearest_t_[candidates[c + 1]]) break;
     }
     for (int k = 0; k < kLanes; ++k) {
         const bool met = valid[k] && nearest_triangle[k] != kNone;
@@ -178,7 +195,7 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
         hits.geometry[k] = met ? geometry_[triangle] : RTC_INVALID_GEOMETRY_ID;
         hits.primitive[k] = met ? primitive_[triangle] : RTC_INVALID_GEOMETRY_ID;
         hits.u[k] = nearest_u[k], hits.v[k] = nearest_v[k];
-        hits.t[k] = valid[k] ? nearest_t[k] : -kInfinity;
+        hits.t[k] = valid[k] ? nearest_t[k] * per_speed[k] : -kInfinity;
     }
     return true;
 }

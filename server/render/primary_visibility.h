@@ -11,12 +11,16 @@
 // ray within a few roundings of an edge (kEdgeTolerance) counts as inside the triangles on both
 // sides (the normals, worked out in double and rounded, are exactly opposite there), and
 // where two triangles are met at the same distance (within kSameDistance, as at their shared
-// edge), the one listed first in the scene is taken. Rays through pixel centres pass exactly
+// edge), the one the ray meets from the front rather than from behind, then the one it faces
+// more squarely, then the one listed first in the scene is taken: the same whatever order the
+// scene lists them in, and whether or not its solids are closed. Rays through pixel centres pass exactly
 // through edges more often than chance suggests (the thesis scenes' round coordinates and the
 // benchmark's paths put edges on pixel rows): left to rounding, which triangle they meet would
 // change with the scene's scale and from one engine to another. Each packet tests only the triangles
 // whose image (their corners projected, in pixels) overlaps it, listed per strip of packets, and
 // nearest first: once every ray has met something nearer than the rest could be, it stops.
+// Of a convex solid seen from outside (a box, a warped region's boundary), only the triangles
+// facing the eye are listed: a ray meets one of those first.
 #pragma once
 
 #include <cstdint>
@@ -71,13 +75,18 @@ public:
     private:
         friend class PrimaryVisibility;
         bool serves_ = false;
-        // Per triangle seen, nearest first: its index among the scene's, its edge normals
-        // (oriented so that the inside of every edge is >= 0), |det|, the least t at which a ray
-        // can meet it, its edges' slack, and its image's columns of packets.
-        std::vector<std::int32_t> triangle_;
-        std::vector<float> n0x_, n0y_, n0z_, n1x_, n1y_, n1z_, n2x_, n2y_, n2z_, det_, nearest_t_;
-        std::vector<float> slack0_, slack1_, slack2_;  // kEdgeTolerance times each normal's length
-        std::vector<std::int32_t> first_column_, last_column_;
+        // A triangle seen, as the rays' loop reads it (one cache line): its edge normals (oriented
+        // so that the inside of every edge is >= 0) and their slack (kEdgeTolerance times each
+        // normal's length), |det|, 1 / |n0 + n1 + n2|, negative where the eye is behind it (the
+        // sum of a ray's weights times that is the cosine of its angle with the triangle's
+        // normal), the least distance at which a ray can meet it, and its index among the scene's.
+        struct alignas(64) Seen {
+            float n0x, n0y, n0z, n1x, n1y, n1z, n2x, n2y, n2z;
+            float slack0, slack1, slack2, det, per_normal, nearest;
+            std::int32_t triangle;
+        };
+        std::vector<Seen> seen_;  // nearest first
+        std::vector<std::int32_t> first_column_, last_column_;  // its image's columns of packets
         // The triangles seen in each strip of packets (rows by / kPacketSide): strip_start_[s] ..
         // strip_start_[s + 1] in strip_triangles_.
         std::vector<std::int32_t> strip_start_, strip_triangles_;
@@ -92,9 +101,11 @@ public:
                    PacketHits& hits) const;
 
 private:
-    // Per scene triangle: its corners, its Embree geometry and primitive.
+    // Per scene triangle: its corners, its Embree geometry and primitive, and its mesh's
+    // convex_winding.
     std::vector<glm::vec3> corners_;
     std::vector<unsigned> geometry_, primitive_;
+    std::vector<int> convex_winding_;
 };
 
 }  // namespace bolyai

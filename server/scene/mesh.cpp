@@ -201,6 +201,23 @@ Expected<void> check_mesh_closed(const TriangleMesh& mesh, const std::string& wh
     return {};
 }
 
+int convex_winding(const TriangleMesh& mesh) {
+    if (mesh.triangles.empty() || !check_mesh_closed(mesh, "")) return 0;
+    // In double, exactly for meshes with few distinct coordinates (a box's corners share theirs,
+    // so its own corners give exact zeros): a mesh convex only up to rounding is left out.
+    bool corners_behind = true, corners_in_front = true;
+    for (const auto& triangle : mesh.triangles) {
+        const glm::dvec3 a(mesh.positions[triangle.x]), b(mesh.positions[triangle.y]), c(mesh.positions[triangle.z]);
+        const glm::dvec3 normal = glm::cross(b - a, c - a);
+        for (const glm::vec3& corner : mesh.positions) {
+            const double side = glm::dot(glm::dvec3(corner) - a, normal);
+            corners_behind = corners_behind && side <= 0, corners_in_front = corners_in_front && side >= 0;
+        }
+        if (!corners_behind && !corners_in_front) return 0;
+    }
+    return corners_behind ? 1 : -1;
+}
+
 namespace {
 
 bool segment_crosses_triangle(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& v0, const glm::dvec3& v1,

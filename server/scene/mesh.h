@@ -39,6 +39,11 @@ Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& 
 // Closed: after welding equal positions, every edge is shared by exactly two triangles that
 // traverse it in opposite directions.
 Expected<void> check_mesh_closed(const TriangleMesh& mesh, const std::string& where);
+// A closed mesh that bounds a convex solid, with its triangles wound outward (+1: every other
+// corner lies on the back side of each triangle, (b - a) x (c - a) pointing away) or inward
+// (-1); 0 for any other mesh. Seen from outside such a solid, no ray meets a triangle facing away
+// before one facing it.
+int convex_winding(const TriangleMesh& mesh);
 // Whether a point lies inside a closed mesh (parity of crossings).
 bool point_inside_closed(const glm::vec3& point, const TriangleMesh& mesh);
 // Whether the interiors of two closed meshes overlap (surfaces cross, or one lies inside the other).

@@ -33,6 +33,23 @@ TEST(Mesh, OpenBoxIsNotClosed) {
     EXPECT_NE(closed.error().find("tunnel: the region's mesh is not closed"), std::string::npos) << closed.error();
 }
 
+TEST(Mesh, ConvexWindingOfClosedConvexMeshesOnly) {
+    EXPECT_EQ(convex_winding(make_box({-1, -2, -3}, {1, 2, 3}, {}, Facing::Outward, 0)), 1);
+    EXPECT_EQ(convex_winding(make_box({-1, -2, -3}, {1, 2, 3}, {}, Facing::Inward, 0)), -1);
+    BoxFaces open;
+    open.present[5] = false;
+    EXPECT_EQ(convex_winding(make_box({0, 0, 0}, {1, 1, 1}, open, Facing::Outward, 0)), 0);
+    EXPECT_EQ(convex_winding(make_quad({0, 0, 0}, {1, 0, 1}, 1, true, 0)), 0);
+    // Two boxes in one mesh: closed, but no convex solid.
+    TriangleMesh two = make_box({0, 0, 0}, {1, 1, 1}, {}, Facing::Outward, 0);
+    const TriangleMesh other = make_box({2, 0, 0}, {3, 1, 1}, {}, Facing::Outward, 0);
+    const auto first = std::uint32_t(two.positions.size());
+    two.positions.insert(two.positions.end(), other.positions.begin(), other.positions.end());
+    for (glm::uvec3 triangle : other.triangles) two.triangles.push_back(triangle + first);
+    ASSERT_TRUE(check_mesh_closed(two, "two boxes").ok());
+    EXPECT_EQ(convex_winding(two), 0);
+}
+
 TEST(Mesh, QuadNormalAndTiledUvs) {
     TriangleMesh floor = make_quad({-400, -100, -600}, {400, -100, 100}, 1, true, 200);
     EXPECT_NEAR(normal_of(floor, 0).y, 1, 1e-6);

@@ -61,12 +61,30 @@ Frame frame_at(const Scene& scene, const glm::vec3& eye, double yaw_deg, double 
     return frame;
 }
 
+// Whether the ray's point at t lies within a few float roundings of an edge of the triangle: at
+// a convex solid's silhouette, Embree's rounding and ours may put such a ray on either side, so
+// that one meets the solid and the other the surface behind it.
+bool grazes_an_edge(const RayScene& rays, unsigned geometry, unsigned primitive, const PacketRaysOf& r, int k, float t) {
+    const TriangleMesh& mesh = *rays.surface(geometry).mesh;
+    const glm::dvec3 origin(r.ox[k], r.oy[k], r.oz[k]), point = origin + double(t) * glm::dvec3(r.dx[k], r.dy[k], r.dz[k]);
+    // Float coordinates round to about 6e-8 of their size: a few dozen roundings.
+    const double within = 2e-6 * (glm::length(origin) + glm::length(point - origin));
+    for (int edge = 0; edge < 3; ++edge) {
+        const glm::dvec3 from(mesh.positions[mesh.triangles[primitive][edge]]),
+            to(mesh.positions[mesh.triangles[primitive][(edge + 1) % 3]]);
+        const double along = std::clamp(glm::dot(point - from, to - from) / glm::dot(to - from, to - from), 0.0, 1.0);
+        if (glm::length(point - (from + along * (to - from))) <= within) return true;
+    }
+    return false;
+}
+
 struct Agreement {
     int rays = 0, other_triangle = 0, served = 0, packets = 0;
 };
 
 // Every packet of the frame both ways: the same triangle with the same u, v and t, or, at an edge
-// both triangles share a point of, another triangle at the same t.
+// both triangles share a point of, another triangle at the same t, or, where one of the two
+// grazes a solid's edge, the surface behind it.
 Agreement compare_with_embree(const RayScene& rays, const PrimaryVisibility& visibility, const Frame& frame, std::mt19937& random) {
     PrimaryVisibility::View view;
     visibility.prepare(frame.eye, view);
@@ -95,6 +113,11 @@ Agreement compare_with_embree(const RayScene& rays, const PrimaryVisibility& vis
                 const bool same = ours.geometry[k] == embree.geometry[k] &&
                                   (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID || ours.primitive[k] == embree.primitive[k]);
                 if (!same) ++agreement.other_triangle;
+                auto grazes = [&](const PacketHits& hits) {
+                    return hits.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
+                           grazes_an_edge(rays, hits.geometry[k], hits.primitive[k], r, k, hits.t[k]);
+                };
+                if (!same && (grazes(ours) || grazes(embree))) continue;
                 if (embree.geometry[k] == RTC_INVALID_GEOMETRY_ID || ours.geometry[k] == RTC_INVALID_GEOMETRY_ID) {
                     EXPECT_TRUE(same) << "one of the two met nothing: ours " << ours.geometry[k] << ", Embree " << embree.geometry[k];
                     continue;
@@ -218,6 +241,62 @@ TEST(PrimaryVisibility, NoRayPassesBetweenTrianglesThatShareAnEdge) {
         }
     }
     EXPECT_EQ(rays_aimed, 2000 * kLanes);
+}
+
+// A box, and the same box as six separate faces listed the other way round (open surfaces,
+// so that none is left out as facing away): rays aimed at points on its edges, where two faces
+// are met at one distance, meet the same face in both, one that faces them.
+TEST(PrimaryVisibility, AtAnEdgeTheFaceMetIsTheSameWhateverTheSceneLists) {
+    const glm::vec3 low(-0.5f, -0.5f, -2), high(0.5f, 0.5f, -1);
+    Scene closed, faces;
+    closed.materials.push_back({}), faces.materials.push_back({});
+    closed.objects.push_back({"box", make_box(low, high, {}, Facing::Outward, 0), 0});
+    for (int face = 5; face >= 0; --face) {
+        BoxFaces only;
+        only.present.fill(false);
+        only.present[face] = true;
+        faces.objects.push_back({"face", make_box(low, high, only, Facing::Outward, 0), 0});
+    }
+    const RayScene closed_rays(closed), face_rays(faces);
+    const PrimaryVisibility closed_visibility(closed_rays), face_visibility(face_rays);
+    auto normal_met = [](const RayScene& rays, const PacketHits& hits, int k) {
+        const TriangleMesh& mesh = *rays.surface(hits.geometry[k]).mesh;
+        const glm::uvec3 triangle = mesh.triangles[hits.primitive[k]];
+        return glm::normalize(glm::cross(mesh.positions[triangle.y] - mesh.positions[triangle.x],
+                                         mesh.positions[triangle.z] - mesh.positions[triangle.x]));
+    };
+    std::mt19937 random(3);
+    std::uniform_real_distribution<float> across(-1.5f, 1.5f), unit(0, 1);
+    std::uniform_int_distribution<int> corner(0, 7), axis(0, 2);
+    for (int view = 0; view < 500; ++view) {
+        const PrimaryVisibility::Eye eye{{across(random), across(random), unit(random)}, glm::mat3(1), glm::mat3(1), kSide,
+                                         kSide, 10.0f};
+        PrimaryVisibility::View closed_view, face_view;
+        closed_visibility.prepare(eye, closed_view);
+        face_visibility.prepare(eye, face_view);
+        alignas(64) int valid[kLanes];
+        alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes];
+        for (int k = 0; k < kLanes; ++k) {
+            // A point on an edge: from a corner, part of the way along one axis.
+            const int from = corner(random), along = axis(random);
+            glm::vec3 point(from & 1 ? high.x : low.x, from & 2 ? high.y : low.y, from & 4 ? high.z : low.z);
+            point[along] = low[along] + unit(random) * (high[along] - low[along]);
+            const glm::vec3 d = point - eye.origin;
+            valid[k] = -1, dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
+        }
+        PacketHits closed_hits, face_hits;
+        ASSERT_TRUE(closed_visibility.intersect(closed_view, 0, 0, valid, dx, dy, dz, closed_hits));
+        ASSERT_TRUE(face_visibility.intersect(face_view, 0, 0, valid, dx, dy, dz, face_hits));
+        for (int k = 0; k < kLanes; ++k) {
+            SCOPED_TRACE(testing::Message() << "view " << view << " lane " << k);
+            ASSERT_NE(closed_hits.geometry[k], RTC_INVALID_GEOMETRY_ID);
+            ASSERT_NE(face_hits.geometry[k], RTC_INVALID_GEOMETRY_ID);
+            const glm::vec3 normal = normal_met(closed_rays, closed_hits, k);
+            EXPECT_EQ(normal, normal_met(face_rays, face_hits, k));
+            EXPECT_LT(glm::dot(normal, glm::vec3(dx[k], dy[k], dz[k])), 0) << "met from behind";
+            EXPECT_NEAR(closed_hits.t[k], face_hits.t[k], 1e-5f * closed_hits.t[k]);
+        }
+    }
 }
 
 }  // namespace
