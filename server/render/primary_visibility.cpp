@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "scene/mesh.h"
@@ -25,7 +26,15 @@ PrimaryVisibility::PrimaryVisibility(const RayScene& rays) {
     }
 }
 
-void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
+glm::dvec3 PrimaryVisibility::eye_beyond(const glm::dvec3& eye, double from_factor, double to_factor, const glm::dvec3& axis,
+                                         double offset) {
+    // The line eye + t (d + f (a.d) a) crosses the plane at t (a.d) = (offset - a.eye) / (1 + f),
+    // the same for every d; from there eye' + t (d + f' (a.d) a) passes the same point if
+    // eye' = eye + t (a.d) (f - f') a.
+    return eye + (offset - glm::dot(axis, eye)) * (from_factor - to_factor) / (1 + from_factor) * axis;
+}
+
+void PrimaryVisibility::prepare(const Eye& eye, View& view, const Start* start) const {
     const glm::dmat3 warp(eye.warp);
     view.serves_ = serves() && glm::determinant(warp) > 0;
     view.seen_.clear(), view.first_column_.clear(), view.last_column_.clear();
@@ -55,6 +64,10 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
         // det = (a - eye).((b - a) x (c - a)): < 0 where the eye is in front of the triangle.
         if (convex_winding_[i] * det < 0) outside[geometry_[i]] = 1;
         if (det == 0) continue;  // the eye in the triangle's plane: no ray meets it
+        if (start) {
+            auto beyond = [&](int corner) { return glm::dot(start->normal, glm::dvec3(corners_[3 * i + corner])) > start->offset; };
+            if (!beyond(0) && !beyond(1) && !beyond(2)) continue;
+        }
         // Its image in packets: its corners' projections, a pixel more (for rounding and the
         // samples' jitter within their pixels). Where it reaches behind the eye, the part in front
         // runs off to infinity towards where its edges cross the eye's plane.
@@ -98,6 +111,8 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
         triangle.nearest = 0.9 * glm::length(closest_point_on_triangle(glm::dvec3(0), {a, b, c}));
         seen.push_back(triangle);
     }
+    if (start)
+        for (std::size_t g = 0; g < outside.size(); ++g) outside[g] = int(g) != start->inside_geometry;
     std::erase_if(seen, [&](const Projected& triangle) {
         return outside[geometry_[triangle.triangle]] && convex_winding_[triangle.triangle] * triangle.det > 0;
     });
@@ -127,7 +142,7 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view) const {
 }
 
 bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* valid, const float* dx, const float* dy,
-                                  const float* dz, PacketHits& hits) const {
+                                  const float* dz, PacketHits& hits, const float* t_min) const {
     const int strip = by / kPacketSide, column = bx / kPacketSide;
     std::int32_t candidates[kMaxCandidates];
     int count = 0;
@@ -142,7 +157,7 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
     alignas(64) float nearest_t[kLanes], nearest_u[kLanes], nearest_v[kLanes], nearest_facing[kLanes];
     // Distances are compared along unit directions, so that they can be bounded by the
     // triangles' distances from the eye; t is returned in units of the direction given.
-    alignas(64) float ux[kLanes], uy[kLanes], uz[kLanes], per_speed[kLanes];
+    alignas(64) float ux[kLanes], uy[kLanes], uz[kLanes], per_speed[kLanes], beyond[kLanes];
     constexpr std::int32_t kNone = std::numeric_limits<std::int32_t>::max();  // above every triangle's index
     alignas(64) std::int32_t nearest_triangle[kLanes];
     #pragma omp simd
@@ -151,6 +166,7 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
         nearest_triangle[k] = kNone;
         per_speed[k] = 1 / std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
         ux[k] = dx[k] * per_speed[k], uy[k] = dy[k] * per_speed[k], uz[k] = dz[k] * per_speed[k];
+        beyond[k] = t_min ? t_min[k] / per_speed[k] : 0;
     }
     // Each half of the packet (a vector register of lanes) goes through the candidates on its
     // own: its state fits in registers, and it stops as soon as its own rays are done.
@@ -177,7 +193,7 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
                 const int squarer = int(facing > nearest_facing[k]) |
                                     (int(facing == nearest_facing[k]) & int(triangle.triangle < nearest_triangle[k]));
                 const int closer = (int(t < nearest_t[k]) & (same ^ 1)) | (same & squarer);
-                const int nearer = -(inside & int(sum > 0) & closer);
+                const int nearer = -(inside & int(sum > 0) & int(t > beyond[k]) & closer);
                 nearest_t[k] = pick(nearer, t, nearest_t[k]);
                 nearest_u[k] = pick(nearer, w1 * per_sum, nearest_u[k]);
                 nearest_v[k] = pick(nearer, w2 * per_sum, nearest_v[k]);
@@ -189,14 +205,24 @@ bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* v
             if (c + 1 < count && farthest <= view.seen_[candidates[c + 1]].nearest) break;
         }
     }
+    // In vector loops, into arrays of the function's own (GCC would not know that stores into
+    // hits leave the scene's tables alone), copied out at once.
+    const unsigned *geometry_of = geometry_.data(), *primitive_of = primitive_.data();
+    alignas(64) unsigned met_geometry[kLanes], met_primitive[kLanes];
+    alignas(64) float met_t[kLanes];
+    #pragma omp simd
     for (int k = 0; k < kLanes; ++k) {
-        const bool met = valid[k] && nearest_triangle[k] != kNone;
+        const int met = int(valid[k] != 0) & int(nearest_triangle[k] != kNone);
         const std::int32_t triangle = met ? nearest_triangle[k] : 0;
-        hits.geometry[k] = met ? geometry_[triangle] : RTC_INVALID_GEOMETRY_ID;
-        hits.primitive[k] = met ? primitive_[triangle] : RTC_INVALID_GEOMETRY_ID;
-        hits.u[k] = nearest_u[k], hits.v[k] = nearest_v[k];
-        hits.t[k] = valid[k] ? nearest_t[k] * per_speed[k] : -kInfinity;
+        met_geometry[k] = met ? geometry_of[triangle] : RTC_INVALID_GEOMETRY_ID;
+        met_primitive[k] = met ? primitive_of[triangle] : RTC_INVALID_GEOMETRY_ID;
+        met_t[k] = valid[k] ? nearest_t[k] * per_speed[k] : -kInfinity;
     }
+    std::memcpy(hits.geometry, met_geometry, sizeof met_geometry);
+    std::memcpy(hits.primitive, met_primitive, sizeof met_primitive);
+    std::memcpy(hits.t, met_t, sizeof met_t);
+    std::memcpy(hits.u, nearest_u, sizeof nearest_u);
+    std::memcpy(hits.v, nearest_v, sizeof nearest_v);
     return true;
 }
 

@@ -91,14 +91,27 @@ public:
         // strip_start_[s + 1] in strip_triangles_.
         std::vector<std::int32_t> strip_start_, strip_triangles_;
     };
-    void prepare(const Eye& eye, View& view) const;
+    // Rays that start where they cross a plane, normal . x = offset, into the side normal points
+    // to (beyond a warped region's face): only triangles reaching beyond it are listed, and of the
+    // convex solids they start outside all but inside_geometry (the region they enter, or -1).
+    struct Start {
+        glm::dvec3 normal;
+        double offset;
+        int inside_geometry;
+    };
+    void prepare(const Eye& eye, View& view, const Start* start = nullptr) const;
+    // Lines from eye along (I + from_factor a a^T) d that cross the plane a . x = offset go on
+    // along (I + to_factor a a^T) d from the eye returned, at the same t (a warped region's law
+    // across a face square to its axis a, unit): they all pass through one point again.
+    static glm::dvec3 eye_beyond(const glm::dvec3& eye, double from_factor, double to_factor, const glm::dvec3& axis,
+                                 double offset);
 
     // The nearest hits of the packet whose top left pixel is (bx, by), lanes valid (-1), along
     // the directions (dx, dy, dz) the frame's eye gave them, as intersect_packet would return
-    // them. False, with hits untouched, when the packet overlaps more than kMaxCandidates
-    // triangles.
+    // them, beyond t_min[k] where given (rays that start there). False, with hits untouched,
+    // when the packet overlaps more than kMaxCandidates triangles.
     bool intersect(const View& view, int bx, int by, const int* valid, const float* dx, const float* dy, const float* dz,
-                   PacketHits& hits) const;
+                   PacketHits& hits, const float* t_min = nullptr) const;
 
 private:
     // Per scene triangle: its corners, its Embree geometry and primitive, and its mesh's

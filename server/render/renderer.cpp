@@ -80,7 +80,8 @@ Renderer::Renderer(const Scene& scene)
       light_cache_(scene, rays_),
       sky_(scene.sky),
       path_tables_(scene, rays_),
-      primary_visibility_(rays_) {
+      primary_visibility_(rays_),
+      square_faces_(scene, rays_) {
     for (const auto& texture : scene.textures) textures_.add(texture.image);
     features_.textures = false;
     features_.specular = false;
@@ -516,15 +517,16 @@ bool Renderer::accumulate_strips(const Camera& camera, const RenderSettings& set
         features.elements = features.elements || !avatars.empty() || frame.eye_region >= 0;
     }
     const PacketKernel kernel = kernel_for(features);
-    thread_local PrimaryVisibility::View primary_view;  // its arrays kept from frame to frame
+    thread_local EyeViews views;  // their arrays kept from frame to frame
     if (primary_visibility_.serves()) {
         glm::mat3 warp(1);
         if (frame.eye_region >= 0) {
             const Warp<float> eye_warp(scene_.regions[frame.eye_region].warped);
             for (int axis = 0; axis < 3; ++axis) warp[axis] = eye_warp(warp[axis]);
         }
-        primary_visibility_.prepare({frame.origin, frame.to_world, warp, width, height, frame.tan_half_fov}, primary_view);
-        if (primary_view.serves()) frame.primary_view = &primary_view;
+        views.prepare(primary_visibility_, square_faces_, {frame.origin, frame.to_world, warp, width, height, frame.tan_half_fov},
+                      frame.eye_region);
+        if (views.view(0)) frame.views = &views;
     }
 
     sums.resize(std::size_t(width) * height);
@@ -607,9 +609,14 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     rtcInitIntersectContext(&coherent);
     coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     PacketHits hits;
+    // The view the packet's paths are seen in (-1: none, Embree traces them), and the t of that
+    // view's eye at which each lane's segment starts.
+    int view = frame.views ? 0 : -1;
+    alignas(64) float view_t[kLanes] = {};
     auto intersect_primary = [&] {
         alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes];
-        if (frame.primary_view && primary_visibility_.intersect(*frame.primary_view, bx, by, valid, vx, vy, vz, hits)) return;
+        if (frame.views && primary_visibility_.intersect(*frame.views->view(0), bx, by, valid, vx, vy, vz, hits)) return;
+        view = -1;
         for (int i = 0; i < kLanes; ++i) ox[i] = frame.origin.x, oy[i] = frame.origin.y, oz[i] = frame.origin.z;
         intersect_packet(valid, rays_.handle(), coherent, {ox, oy, oz, vx, vy, vz}, kLightMask, hits);
     };
@@ -723,7 +730,17 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             if (!tracing) break;
             #pragma omp simd
             for (int i = 0; i < kLanes; ++i) active[i] = -int(tracing >> i & 1u);
-            intersect_packet(active, rays_.handle(), coherent, {ox, oy, oz, sx, sy, sz}, kLightMask, hits);
+            view = on_paths || view < 0 ? -1 : frame.views->beyond(square_faces_, view, hits, tracing);
+            alignas(64) float t_min[kLanes];
+            #pragma omp simd
+            for (int i = 0; i < kLanes; ++i) t_min[i] = active[i] ? view_t[i] + hits.t[i] : 0.0f;
+            if (view >= 0 && primary_visibility_.intersect(*frame.views->view(view), bx, by, active, sx, sy, sz, hits, t_min)) {
+                #pragma omp simd
+                for (int i = 0; i < kLanes; ++i) hits.t[i] -= t_min[i], view_t[i] = t_min[i];
+            } else {
+                view = -1;
+                intersect_packet(active, rays_.handle(), coherent, {ox, oy, oz, sx, sy, sz}, kLightMask, hits);
+            }
             for_each_lane(on_paths, step);
             if (!in_packet.active()) continue;
             if (avatars) {

@@ -18,6 +18,7 @@
 #include "image/image.h"
 #include "render/camera.h"
 #include "render/light_cache.h"
+#include "render/eye_views.h"
 #include "render/primary_visibility.h"
 #include "render/shading.h"
 #include "render/sky.h"
@@ -104,8 +105,9 @@ private:
         Shading shading;
         bool cached_shadows;
         std::span<const Avatar> avatars;
-        // The primary rays' hits without Embree, where the scene is small enough (null: Embree's).
-        const PrimaryVisibility::View* primary_view = nullptr;
+        // The primary rays' hits without Embree, and their paths' beyond square faces of warped
+        // regions, where the scene is small enough (views->view(0) null: Embree's).
+        const EyeViews* views = nullptr;
     };
     // accumulate, and with resolved (an image of traced_size(settings)) each strip of packets
     // written to it as sRGB as soon as it is traced.
@@ -146,6 +148,7 @@ private:
     SkyMap sky_;
     LightPathPacket::Tables path_tables_;
     PrimaryVisibility primary_visibility_;
+    SquareFaces square_faces_;
     TextureSet textures_;
     // What shading needs of a solid, one lookup away from its Embree geometry id rather than a
     // chain of them through the scene: a hit costs a few hundred instructions, and this saves tens.

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "render/camera.h"
+#include "render/eye_views.h"
 #include "render/primary_visibility.h"
 #include "scene/load.h"
 #include "scene/mesh.h"
@@ -182,6 +183,107 @@ TEST(PrimaryVisibility, MeetsWhatEmbreeMeetsInEveryThesisAndShowcaseScene) {
         if (scene.regions.size() == 1 && scene.regions[0].affects_rays() && scene.portals.empty()) {
             EXPECT_TRUE(eye_warped) << "the path was to reach the warped region";
         }
+    }
+}
+
+// Rays that cross a warped region's face square to its axis, entering the tunnel of scenes 4 and
+// 5 through its mouth and leaving it through its far end (or, from inside, leaving it): the
+// views beyond (render/eye_views.h) meet what Embree meets along the same segments, traced from
+// the crossing points with the velocities the law gives there.
+TEST(PrimaryVisibility, BeyondASquareFaceMeetsWhatEmbreeMeetsFromTheCrossing) {
+    for (const char* name : {"thesis/4-compressed-tunnel.json", "thesis/5-expanded-tunnel.json"}) {
+        SCOPED_TRACE(name);
+        auto loaded = load_scene(std::filesystem::path(BOLYAI_SOURCE_DIR) / "scenes" / name);
+        ASSERT_TRUE(loaded.ok()) << loaded.error();
+        const Scene& scene = loaded.value();
+        const RayScene rays(scene);
+        const PrimaryVisibility visibility(rays);
+        const SquareFaces faces(scene, rays);
+        const Warp<float> tunnel_warp(scene.regions[0].warped);
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        std::mt19937 random(7);
+        int compared = 0, other_triangle = 0, rays_beyond = 0;
+        for (const float z : {400.0f, 150.0f, -200.0f}) {
+            for (const auto& [yaw, pitch] : {std::pair{0.0, 0.0}, {20.0, -10.0}}) {
+                const Frame frame = frame_at(scene, glm::vec3(650, 0, z) - glm::vec3(scene.anchor), yaw, pitch, 160, 120, 0.5f);
+                EyeViews views;
+                views.prepare(visibility, faces, frame.eye, frame.warped ? 0 : -1);
+                ASSERT_NE(views.view(0), nullptr);
+                for (int by = 0; by < frame.eye.height; by += kSide) {
+                    for (int bx = 0; bx < frame.eye.width; bx += kSide) {
+                        const PacketRaysOf r = packet_rays(frame, bx, by, random);
+                        PacketHits hits;
+                        if (!visibility.intersect(*views.view(0), bx, by, r.valid, r.dx, r.dy, r.dz, hits)) continue;
+                        std::uint32_t lanes = 0;
+                        for (int k = 0; k < kLanes; ++k) lanes |= (r.valid[k] ? 1u : 0u) << k;
+                        int view = 0;
+                        bool inside = frame.warped;
+                        // Across up to two faces: into the tunnel and out of it again.
+                        for (int crossing = 0; crossing < 2; ++crossing) {
+                            view = views.beyond(faces, view, hits, lanes);
+                            if (view < 0) break;
+                            inside = !inside;
+                            // Each lane's t in the view where its segment starts, its velocity
+                            // beyond (its intended direction, warped inside the region), and the
+                            // crossing point: Embree traces from a hair beyond it.
+                            alignas(64) float t_min[kLanes] = {};
+                            PacketRaysOf next = r, from;
+                            constexpr float kBeyond = 1e-3f;
+                            for (int k = 0; k < kLanes; ++k) {
+                                next.valid[k] = -int(lanes >> k & 1u);
+                                glm::vec3 intended(r.dx[k], r.dy[k], r.dz[k]);
+                                if (frame.warped) intended = glm::normalize(glm::inverse(frame.eye.warp) * intended);
+                                const glm::vec3 velocity = inside ? tunnel_warp(intended) : intended;
+                                next.dx[k] = velocity.x, next.dy[k] = velocity.y, next.dz[k] = velocity.z;
+                                t_min[k] = next.valid[k] ? hits.t[k] : 0.0f;
+                                const glm::vec3 point = glm::vec3(views.eye(view)) + (t_min[k] + kBeyond) * velocity;
+                                next.ox[k] = float(views.eye(view).x), next.oy[k] = float(views.eye(view).y),
+                                next.oz[k] = float(views.eye(view).z);
+                                from.ox[k] = point.x, from.oy[k] = point.y, from.oz[k] = point.z;
+                            }
+                            std::copy_n(next.valid, kLanes, from.valid);
+                            std::copy_n(next.dx, kLanes, from.dx), std::copy_n(next.dy, kLanes, from.dy),
+                                std::copy_n(next.dz, kLanes, from.dz);
+                            PacketHits ours, embree;
+                            ASSERT_TRUE(visibility.intersect(*views.view(view), bx, by, next.valid, next.dx, next.dy, next.dz, ours,
+                                                             t_min));
+                            intersect_packet(from.valid, rays.handle(), context, {from.ox, from.oy, from.oz, from.dx, from.dy, from.dz},
+                                             kLightMask, embree);
+                            std::uint32_t going_on = 0;
+                            for (int k = 0; k < kLanes; ++k) {
+                                if (!next.valid[k]) continue;
+                                SCOPED_TRACE(testing::Message() << "packet (" << bx << ", " << by << ") lane " << k << " crossing " << crossing);
+                                ++rays_beyond;
+                                const bool same = ours.geometry[k] == embree.geometry[k] &&
+                                                  (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID || ours.primitive[k] == embree.primitive[k]);
+                                if (!same) {
+                                    ++other_triangle;
+                                    const bool grazing = (ours.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
+                                                          grazes_an_edge(rays, ours.geometry[k], ours.primitive[k], next, k, ours.t[k])) ||
+                                                         (embree.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
+                                                          grazes_an_edge(rays, embree.geometry[k], embree.primitive[k], from, k, embree.t[k]));
+                                    EXPECT_TRUE(grazing) << "ours " << ours.geometry[k] << "/" << ours.primitive[k] << " at "
+                                                         << ours.t[k] - t_min[k] << ", Embree " << embree.geometry[k] << "/"
+                                                         << embree.primitive[k] << " at " << embree.t[k];
+                                    continue;
+                                }
+                                if (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID) continue;
+                                ++compared;
+                                EXPECT_NEAR(ours.t[k] - t_min[k], embree.t[k] + kBeyond, 1e-4f * ours.t[k]);
+                                EXPECT_NEAR(ours.u[k], embree.u[k], 1e-3f);
+                                EXPECT_NEAR(ours.v[k], embree.v[k], 1e-3f);
+                                going_on |= 1u << k;
+                            }
+                            hits = ours;
+                            lanes = going_on;
+                        }
+                    }
+                }
+            }
+        }
+        EXPECT_GT(compared, 20000) << "rays met something beyond a face";
+        EXPECT_LE(other_triangle, rays_beyond / 10000 + 1) << "of " << rays_beyond << " rays";
     }
 }
 
