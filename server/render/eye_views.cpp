@@ -21,16 +21,16 @@ SquareFaces::SquareFaces(const Scene& scene, const RayScene& rays) {
         const Warp<double> warp(scene.regions[r].warped);
         factor_[r] = warp.factor, axis_[r] = glm::normalize(warp.axis);
     }
-    face_of_.resize(rays.geometry_count());
     for (unsigned g = 0; g < rays.geometry_count(); ++g) {
         const Surface& surface = rays.surface(g);
+        first_triangle_.push_back(int(face_of_.size()));
+        face_of_.insert(face_of_.end(), surface.mesh->triangles.size(), -1);
         if (surface.kind != SurfaceKind::Region || !scene.regions[surface.index].affects_rays()) continue;
         const int region = surface.index;
         const glm::dvec3 axis = axis_[region];
         const Bounds bounds = mesh_bounds(*surface.mesh);
         const double centre = glm::dot(axis, (glm::dvec3(bounds.min) + glm::dvec3(bounds.max)) / 2.0);
         const TriangleMesh& mesh = *surface.mesh;
-        face_of_[g].assign(mesh.triangles.size(), -1);
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
             const double a = glm::dot(axis, glm::dvec3(mesh.positions[mesh.triangles[t].x])),
                          b = glm::dot(axis, glm::dvec3(mesh.positions[mesh.triangles[t].y])),
@@ -41,7 +41,7 @@ SquareFaces::SquareFaces(const Scene& scene, const RayScene& rays) {
             int face = 0;
             while (face < int(faces_.size()) && !(faces_[face].geometry == g && faces_[face].offset == a)) ++face;
             if (face == int(faces_.size())) faces_.push_back({g, region, a, centre > a ? 1.0 : -1.0});
-            face_of_[g][t] = face;
+            face_of_[first_triangle_[g] + t] = face;
         }
     }
 }
@@ -85,12 +85,16 @@ void EyeViews::prepare(const PrimaryVisibility& visibility, const SquareFaces& f
 
 int EyeViews::beyond(const SquareFaces& faces, int view, const PacketHits& hits, std::uint32_t lanes) const {
     if (view < 0 || view >= count_ || lanes == 0) return -1;
-    const unsigned geometry = hits.geometry[std::countr_zero(lanes)];
-    if (geometry >= faces.face_of_.size() || faces.face_of_[geometry].empty()) return -1;
-    const int face = faces.face_of_[geometry][hits.primitive[std::countr_zero(lanes)]];
+    const int first = std::countr_zero(lanes);
+    const unsigned geometry = hits.geometry[first];
+    if (geometry >= faces.first_triangle_.size()) return -1;  // the sky
+    const int* face_of = &faces.face_of_[faces.first_triangle_[geometry]];
+    const int face = face_of[hits.primitive[first]];
     if (face < 0) return -1;
-    for (int k = 0; k < PrimaryVisibility::kLanes; ++k)
-        if ((lanes >> k & 1u) && (hits.geometry[k] != geometry || faces.face_of_[geometry][hits.primitive[k]] != face)) return -1;
+    for (std::uint32_t rest = lanes; rest; rest &= rest - 1) {
+        const int k = std::countr_zero(rest);
+        if (hits.geometry[k] != geometry || face_of[hits.primitive[k]] != face) return -1;
+    }
     for (const Beyond& next : views_[view].next)
         if (next.face == face) return next.view;
     return -1;

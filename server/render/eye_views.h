@@ -34,8 +34,9 @@ private:
         double inside;     // the sign of a . x - offset inside the region
     };
     std::vector<Face> faces_;
-    // Per geometry, per triangle: the face (index into faces_) it lies in, or -1.
-    std::vector<std::vector<int>> face_of_;
+    // Per triangle of each geometry (from first_triangle_[geometry]): the face (index into
+    // faces_) it lies in, or -1.
+    std::vector<int> face_of_, first_triangle_;
     // Per region: its warp (factor 0 where it bends no ray), axis unit.
     std::vector<double> factor_;
     std::vector<glm::dvec3> axis_;
