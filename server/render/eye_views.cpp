@@ -1,7 +1,6 @@
 #include "render/eye_views.h"
 
 #include <bit>
-#include <cmath>
 
 #include "scene/mesh.h"
 #include "space/laws.h"

@@ -17,8 +17,9 @@
 // through edges more often than chance suggests (the thesis scenes' round coordinates and the
 // benchmark's paths put edges on pixel rows): left to rounding, which triangle they meet would
 // change with the scene's scale and from one engine to another. Each packet tests only the triangles
-// whose image (their corners projected, in pixels) overlaps it, listed per strip of packets, and
-// nearest first: once every ray has met something nearer than the rest could be, it stops.
+// whose image (their corners projected, in pixels; where a triangle reaches behind the eye, what
+// its front part projects to) overlaps it, listed per strip of packets, nearest first by their
+// distance from the eye: once every ray has met something nearer than the rest could be, it stops.
 // Of a convex solid seen from outside (a box, a warped region's boundary), only the triangles
 // facing the eye are listed: a ray meets one of those first.
 #pragma once

@@ -17,8 +17,8 @@
 
 #include "image/image.h"
 #include "render/camera.h"
-#include "render/light_cache.h"
 #include "render/eye_views.h"
+#include "render/light_cache.h"
 #include "render/primary_visibility.h"
 #include "render/shading.h"
 #include "render/sky.h"
@@ -105,8 +105,8 @@ private:
         Shading shading;
         bool cached_shadows;
         std::span<const Avatar> avatars;
-        // The primary rays' hits without Embree, and their paths' beyond square faces of warped
-        // regions, where the scene is small enough (views->view(0) null: Embree's).
+        // The primary rays' hits without Embree, and their paths' beyond warped regions' square
+        // faces, where the scene is small enough (null: Embree's).
         const EyeViews* views = nullptr;
     };
     // accumulate, and with resolved (an image of traced_size(settings)) each strip of packets
