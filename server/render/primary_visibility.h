@@ -42,8 +42,10 @@ public:
     // traversal: such scenes keep Embree for their primary rays.
     static constexpr std::size_t kMaxTriangles = 1024;
     // A packet whose image overlaps more triangles than this goes to Embree instead. Measured
-    // side by side (bolyai bench, scene 4, whose tunnel mouth has its walls' and warped region's
-    // boxes in one place): 1.13 of Embree's render time with 64, 1.04 with 16, 1.01 with 24.
+    // side by side before convex solids' far sides were left out (bolyai bench, scene 4, whose
+    // tunnel mouth has its walls' and warped region's boxes in one place): 1.13 of Embree's
+    // render time with 64, 1.04 with 16, 1.01 with 24. Along scenes 1 and 3-6's benchmark paths
+    // no packet reaches it now.
     static constexpr int kMaxCandidates = 24;
     // An edge's dot product is within a few float roundings of the exact one, relative to the
     // sizes of its normal and of the direction (8 units in the last place).

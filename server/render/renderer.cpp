@@ -731,13 +731,18 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             #pragma omp simd
             for (int i = 0; i < kLanes; ++i) active[i] = -int(tracing >> i & 1u);
             view = on_paths || view < 0 ? -1 : frame.views->beyond(square_faces_, view, hits, tracing);
-            alignas(64) float t_min[kLanes];
-            #pragma omp simd
-            for (int i = 0; i < kLanes; ++i) t_min[i] = active[i] ? view_t[i] + hits.t[i] : 0.0f;
-            if (view >= 0 && primary_visibility_.intersect(*frame.views->view(view), bx, by, active, sx, sy, sz, hits, t_min)) {
+            bool seen = false;
+            if (view >= 0) {
+                alignas(64) float t_min[kLanes];
                 #pragma omp simd
-                for (int i = 0; i < kLanes; ++i) hits.t[i] -= t_min[i], view_t[i] = t_min[i];
-            } else {
+                for (int i = 0; i < kLanes; ++i) t_min[i] = active[i] ? view_t[i] + hits.t[i] : 0.0f;
+                seen = primary_visibility_.intersect(*frame.views->view(view), bx, by, active, sx, sy, sz, hits, t_min);
+                if (seen) {
+                    #pragma omp simd
+                    for (int i = 0; i < kLanes; ++i) hits.t[i] -= t_min[i], view_t[i] = t_min[i];
+                }
+            }
+            if (!seen) {
                 view = -1;
                 intersect_packet(active, rays_.handle(), coherent, {ox, oy, oz, sx, sy, sz}, kLightMask, hits);
             }
