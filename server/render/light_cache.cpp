@@ -18,6 +18,17 @@ glm::vec3 point_at(const TriangleMesh& mesh, const glm::uvec3& triangle, float u
     return (1 - u - v) * mesh.positions[triangle.x] + u * mesh.positions[triangle.y] + v * mesh.positions[triangle.z];
 }
 
+// Where a grid corner's lights are looked for: on the triangle, a hair inside it. The grid's far
+// half lies off the triangle, often off its face (outside a room's wall, say), and says nothing
+// of it; and from a corner on an edge where two faces meet the shadow ray starts on the other
+// face and may meet it there. A ten-thousandth of the way to the centre is a small part of a
+// cell (there are at most a few thousand to a side), and clear of a float's rounding.
+glm::vec2 corner_sample(float u, float v) {
+    if (const float sum = u + v; sum > 1) u /= sum, v /= sum;
+    constexpr float kInside = 1e-4f, kCentre = 1.0f / 3;
+    return {kCentre + (1 - kInside) * (u - kCentre), kCentre + (1 - kInside) * (v - kCentre)};
+}
+
 }  // namespace
 
 LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& rays) {
@@ -76,8 +87,9 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
             const unsigned lanes = std::min(kPacketLanes, count - first);
             for (unsigned k = 0; k < lanes; ++k) {
                 unsigned corner = first + k;
-                positions[k] = point_at(*surface.mesh, triangle, float(corner % columns) / float(grid.cells_u),
-                                        float(corner / columns) / float(grid.cells_v));
+                const glm::vec2 at = corner_sample(float(corner % columns) / float(grid.cells_u),
+                                                   float(corner / columns) / float(grid.cells_v));
+                positions[k] = point_at(*surface.mesh, triangle, at.x, at.y);
             }
             for (unsigned side = 0; side < 2; ++side) {
                 const glm::vec3 normal = side == 0 ? front : -front;
@@ -102,6 +114,28 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
             }
         }
     });
+    for (auto& geometry : grids_)
+        for (Grid& grid : geometry)
+            for (int side = 0; side < 2; ++side) {
+                const std::uint8_t* corner = &corners_[side][grid.first];
+                grid.same[side][0] = grid.same[side][1] = corner[0];
+                grid.uniform[side] = grid.triangle_cells_agree(corner);
+            }
+}
+
+bool LightVisibilityCache::Grid::triangle_cells_agree(const std::uint8_t* corner) const {
+    // The cells a point of the triangle (u + v <= 1) can fall in: those whose first corner has
+    // u + v <= 1, and a hair beyond for barycentrics rounded outwards (a few units in the last
+    // place of 1). The grid's other half lies off the triangle, often off its face.
+    constexpr double kRoundedOutwards = 1e-5;
+    const unsigned columns = cells_u + 1;
+    for (unsigned j = 0; j < cells_v; ++j)
+        for (unsigned i = 0; i < cells_u && double(i) / cells_u + double(j) / cells_v <= 1 + kRoundedOutwards; ++i) {
+            const std::uint8_t* cell = corner + j * columns + i;
+            if (cell[0] != corner[0] || cell[1] != corner[0] || cell[columns] != corner[0] || cell[columns + 1] != corner[0])
+                return false;
+        }
+    return true;
 }
 
 void LightVisibilityCache::locate_on_triangle(unsigned geometry, unsigned primitive, const float* u, const float* v,

@@ -48,6 +48,7 @@ public:
     Cell locate(unsigned geometry, unsigned primitive, float u, float v, bool back) const {
         if (geometry >= grids_.size() || grids_[geometry].empty()) return {};
         const Grid& grid = grids_[geometry][primitive];
+        if (grid.uniform[back]) return {grid.same[back], 0};
         const Cell cell{&corners_[back][grid.first + grid.cell_at(u, v)], grid.cells_u + 1};
         __builtin_prefetch(cell.row);
         __builtin_prefetch(cell.row + cell.columns);
@@ -57,6 +58,16 @@ public:
     // seen from behind), the grid read once and the cells found in a vector loop.
     void locate_on_triangle(unsigned geometry, unsigned primitive, const float* u, const float* v, const int* back,
                             Cell* cells) const;
+    // Whether all corners of the triangle's grid agree, on each side: then sides[0] (front) and
+    // sides[1] (back) are what every cell says, nothing uncertain, and no cell need be read (a
+    // wall that sees its lights unshadowed, the far side of a box that sees none).
+    bool uniform(unsigned geometry, unsigned primitive, Visibility sides[2]) const {
+        if (geometry >= grids_.size() || grids_[geometry].empty()) return false;
+        const Grid& grid = grids_[geometry][primitive];
+        if (!grid.uniform[0] || !grid.uniform[1]) return false;
+        sides[0] = {grid.same[0][0], 0}, sides[1] = {grid.same[1][0], 0};
+        return true;
+    }
     // What the cell's corners say; no cell: every light uncertain (bits past the scene's lights
     // are never asked).
     static Visibility read(const Cell& cell) {
@@ -77,6 +88,13 @@ private:
     struct Grid {
         std::size_t first;  // its corners in corners_, (cells_u + 1) per row, cells_v + 1 rows
         unsigned cells_u, cells_v;
+        // Per side: whether all its corners hold one value, and that value twice, a cell of no
+        // columns whose four corners read as it (hot in the core's cache, where corners_ is not).
+        bool uniform[2] = {false, false};
+        std::uint8_t same[2][2] = {};
+        // Whether every cell the triangle's points fall in has all its corners (this side's,
+        // from corner) equal to corner[0].
+        bool triangle_cells_agree(const std::uint8_t* corner) const;
         // The first corner of the cell around barycentric (u, v), from first; the edges' points
         // belong to the cells inside.
         std::uint32_t cell_at(float u, float v) const {

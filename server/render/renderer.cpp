@@ -128,13 +128,16 @@ struct Renderer::ShadingPoints {
     alignas(64) float texture_u[kLanes], texture_v[kLanes], footprint_texels[kLanes];
     alignas(64) float ka[kLanes], kd[kLanes], ks[kLanes], ns[kLanes];
     // Where each point's word on its shadows is in the light cache (no cell: not cached), read
-    // into visible and uncertain once all the packet's points are added (read_cached_shadows).
+    // into visible and uncertain once all the packet's points are added (read_cached_shadows),
+    // unless they are known already (points on a triangle the cache says the same of throughout).
     LightVisibilityCache::Cell cache_cell[kLanes];
+    bool shadows_known = false;
     // Lights below LightVisibilityCache::kMaxLights, one bit each: seen for certain, or to be
     // traced. Lights beyond are always traced.
     alignas(64) std::uint8_t visible[kLanes], uncertain[kLanes];
 
     void read_cached_shadows() {
+        if (shadows_known) return;
         for (int k = 0; k < count; ++k) {
             const LightVisibilityCache::Visibility cached = LightVisibilityCache::read(cache_cell[k]);
             visible[k] = cached.visible, uncertain[k] = cached.uncertain;
@@ -258,7 +261,13 @@ void Renderer::add_triangle_hits(ShadingPoints& points, unsigned geometry, unsig
         points.albedo_r[k] = material.albedo.x, points.albedo_g[k] = material.albedo.y, points.albedo_b[k] = material.albedo.z;
         points.texture[k] = -1, points.footprint_texels[k] = 0;
     }
-    if (cached_shadows)
+    LightVisibilityCache::Visibility sides[2];
+    if (cached_shadows && light_cache_.uniform(geometry, primitive, sides)) {
+        points.shadows_known = true;
+        #pragma omp simd
+        for (int k = 0; k < kLanes; ++k)
+            points.visible[k] = back[k] ? sides[1].visible : sides[0].visible, points.uncertain[k] = 0;
+    } else if (cached_shadows)
         light_cache_.locate_on_triangle(geometry, primitive, u, v, back, points.cache_cell);
     else
         std::fill_n(points.cache_cell, kLanes, LightVisibilityCache::Cell{});
@@ -317,7 +326,6 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, float* __res
                             float* __restrict blue) const {
     // Read now, the last moment, for the lines located while the points were added to arrive.
     points.read_cached_shadows();
-    const int n = points.count;
     const bool phong = shading == Shading::Phong;
     alignas(64) float diffuse_r[kLanes] = {}, diffuse_g[kLanes] = {}, diffuse_b[kLanes] = {};
     alignas(64) float specular_r[kLanes] = {}, specular_g[kLanes] = {}, specular_b[kLanes] = {};
@@ -360,22 +368,22 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, float* __res
         alignas(64) int lit[kLanes];
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k) lit[k] = (cosine[k] > 0) & ((points.visible[k] & cached_bit) != 0) ? -1 : 0;
-        alignas(64) int traced[kLanes] = {};
-        bool any_traced = false;
-        empty_packet_rays(shadows);
-        for (int k = 0; k < n; ++k) {
-            bool certain = cached_bit != 0 && (points.uncertain[k] & cached_bit) == 0;
-            if (cosine[k] <= 0 || certain) continue;
-            traced[k] = -1;
-            any_traced = true;
-            // Portal and region surfaces cast no shadows.
-            glm::vec3 from = offset_ray_origin({points.px[k], points.py[k], points.pz[k]}, {points.nx[k], points.ny[k], points.nz[k]});
-            set_packet_ray(shadows, k, from, {tx[k], ty[k], tz[k]}, distance[k], kSolidMask);
-        }
-        if (any_traced) {
+        // Lanes past n face no light (their normals are zero).
+        alignas(64) int traced[kLanes];
+        #pragma omp simd
+        for (int k = 0; k < kLanes; ++k)
+            traced[k] = (cosine[k] > 0) & ((points.uncertain[k] & cached_bit) != 0 || cached_bit == 0) ? -1 : 0;
+        std::uint32_t tracing = 0;
+        for (int k = 0; k < kLanes; ++k) tracing |= std::uint32_t(traced[k] & 1) << k;
+        if (tracing) {
+            empty_packet_rays(shadows);
+            for_each_lane(tracing, [&](int k) {
+                // Portal and region surfaces cast no shadows.
+                glm::vec3 from = offset_ray_origin({points.px[k], points.py[k], points.pz[k]}, {points.nx[k], points.ny[k], points.nz[k]});
+                set_packet_ray(shadows, k, from, {tx[k], ty[k], tz[k]}, distance[k], kSolidMask);
+            });
             occluded_packet(traced, rays_.handle(), incoherent, shadows);
-            for (int k = 0; k < n; ++k)
-                if (traced[k]) lit[k] = shadows.tfar[k] >= 0 ? -1 : 0;  // -inf when occluded
+            for_each_lane(tracing, [&](int k) { lit[k] = shadows.tfar[k] >= 0 ? -1 : 0; });  // -inf when occluded
         }
 
         const glm::vec3 power = light.intensity * light.colour;
@@ -676,9 +684,14 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         alignas(64) int avatar[kLanes];
         alignas(64) float avatar_t[kLanes];
         for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(i);
-        avatars_before(frame.avatars, frame.origin, vx, vy, vz, t_max, avatar, avatar_t);
+        const bool avatars = !frame.avatars.empty();
         bool meets_none = true;
-        for (int i = 0; i < kLanes; ++i) meets_none = meets_none && avatar[i] < 0;
+        if (avatars) {
+            avatars_before(frame.avatars, frame.origin, vx, vy, vz, t_max, avatar, avatar_t);
+            for (int i = 0; i < kLanes; ++i) meets_none = meets_none && avatar[i] < 0;
+        } else {
+            std::fill_n(avatar, kLanes, -1);
+        }
         const bool one_solid_triangle =
             all_valid && meets_none && on_one_triangle(hits.geometry, hits.primitive) && is_solid(hits.geometry[0]);
         if (one_solid_triangle) {
@@ -706,7 +719,6 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
                                          t_max[i] * apparent_per_t[i], frame.footprint, frame.cached_shadows);
         }
         // The avatars each lane's segment meets, for the packet: for the primary rays, those above.
-        const bool avatars = !frame.avatars.empty();
         if (starting) {
             in_packet.start(starting, frame.origin, dx, dy, dz, frame.eye_region, frame.max_portal_depth, path_tables_);
             take_over(in_packet.advance(hits, path_tables_, avatars ? avatar : nullptr, avatar_t));

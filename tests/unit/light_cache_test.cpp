@@ -12,6 +12,7 @@
 
 #include "render/light_cache.h"
 #include "render/renderer.h"
+#include "scene/load.h"
 #include "scene/mesh.h"
 
 namespace bolyai {
@@ -81,6 +82,45 @@ TEST(LightCache, AgreesWithTheShadowOfTheRoofAndDefersAtItsEdge) {
     // Seen from below, the floor faces away from the light.
     EXPECT_EQ(at(60, 0, true).visible, 0);
     EXPECT_EQ(at(60, 0, true).uncertain, 0);
+}
+
+// Scene 3's tunnel sees both its lights from inside and neither from outside, everywhere: each of
+// its triangles is known without a lookup, though half of each one's grid lies off it (outside
+// the tunnel), and its corners on the edges lie on the next wall too. The roofed floor, half in
+// shadow, is not.
+TEST(LightCache, TrianglesItSaysTheSameOfThroughoutNeedNoLookups) {
+    auto loaded = load_scene(std::filesystem::path(BOLYAI_SOURCE_DIR) / "scenes" / "thesis" / "3-infinite-tunnel.json");
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    const Scene& tunnel = loaded.value();
+    RayScene rays(tunnel);
+    LightVisibilityCache cache(tunnel, rays);
+    int triangles = 0;
+    for (unsigned g = 0; g < rays.geometry_count(); ++g) {
+        if (rays.surface(g).kind != SurfaceKind::Object) continue;
+        for (unsigned t = 0; t < rays.surface(g).mesh->triangles.size(); ++t, ++triangles) {
+            SCOPED_TRACE(t);
+            LightVisibilityCache::Visibility sides[2];
+            ASSERT_TRUE(cache.uniform(g, t, sides));
+            EXPECT_EQ(sides[0].visible, 3);  // the walls face inwards
+            EXPECT_EQ(sides[1].visible, 0);
+            EXPECT_EQ(sides[0].uncertain | sides[1].uncertain, 0);
+            for (float u : {0.0f, 0.3f, 0.999f})
+                for (float v : {0.0f, 0.3f, 1 - u}) {
+                    EXPECT_EQ(cache.at(g, t, u, v, false).visible, 3) << u << ", " << v;
+                    EXPECT_EQ(cache.at(g, t, u, v, false).uncertain, 0) << u << ", " << v;
+                    EXPECT_EQ(cache.at(g, t, u, v, true).visible, 0) << u << ", " << v;
+                }
+        }
+    }
+    EXPECT_EQ(triangles, 8);
+
+    Scene roofed = roofed_floor(1);
+    RayScene roofed_rays(roofed);
+    LightVisibilityCache roofed_cache(roofed, roofed_rays);
+    LightVisibilityCache::Visibility sides[2];
+    EXPECT_FALSE(roofed_cache.uniform(0, 0, sides));
+    EXPECT_FALSE(roofed_cache.uniform(0, 1, sides));
+    EXPECT_TRUE(roofed_cache.uniform(1, 0, sides));  // a face of the roof, lit or not throughout
 }
 
 TEST(LightCache, LightsBeyondTheCacheAreTracedAndAllAgreeWithExactShadows) {
