@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -373,8 +374,11 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, float* __res
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k)
             traced[k] = (cosine[k] > 0) & ((points.uncertain[k] & cached_bit) != 0 || cached_bit == 0) ? -1 : 0;
+        int any_traced = 0;
+        #pragma omp simd reduction(| : any_traced)
+        for (int k = 0; k < kLanes; ++k) any_traced |= traced[k];
         std::uint32_t tracing = 0;
-        for (int k = 0; k < kLanes; ++k) tracing |= std::uint32_t(traced[k] & 1) << k;
+        for (int k = 0; k < kLanes && any_traced; ++k) tracing |= std::uint32_t(traced[k] & 1) << k;
         if (tracing) {
             empty_packet_rays(shadows);
             for_each_lane(tracing, [&](int k) {
@@ -404,8 +408,9 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, float* __res
                 r_dot_v[k] = 2 * cosine[k] * n_dot_v[k] - t_dot_v;
                 highlighted[k] = (lit[k] != 0) & (points.ks[k] > 0) & (r_dot_v[k] > 0) ? -1 : 0;
             }
-            bool any_highlighted = false;
-            for (int k = 0; k < kLanes; ++k) any_highlighted = any_highlighted || highlighted[k];
+            int any_highlighted = 0;
+            #pragma omp simd reduction(| : any_highlighted)
+            for (int k = 0; k < kLanes; ++k) any_highlighted |= highlighted[k];
             if (!any_highlighted) continue;
             alignas(64) float lobe[kLanes];
             highlight_lobes(r_dot_v, points.ns, lobe);
@@ -814,9 +819,18 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
         if constexpr (kTextures) sample_textures(points);
         alignas(64) float red[kLanes], green[kLanes], blue[kLanes];
         shade_points<kSpecular>(points, frame.shading, red, green, blue);
-        for (int k = 0; k < points.count; ++k) {
-            const int lane = points.lane[k];
-            out_r[lane] = red[k], out_g[lane] = green[k], out_b[lane] = blue[k];
+        int reordered = points.count ^ kLanes;
+        if (reordered == 0) {
+            #pragma omp simd reduction(| : reordered)
+            for (int k = 0; k < kLanes; ++k) reordered |= points.lane[k] ^ k;
+        }
+        if (reordered == 0) {  // a packet on one triangle, say: every lane shaded in its place
+            std::memcpy(out_r, red, sizeof red), std::memcpy(out_g, green, sizeof green), std::memcpy(out_b, blue, sizeof blue);
+        } else {
+            for (int k = 0; k < points.count; ++k) {
+                const int lane = points.lane[k];
+                out_r[lane] = red[k], out_g[lane] = green[k], out_b[lane] = blue[k];
+            }
         }
     }
     const int columns = std::min(kPacketSide, frame.width - bx), rows = std::min(kPacketSide, frame.height - by);
