@@ -16,6 +16,7 @@
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
 #include "space/ray_path.h"
+#include "util/lane_select.h"
 #include "util/thread_pool.h"
 
 namespace bolyai {
@@ -87,8 +88,10 @@ Renderer::Renderer(const Scene& scene)
     features_.textures = false;
     features_.specular = false;
     solids_.resize(rays_.geometry_count());
+    paths_go_on_.assign(std::max(rays_.geometry_count(), 1u), 0);
     for (unsigned geometry = 0; geometry < rays_.geometry_count(); ++geometry) {
         const Surface& surface = rays_.surface(geometry);
+        if (surface.kind != SurfaceKind::Object) paths_go_on_[geometry] = -1;
         if (surface.kind != SurfaceKind::Object) continue;
         const SceneObject& object = scene.objects[surface.index];
         const Material& material = scene.materials[object.material];
@@ -368,17 +371,15 @@ void Renderer::shade_points(ShadingPoints& points, Shading shading, float* __res
         const unsigned cached_bit = l < LightVisibilityCache::kMaxLights ? 1u << l : 0u;
         alignas(64) int lit[kLanes];
         #pragma omp simd
-        for (int k = 0; k < kLanes; ++k) lit[k] = (cosine[k] > 0) & ((points.visible[k] & cached_bit) != 0) ? -1 : 0;
-        // Lanes past n face no light (their normals are zero).
+        for (int k = 0; k < kLanes; ++k) lit[k] = -(int(cosine[k] > 0) & int((points.visible[k] & cached_bit) != 0));
+        // Lanes past the points' count face no light (their normals are zero). Conditions as
+        // ints: GCC vectorises no select on a combination of bools.
         alignas(64) int traced[kLanes];
+        const int uncached = int(cached_bit == 0);
         #pragma omp simd
         for (int k = 0; k < kLanes; ++k)
-            traced[k] = (cosine[k] > 0) & ((points.uncertain[k] & cached_bit) != 0 || cached_bit == 0) ? -1 : 0;
-        int any_traced = 0;
-        #pragma omp simd reduction(| : any_traced)
-        for (int k = 0; k < kLanes; ++k) any_traced |= traced[k];
-        std::uint32_t tracing = 0;
-        for (int k = 0; k < kLanes && any_traced; ++k) tracing |= std::uint32_t(traced[k] & 1) << k;
+            traced[k] = -(int(cosine[k] > 0) & (int((points.uncertain[k] & cached_bit) != 0) | uncached));
+        const std::uint32_t tracing = lane_bits<kLanes>(traced);
         if (tracing) {
             empty_packet_rays(shadows);
             for_each_lane(tracing, [&](int k) {
@@ -709,19 +710,26 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             add_triangle_hits<kTextures>(points, hits.geometry[0], hits.primitive[0], hits.u, hits.v, ux, uy,
                                          uz, apparent, frame.footprint, frame.cached_shadows);
         }
-        for (int i = 0; i < kLanes && !one_solid_triangle; ++i) {
-            if (!valid[i]) continue;
-            const unsigned geometry = hits.geometry[i];
-            if (avatar[i] >= 0 || (geometry != RTC_INVALID_GEOMETRY_ID && rays_.surface(geometry).kind != SurfaceKind::Object)) {
-                starting |= 1u << i;
-                continue;
+        if (!one_solid_triangle) {
+            alignas(64) int starts[kLanes], stops[kLanes];
+            const int* goes_on = paths_go_on_.data();
+            #pragma omp simd
+            for (int i = 0; i < kLanes; ++i) {
+                // An int index, masked: GCC then gathers with 32-bit indices.
+                const int met = -int(hits.geometry[i] != RTC_INVALID_GEOMETRY_ID);
+                starts[i] = valid[i] & (-int(avatar[i] >= 0) | (goes_on[int(hits.geometry[i]) & met] & met));
+                stops[i] = valid[i] & ~starts[i];
             }
-            const glm::vec3 unit(vx[i] * per_world[i], vy[i] * per_world[i], vz[i] * per_world[i]);
-            if (geometry == RTC_INVALID_GEOMETRY_ID)
-                sky.add(i, unit);
-            else
-                add_solid_hit<kTextures>(points, i, geometry, hits.primitive[i], hits.u[i], hits.v[i], unit,
-                                         t_max[i] * apparent_per_t[i], frame.footprint, frame.cached_shadows);
+            starting = lane_bits<kLanes>(starts);
+            for_each_lane(lane_bits<kLanes>(stops), [&](int i) {
+                const unsigned geometry = hits.geometry[i];
+                const glm::vec3 unit(vx[i] * per_world[i], vy[i] * per_world[i], vz[i] * per_world[i]);
+                if (geometry == RTC_INVALID_GEOMETRY_ID)
+                    sky.add(i, unit);
+                else
+                    add_solid_hit<kTextures>(points, i, geometry, hits.primitive[i], hits.u[i], hits.v[i], unit,
+                                             t_max[i] * apparent_per_t[i], frame.footprint, frame.cached_shadows);
+            });
         }
         // The avatars each lane's segment meets, for the packet: for the primary rays, those above.
         if (starting) {

@@ -162,6 +162,9 @@ private:
         std::vector<float> texel_density;     // with a texture: texels per unit of length, per triangle
     };
     std::vector<SolidLook> solids_;  // by geometry id
+    // By geometry id (one entry at least): all ones where a light path goes on beyond what it
+    // meets (a portal, a region's boundary), 0 on a solid.
+    std::vector<int> paths_go_on_;
     KernelFeatures features_;
 };
 

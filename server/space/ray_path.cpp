@@ -287,7 +287,7 @@ std::optional<int> portal_exit_region(const Scene& scene, const Portal& portal, 
 
 LightPathPacket::Tables::Tables(const Scene& scene, const RayScene& rays) {
     const unsigned geometries = rays.geometry_count();
-    step_.assign(geometries, kHandOver);
+    step_.assign(std::max(geometries, 1u), kHandOver);  // a sky lane reads entry 0, unused
     first_triangle_.assign(geometries, 0);
     region_.assign(geometries, -1);
     lands_on_.assign(geometries, RTC_INVALID_GEOMETRY_ID);
@@ -394,30 +394,39 @@ std::uint32_t LightPathPacket::advance(const PacketHits& hits, const Tables& tab
     } else {
         std::fill_n(avatar, kLanes, -1), std::fill_n(avatar_t, kLanes, 0.0f);
     }
-    alignas(64) int step[kLanes];
-    std::uint32_t handed = 0, ending = 0, crossing = 0, through_portals = 0;
+    // What each lane does, in vector loops: each rule below overrides those above it.
+    alignas(64) int step[kLanes], active[kLanes], is_handed[kLanes], is_ending[kLanes], is_crossing[kLanes], is_portal[kLanes];
+    for (int k = 0; k < kLanes; ++k) active[k] = -int(active_ >> k & 1u);
+    const std::int32_t* step_of = tables.step_.data();
+    alignas(64) int met[kLanes];  // what meeting each lane's geometry does (the sky: entry 0, unused)
+    #pragma omp simd
     for (int k = 0; k < kLanes; ++k) {
-        const unsigned geometry = hit_geometry[k];
-        if (!(active_ >> k & 1u))
-            step[k] = kInactive;
-        else if (avatar[k] >= 0)
-            step[k] = kEndOnAvatar;
-        else if (geometry == RTC_INVALID_GEOMETRY_ID)
-            step[k] = kEndInSky;
-        else if (geometry == skip_geometry_[k] && hit_primitive[k] == skip_primitive_[k])
-            step[k] = kHandOver;  // met the surface it left: LightPath looks beyond it
-        else if (tables.step_[geometry] == kCrossBoundary && boundary_crossings_[k] >= boundary_limit_[k])
-            step[k] = kEndExhausted;
-        else if (tables.step_[geometry] == kCrossPortal && portal_crossings_[k] == portal_limit_[k])
-            step[k] = kEndExhausted;
-        else
-            step[k] = tables.step_[geometry];
-        if (step[k] == kHandOver) handed |= 1u << k;
-        if (step[k] == kEndInSky || step[k] == kEndOnSolid || step[k] == kEndOnAvatar || step[k] == kEndExhausted)
-            ending |= 1u << k;
-        if (step[k] == kCrossBoundary || step[k] == kCrossPortal) crossing |= 1u << k;
-        if (step[k] == kCrossPortal) through_portals |= 1u << k;
+        // An int index, masked rather than selected: GCC then gathers with 32-bit indices.
+        const int geometry = int(hit_geometry[k]);
+        met[k] = step_of[geometry & -int(hit_geometry[k] != RTC_INVALID_GEOMETRY_ID)];
     }
+    #pragma omp simd
+    for (int k = 0; k < kLanes; ++k) {
+        // Conditions as ints, combined as masks: GCC vectorises no select on a combination of bools.
+        const int kind = met[k];
+        const int boundary_exhausted = int(kind == kCrossBoundary) & int(boundary_crossings_[k] >= boundary_limit_[k]);
+        const int portal_exhausted = int(kind == kCrossPortal) & int(portal_crossings_[k] == portal_limit_[k]);
+        // Met the surface it left: LightPath looks beyond it.
+        const int left = int(hit_geometry[k] == skip_geometry_[k]) & int(hit_primitive[k] == skip_primitive_[k]);
+        const int sky = int(hit_geometry[k] == RTC_INVALID_GEOMETRY_ID);
+        int s = pick(-(boundary_exhausted | portal_exhausted), int(kEndExhausted), kind);
+        s = pick(-left, int(kHandOver), s);
+        s = pick(-sky, int(kEndInSky), s);
+        s = pick(-int(avatar[k] >= 0), int(kEndOnAvatar), s);
+        s = pick(active[k], s, int(kInactive));
+        step[k] = s;
+        is_handed[k] = -int(s == kHandOver);
+        is_ending[k] = -(int(s == kEndInSky) | int(s == kEndOnSolid) | int(s == kEndOnAvatar) | int(s == kEndExhausted));
+        is_crossing[k] = -(int(s == kCrossBoundary) | int(s == kCrossPortal));
+        is_portal[k] = -int(s == kCrossPortal);
+    }
+    const std::uint32_t handed = lane_bits<kLanes>(is_handed), ending = lane_bits<kLanes>(is_ending),
+                        crossing = lane_bits<kLanes>(is_crossing), through_portals = lane_bits<kLanes>(is_portal);
     const float* corners = tables.corners_.data();
     const float* normals = tables.normals_.data();
     const float* maps = tables.map_.data();
@@ -507,10 +516,11 @@ std::uint32_t LightPathPacket::advance(const PacketHits& hits, const Tables& tab
     if (crossing) {
         const int one = std::countr_zero(crossing);
         unsigned other_geometry = 0, other_primitive = 0;
+        const unsigned one_geometry = hit_geometry[one], one_primitive = hit_primitive[one];
+        #pragma omp simd reduction(| : other_geometry, other_primitive)
         for (int k = 0; k < kLanes; ++k) {
-            const bool crosses = crossing >> k & 1u;
-            other_geometry |= crosses ? hit_geometry[k] ^ hit_geometry[one] : 0u;
-            other_primitive |= crosses ? hit_primitive[k] ^ hit_primitive[one] : 0u;
+            other_geometry |= (hit_geometry[k] ^ one_geometry) & unsigned(is_crossing[k]);
+            other_primitive |= (hit_primitive[k] ^ one_primitive) & unsigned(is_crossing[k]);
         }
         // Indices as int, masked rather than selected: GCC then gathers with 32-bit indices.
         auto lane_triangle = [&](int k, int crosses, int geometry) {

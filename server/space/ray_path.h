@@ -162,7 +162,7 @@ public:
         // What crossing a geometry does: points go to k R p + t, directions and normals to R d,
         // lengths to k l (k R and R stored row by row). A boundary's map is the identity.
         static constexpr int kPointMap = 0, kTranslation = 9, kRotation = 12, kScale = 21, kMapFloats = 22;
-        std::vector<std::uint8_t> step_;         // per geometry: what the packet does on meeting it
+        std::vector<std::int32_t> step_;         // per geometry: what the packet does on meeting it
         std::vector<int> first_triangle_;        // per geometry, into corners_ and normals_
         std::vector<int> region_;                // per geometry: the region a boundary bounds, or a portal's exit lies in
         std::vector<unsigned> lands_on_;         // per geometry: whose triangle a crossing leaves it on (a portal's twin)

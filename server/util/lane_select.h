@@ -17,4 +17,22 @@ T pick(int mask, T a, T b) {
     return std::bit_cast<T>(Bits((std::bit_cast<Bits>(a) & m) | (std::bit_cast<Bits>(b) & ~m)));
 }
 
+// The lanes whose mask is all ones (the others zero), lane k as bit k, in a vector reduction
+// (GCC leaves a loop of shifts by k scalar).
+template <int kLanes>
+std::uint32_t lane_bits(const int* mask) {
+    static_assert(kLanes <= 32);
+    static constexpr auto kBits = [] {
+        struct Bits {
+            alignas(64) std::uint32_t bit[kLanes];
+        } bits{};
+        for (int k = 0; k < kLanes; ++k) bits.bit[k] = 1u << k;
+        return bits;
+    }();
+    std::uint32_t bits = 0;
+    #pragma omp simd reduction(| : bits)
+    for (int k = 0; k < kLanes; ++k) bits |= kBits.bit[k] & std::uint32_t(mask[k]);
+    return bits;
+}
+
 }  // namespace bolyai
