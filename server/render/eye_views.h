@@ -2,9 +2,11 @@
 //
 // A warped region moves a ray along (I + f a a^T) d. Rays from one eye that cross a face of the
 // region square to its axis a all cross it at the same t (a.d) (PrimaryVisibility::eye_beyond),
-// so that beyond it they go on in straight lines from one virtual eye, at the same t. There
-// PrimaryVisibility finds their next hits as it finds the primary rays', instead of Embree: a
-// tunnel's inside, seen through its mouth, and what lies beyond its far end.
+// so that beyond it they go on in straight lines from one virtual eye, at the same t. A portal
+// maps points by a similarity x -> k R x + c and directions by R, so rays from an eye E that
+// cross it go on as rays from k R E + c along R d, at k times their t. There PrimaryVisibility
+// finds their next hits as it finds the primary rays', instead of Embree: a tunnel's inside,
+// seen through its mouth, what lies beyond its far end, and what a portal shows.
 #pragma once
 
 #include <cstdint>
@@ -20,18 +22,23 @@
 namespace bolyai {
 
 // A scene's faces that paths can go on beyond from a virtual eye: per warped region, the
-// distinct planes of its boundary's triangles square to its axis.
-class SquareFaces {
+// distinct planes of its boundary's triangles square to its axis; per portal, the distinct
+// planes of its triangles (in scenes where no warped region bends light: there a portal's exit
+// may lie in one, and its paths are LightPath's).
+class ViewFaces {
 public:
-    SquareFaces(const Scene& scene, const RayScene& rays);
+    ViewFaces(const Scene& scene, const RayScene& rays);
 
 private:
     friend class EyeViews;
     struct Face {
-        unsigned geometry;  // the region's boundary
-        int region;
-        double offset;     // the plane a . x = offset
-        double inside;     // the sign of a . x - offset inside the region
+        unsigned geometry;  // the region's boundary, or the portal
+        int region;         // the region it bounds, or -1 (a portal)
+        glm::dvec3 normal;  // unit: the region's axis, or the portal triangles' normal
+        double offset;      // the plane normal . x = offset
+        double inside;      // a region's: the sign of normal . x - offset inside it
+        Similarity map;     // a portal's
+        std::vector<glm::dvec3> exit;  // a portal's: its triangles' corners in this plane, mapped
     };
     std::vector<Face> faces_;
     // Per triangle of each geometry (from first_triangle_[geometry]): the face (index into
@@ -46,7 +53,7 @@ class EyeViews {
 public:
     // The eye's view (index 0), and the views beyond every square face its rays can cross, and
     // beyond those; none when the eye's view cannot be served.
-    void prepare(const PrimaryVisibility& visibility, const SquareFaces& faces, const PrimaryVisibility::Eye& eye,
+    void prepare(const PrimaryVisibility& visibility, const ViewFaces& faces, const PrimaryVisibility::Eye& eye,
                  int eye_region);
     // The view, or null where the eye's view cannot be served (then none can).
     const PrimaryVisibility::View* view(int index) const {
@@ -54,9 +61,11 @@ public:
     }
     // Where the view's rays come from: its eye, real or virtual.
     glm::dvec3 eye(int index) const { return views_[index].eye; }
+    // The view's t per t of the view it lies beyond (a portal's scale; 1 beyond a region's face).
+    float scale(int index) const { return views_[index].scale; }
     // The view the lanes' paths go on in after crossing what hits shows them meeting, from view:
-    // when all of them crossed one square face. Else -1.
-    int beyond(const SquareFaces& faces, int view, const PacketHits& hits, std::uint32_t lanes) const;
+    // when all of them crossed one face. Else -1.
+    int beyond(const ViewFaces& faces, int view, const PacketHits& hits, std::uint32_t lanes) const;
 
 private:
     struct Beyond {
@@ -65,6 +74,7 @@ private:
     struct Seen {
         PrimaryVisibility::View view;
         glm::dvec3 eye;
+        float scale;
         int region, depth;
         std::vector<Beyond> next;
     };

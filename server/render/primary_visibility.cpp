@@ -65,7 +65,12 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view, const Start* start) 
         if (convex_winding_[i] * det < 0) outside[geometry_[i]] = 1;
         if (det == 0) continue;  // the eye in the triangle's plane: no ray meets it
         if (start) {
-            auto beyond = [&](int corner) { return glm::dot(start->normal, glm::dvec3(corners_[3 * i + corner])) > start->offset; };
+            // A triangle in the plane, up to rounding (a portal's twin at its exit, mapped there in
+            // float), can only be met where the rays start, which their paths skip.
+            const double slack = kStartPlaneTolerance * (1 + std::abs(start->offset));
+            auto beyond = [&](int corner) {
+                return glm::dot(start->normal, glm::dvec3(corners_[3 * i + corner])) > start->offset + slack;
+            };
             if (!beyond(0) && !beyond(1) && !beyond(2)) continue;
         }
         // Its image in packets: its corners' projections, a pixel more (for rounding and the
@@ -111,8 +116,18 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view, const Start* start) 
         triangle.nearest = 0.9 * glm::length(closest_point_on_triangle(glm::dvec3(0), {a, b, c}));
         seen.push_back(triangle);
     }
-    if (start)
+    if (start && start->area.empty()) {
         for (std::size_t g = 0; g < outside.size(); ++g) outside[g] = int(g) != start->inside_geometry;
+    } else if (start) {
+        std::fill(outside.begin(), outside.end(), 0);
+        for (std::size_t i = 0; i < geometry_.size(); ++i) {
+            if (convex_winding_[i] == 0 || outside[geometry_[i]]) continue;
+            const glm::dvec3 a(corners_[3 * i]), b(corners_[3 * i + 1]), c(corners_[3 * i + 2]);
+            const glm::dvec3 outwards = double(convex_winding_[i]) * glm::cross(b - a, c - a);
+            if (std::all_of(start->area.begin(), start->area.end(), [&](const glm::dvec3& p) { return glm::dot(outwards, p - a) > 0; }))
+                outside[geometry_[i]] = 1;
+        }
+    }
     std::erase_if(seen, [&](const Projected& triangle) {
         return outside[geometry_[triangle.triangle]] && convex_winding_[triangle.triangle] * triangle.det > 0;
     });
@@ -139,6 +154,10 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view, const Start* start) 
     for (std::size_t index = 0; index < seen.size(); ++index)
         for (int s = seen[index].first_strip; s <= seen[index].last_strip; ++s)
             view.strip_triangles_[filled[s]++] = std::int32_t(index);
+}
+
+bool PrimaryVisibility::shows(const View& view, unsigned geometry) const {
+    return std::any_of(view.seen_.begin(), view.seen_.end(), [&](const View::Seen& seen) { return geometry_[seen.triangle] == geometry; });
 }
 
 bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* valid, const float* dx, const float* dy,

@@ -25,6 +25,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -53,6 +54,9 @@ public:
     // Distances along one ray to one point of two triangles agree to about this (ten times the
     // roundings of t = det / sum).
     static constexpr float kSameDistance = 1e-5f;
+    // How far beyond a start plane a triangle must reach to be listed, relative to the plane's
+    // offset: a few float roundings of a mapped corner (8 units in the last place).
+    static constexpr double kStartPlaneTolerance = 1e-6;
 
     // Every triangle of every geometry of the rays' Embree scene (all of which rays of light see),
     // when there are at most kMaxTriangles of them; otherwise none, and serves() is false.
@@ -95,14 +99,19 @@ public:
         std::vector<std::int32_t> strip_start_, strip_triangles_;
     };
     // Rays that start where they cross a plane, normal . x = offset, into the side normal points
-    // to (beyond a warped region's face): only triangles reaching beyond it are listed, and of the
-    // convex solids they start outside all but inside_geometry (the region they enter, or -1).
+    // to (beyond a warped region's face, or a portal's exit): only triangles reaching beyond it
+    // are listed. Of the convex solids, they start outside those of which all of area (the
+    // corners of the polygon they start in) lies strictly outside; without an area, outside all
+    // but inside_geometry (the region they enter, or -1).
     struct Start {
         glm::dvec3 normal;
         double offset;
         int inside_geometry;
+        std::span<const glm::dvec3> area;
     };
     void prepare(const Eye& eye, View& view, const Start* start = nullptr) const;
+    // Whether any triangle of the geometry is listed in the view.
+    bool shows(const View& view, unsigned geometry) const;
     // Lines from eye along (I + from_factor a a^T) d that cross the plane a . x = offset go on
     // along (I + to_factor a a^T) d from the eye returned, at the same t (a warped region's law
     // across a face square to its axis a, unit): they all pass through one point again.

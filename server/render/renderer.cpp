@@ -83,7 +83,7 @@ Renderer::Renderer(const Scene& scene)
       sky_(scene.sky),
       path_tables_(scene, rays_),
       primary_visibility_(rays_),
-      square_faces_(scene, rays_) {
+      view_faces_(scene, rays_) {
     for (const auto& texture : scene.textures) textures_.add(texture.image);
     features_.textures = false;
     features_.specular = false;
@@ -538,7 +538,7 @@ bool Renderer::accumulate_strips(const Camera& camera, const RenderSettings& set
             const Warp<float> eye_warp(scene_.regions[frame.eye_region].warped);
             for (int axis = 0; axis < 3; ++axis) warp[axis] = eye_warp(warp[axis]);
         }
-        views.prepare(primary_visibility_, square_faces_, {frame.origin, frame.to_world, warp, width, height, frame.tan_half_fov},
+        views.prepare(primary_visibility_, view_faces_, {frame.origin, frame.to_world, warp, width, height, frame.tan_half_fov},
                       frame.eye_region);
         if (views.view(0)) frame.views = &views;
     }
@@ -755,12 +755,13 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
             if (!tracing) break;
             #pragma omp simd
             for (int i = 0; i < kLanes; ++i) active[i] = -int(tracing >> i & 1u);
-            view = on_paths || view < 0 ? -1 : frame.views->beyond(square_faces_, view, hits, tracing);
+            view = on_paths || view < 0 ? -1 : frame.views->beyond(view_faces_, view, hits, tracing);
             bool seen = false;
             if (view >= 0) {
                 alignas(64) float t_min[kLanes];
+                const float scale = frame.views->scale(view);
                 #pragma omp simd
-                for (int i = 0; i < kLanes; ++i) t_min[i] = active[i] ? view_t[i] + hits.t[i] : 0.0f;
+                for (int i = 0; i < kLanes; ++i) t_min[i] = active[i] ? scale * (view_t[i] + hits.t[i]) : 0.0f;
                 seen = primary_visibility_.intersect(*frame.views->view(view), bx, by, active, sx, sy, sz, hits, t_min);
                 if (seen) {
                     #pragma omp simd

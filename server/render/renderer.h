@@ -148,7 +148,7 @@ private:
     SkyMap sky_;
     LightPathPacket::Tables path_tables_;
     PrimaryVisibility primary_visibility_;
-    SquareFaces square_faces_;
+    ViewFaces view_faces_;
     TextureSet textures_;
     // What shading needs of a solid, one lookup away from its Embree geometry id rather than a
     // chain of them through the scene: a hit costs a few hundred instructions, and this saves tens.

@@ -2,9 +2,11 @@
 // same rays, and against gaps between triangles that share an edge.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <string>
 
 #include "render/camera.h"
 #include "render/eye_views.h"
@@ -198,7 +200,7 @@ TEST(PrimaryVisibility, BeyondASquareFaceMeetsWhatEmbreeMeetsFromTheCrossing) {
         const Scene& scene = loaded.value();
         const RayScene rays(scene);
         const PrimaryVisibility visibility(rays);
-        const SquareFaces faces(scene, rays);
+        const ViewFaces faces(scene, rays);
         const Warp<float> tunnel_warp(scene.regions[0].warped);
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
@@ -284,6 +286,103 @@ TEST(PrimaryVisibility, BeyondASquareFaceMeetsWhatEmbreeMeetsFromTheCrossing) {
         }
         EXPECT_GT(compared, 20000) << "rays met something beyond a face";
         EXPECT_LE(other_triangle, rays_beyond / 10000 + 1) << "of " << rays_beyond << " rays";
+    }
+}
+
+// Through a portal, rays from the eye E go on from k R E + c along R d, at k times their t:
+// every segment beyond a portal of scenes 2, 3 and the small door (through two of scene 3's
+// portals in a row), against Embree traced from a hair beyond each lane's exit point.
+TEST(PrimaryVisibility, BeyondAPortalMeetsWhatEmbreeMeetsFromTheExit) {
+    struct View {
+        const char* scene;
+        glm::vec3 eye;
+    };
+    for (const View& at : {View{"thesis/2-simple-portal.json", {0, 0, -100}}, View{"thesis/3-infinite-tunnel.json", {0, 0, -300}},
+                           View{"showcase/small-door-giant-room.json", {0, 0, 100}}}) {
+        SCOPED_TRACE(at.scene);
+        auto loaded = load_scene(std::filesystem::path(BOLYAI_SOURCE_DIR) / "scenes" / at.scene);
+        ASSERT_TRUE(loaded.ok()) << loaded.error();
+        const Scene& scene = loaded.value();
+        const RayScene rays(scene);
+        const PrimaryVisibility visibility(rays);
+        const ViewFaces faces(scene, rays);
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        std::mt19937 random(11);
+        int compared = 0, other_triangle = 0, rays_beyond = 0, second_crossings = 0;
+        const Frame frame = frame_at(scene, at.eye - glm::vec3(scene.anchor), 0, 0, 160, 120, 0.5f);
+        EyeViews views;
+        views.prepare(visibility, faces, frame.eye, -1);
+        ASSERT_NE(views.view(0), nullptr);
+        for (int by = 0; by < frame.eye.height; by += kSide) {
+            for (int bx = 0; bx < frame.eye.width; bx += kSide) {
+                PacketRaysOf r = packet_rays(frame, bx, by, random);
+                PacketHits hits;
+                if (!visibility.intersect(*views.view(0), bx, by, r.valid, r.dx, r.dy, r.dz, hits)) continue;
+                std::uint32_t lanes = 0;
+                for (int k = 0; k < kLanes; ++k) lanes |= (r.valid[k] ? 1u : 0u) << k;
+                int view = 0;
+                alignas(64) float view_t[kLanes] = {};
+                for (int crossing = 0; crossing < 2; ++crossing) {
+                    const int from_view = view;
+                    view = views.beyond(faces, view, hits, lanes);
+                    if (view < 0) break;
+                    second_crossings += crossing;
+                    const Similarity& crossed = scene.portals[rays.surface(hits.geometry[std::countr_zero(lanes)]).index].transform;
+                    // The next segment: from the view's eye along R d, beyond the exit at k t;
+                    // Embree's from a hair beyond the exit point, mapped in double.
+                    alignas(64) float t_min[kLanes] = {};
+                    PacketRaysOf next = r, from;
+                    constexpr float kBeyond = 1e-3f;
+                    for (int k = 0; k < kLanes; ++k) {
+                        next.valid[k] = -int(lanes >> k & 1u);
+                        const glm::dvec3 d(r.dx[k], r.dy[k], r.dz[k]), turned = crossed.rotation * d;
+                        const glm::dvec3 exit = crossed.apply_point(views.eye(from_view) + double(view_t[k] + hits.t[k]) * d);
+                        t_min[k] = next.valid[k] ? views.scale(view) * (view_t[k] + hits.t[k]) : 0.0f;
+                        next.dx[k] = float(turned.x), next.dy[k] = float(turned.y), next.dz[k] = float(turned.z);
+                        const glm::dvec3 start = exit + double(kBeyond) * turned;
+                        from.ox[k] = float(start.x), from.oy[k] = float(start.y), from.oz[k] = float(start.z);
+                    }
+                    EXPECT_NEAR(glm::distance(views.eye(view), crossed.apply_point(views.eye(from_view))), 0, 1e-6);
+                    std::copy_n(next.valid, kLanes, from.valid);
+                    std::copy_n(next.dx, kLanes, from.dx), std::copy_n(next.dy, kLanes, from.dy), std::copy_n(next.dz, kLanes, from.dz);
+                    PacketHits ours, embree;
+                    ASSERT_TRUE(visibility.intersect(*views.view(view), bx, by, next.valid, next.dx, next.dy, next.dz, ours, t_min));
+                    intersect_packet(from.valid, rays.handle(), context, {from.ox, from.oy, from.oz, from.dx, from.dy, from.dz},
+                                     kLightMask, embree);
+                    std::uint32_t going_on = 0;
+                    for (int k = 0; k < kLanes; ++k) {
+                        if (!next.valid[k]) continue;
+                        SCOPED_TRACE(testing::Message() << "packet (" << bx << ", " << by << ") lane " << k << " crossing " << crossing);
+                        ++rays_beyond;
+                        if (ours.geometry[k] != embree.geometry[k] ||
+                            (ours.geometry[k] != RTC_INVALID_GEOMETRY_ID && ours.primitive[k] != embree.primitive[k])) {
+                            ++other_triangle;
+                            EXPECT_TRUE(ours.geometry[k] != RTC_INVALID_GEOMETRY_ID && embree.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
+                                        (grazes_an_edge(rays, embree.geometry[k], embree.primitive[k], from, k, embree.t[k])))
+                                << "ours " << ours.geometry[k] << "/" << ours.primitive[k] << ", Embree " << embree.geometry[k] << "/"
+                                << embree.primitive[k];
+                            continue;
+                        }
+                        if (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID) continue;
+                        ++compared;
+                        EXPECT_NEAR(ours.t[k] - t_min[k], embree.t[k] + kBeyond, 1e-4f * ours.t[k]);
+                        EXPECT_NEAR(ours.u[k], embree.u[k], 1e-3f);
+                        EXPECT_NEAR(ours.v[k], embree.v[k], 1e-3f);
+                        going_on |= 1u << k;
+                    }
+                    for (int k = 0; k < kLanes; ++k) view_t[k] = t_min[k];
+                    hits = ours;
+                    for (int k = 0; k < kLanes; ++k) hits.t[k] -= t_min[k];
+                    lanes = going_on;
+                    r = next;
+                    for (int k = 0; k < kLanes; ++k) r.ox[k] = float(views.eye(view).x), r.oy[k] = float(views.eye(view).y), r.oz[k] = float(views.eye(view).z);
+                }
+            }
+        }
+        EXPECT_GT(compared, 150) << "rays met something beyond a portal";
+        EXPECT_LE(other_triangle, rays_beyond / 1000 + 1) << "of " << rays_beyond << " rays";
+        if (std::string(at.scene).find("3-infinite") != std::string::npos) EXPECT_GT(second_crossings, 0);
     }
 }
 
