@@ -188,6 +188,61 @@ TEST(PrimaryVisibility, MeetsWhatEmbreeMeetsInEveryThesisAndShowcaseScene) {
     }
 }
 
+// Segments beyond a face: how many rays went on, met what Embree met (and were compared), or met
+// another triangle.
+struct BeyondCount {
+    int rays = 0, compared = 0, other_triangle = 0;
+};
+
+// Lane k of our hits beyond a face (next: the rays from the view's eye, starting at t_min) against
+// Embree's (from: traced from kBeyond past the crossing): the same triangle at the same point, or
+// another one only where either ray grazes an edge. Whether both met the same solid, from which
+// the path goes on.
+bool meets_what_embree_meets(const RayScene& rays, const PacketHits& ours, const PacketHits& embree, const PacketRaysOf& next,
+                             const PacketRaysOf& from, const float* t_min, float beyond, int k, BeyondCount& count) {
+    ++count.rays;
+    const bool same = ours.geometry[k] == embree.geometry[k] &&
+                      (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID || ours.primitive[k] == embree.primitive[k]);
+    if (!same) {
+        ++count.other_triangle;
+        const bool grazing =
+            (ours.geometry[k] != RTC_INVALID_GEOMETRY_ID && grazes_an_edge(rays, ours.geometry[k], ours.primitive[k], next, k, ours.t[k])) ||
+            (embree.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
+             grazes_an_edge(rays, embree.geometry[k], embree.primitive[k], from, k, embree.t[k]));
+        EXPECT_TRUE(grazing) << "ours " << ours.geometry[k] << "/" << ours.primitive[k] << " at " << ours.t[k] - t_min[k]
+                             << ", Embree " << embree.geometry[k] << "/" << embree.primitive[k] << " at " << embree.t[k];
+        return false;
+    }
+    if (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID) return false;
+    ++count.compared;
+    EXPECT_NEAR(ours.t[k] - t_min[k], embree.t[k] + beyond, 1e-4f * ours.t[k]);
+    EXPECT_NEAR(ours.u[k], embree.u[k], 1e-3f);
+    EXPECT_NEAR(ours.v[k], embree.v[k], 1e-3f);
+    return true;
+}
+
+// The packet's segments beyond a face: ours from the view's eye along next's rays beyond t_min,
+// Embree's from from's origins along the same directions. The lanes whose segments met a solid
+// both agree on, where the path goes on; ours in hits.
+std::uint32_t segments_beyond(const RayScene& rays, const PrimaryVisibility& visibility, const PrimaryVisibility::View& view,
+                              int bx, int by, int crossing, const PacketRaysOf& next, PacketRaysOf from, const float* t_min,
+                              float beyond, RTCIntersectContext& context, PacketHits& ours, BeyondCount& count) {
+    std::copy_n(next.valid, kLanes, from.valid);
+    std::copy_n(next.dx, kLanes, from.dx), std::copy_n(next.dy, kLanes, from.dy), std::copy_n(next.dz, kLanes, from.dz);
+    PacketHits embree;
+    const bool served = visibility.intersect(view, bx, by, next.valid, next.dx, next.dy, next.dz, ours, t_min);
+    EXPECT_TRUE(served) << "packet (" << bx << ", " << by << ")";
+    if (!served) return 0;
+    intersect_packet(from.valid, rays.handle(), context, {from.ox, from.oy, from.oz, from.dx, from.dy, from.dz}, kLightMask, embree);
+    std::uint32_t going_on = 0;
+    for (int k = 0; k < kLanes; ++k) {
+        if (!next.valid[k]) continue;
+        SCOPED_TRACE(testing::Message() << "packet (" << bx << ", " << by << ") lane " << k << " crossing " << crossing);
+        if (meets_what_embree_meets(rays, ours, embree, next, from, t_min, beyond, k, count)) going_on |= 1u << k;
+    }
+    return going_on;
+}
+
 // Rays that cross a warped region's face square to its axis, entering the tunnel of scenes 4 and
 // 5 through its mouth and leaving it through its far end (or, from inside, leaving it): the
 // views beyond (render/eye_views.h) meet what Embree meets along the same segments, traced from
@@ -205,7 +260,7 @@ TEST(PrimaryVisibility, BeyondASquareFaceMeetsWhatEmbreeMeetsFromTheCrossing) {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         std::mt19937 random(7);
-        int compared = 0, other_triangle = 0, rays_beyond = 0;
+        BeyondCount count;
         for (const float z : {400.0f, 150.0f, -200.0f}) {
             for (const auto& [yaw, pitch] : {std::pair{0.0, 0.0}, {20.0, -10.0}}) {
                 const Frame frame = frame_at(scene, glm::vec3(650, 0, z) - glm::vec3(scene.anchor), yaw, pitch, 160, 120, 0.5f);
@@ -244,39 +299,9 @@ TEST(PrimaryVisibility, BeyondASquareFaceMeetsWhatEmbreeMeetsFromTheCrossing) {
                                 next.oz[k] = float(views.eye(view).z);
                                 from.ox[k] = point.x, from.oy[k] = point.y, from.oz[k] = point.z;
                             }
-                            std::copy_n(next.valid, kLanes, from.valid);
-                            std::copy_n(next.dx, kLanes, from.dx), std::copy_n(next.dy, kLanes, from.dy),
-                                std::copy_n(next.dz, kLanes, from.dz);
-                            PacketHits ours, embree;
-                            ASSERT_TRUE(visibility.intersect(*views.view(view), bx, by, next.valid, next.dx, next.dy, next.dz, ours,
-                                                             t_min));
-                            intersect_packet(from.valid, rays.handle(), context, {from.ox, from.oy, from.oz, from.dx, from.dy, from.dz},
-                                             kLightMask, embree);
-                            std::uint32_t going_on = 0;
-                            for (int k = 0; k < kLanes; ++k) {
-                                if (!next.valid[k]) continue;
-                                SCOPED_TRACE(testing::Message() << "packet (" << bx << ", " << by << ") lane " << k << " crossing " << crossing);
-                                ++rays_beyond;
-                                const bool same = ours.geometry[k] == embree.geometry[k] &&
-                                                  (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID || ours.primitive[k] == embree.primitive[k]);
-                                if (!same) {
-                                    ++other_triangle;
-                                    const bool grazing = (ours.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
-                                                          grazes_an_edge(rays, ours.geometry[k], ours.primitive[k], next, k, ours.t[k])) ||
-                                                         (embree.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
-                                                          grazes_an_edge(rays, embree.geometry[k], embree.primitive[k], from, k, embree.t[k]));
-                                    EXPECT_TRUE(grazing) << "ours " << ours.geometry[k] << "/" << ours.primitive[k] << " at "
-                                                         << ours.t[k] - t_min[k] << ", Embree " << embree.geometry[k] << "/"
-                                                         << embree.primitive[k] << " at " << embree.t[k];
-                                    continue;
-                                }
-                                if (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID) continue;
-                                ++compared;
-                                EXPECT_NEAR(ours.t[k] - t_min[k], embree.t[k] + kBeyond, 1e-4f * ours.t[k]);
-                                EXPECT_NEAR(ours.u[k], embree.u[k], 1e-3f);
-                                EXPECT_NEAR(ours.v[k], embree.v[k], 1e-3f);
-                                going_on |= 1u << k;
-                            }
+                            PacketHits ours;
+                            const std::uint32_t going_on = segments_beyond(rays, visibility, *views.view(view), bx, by, crossing,
+                                                                           next, from, t_min, kBeyond, context, ours, count);
                             hits = ours;
                             lanes = going_on;
                         }
@@ -284,8 +309,8 @@ TEST(PrimaryVisibility, BeyondASquareFaceMeetsWhatEmbreeMeetsFromTheCrossing) {
                 }
             }
         }
-        EXPECT_GT(compared, 20000) << "rays met something beyond a face";
-        EXPECT_LE(other_triangle, rays_beyond / 10000 + 1) << "of " << rays_beyond << " rays";
+        EXPECT_GT(count.compared, 20000) << "rays met something beyond a face";
+        EXPECT_LE(count.other_triangle, count.rays / 10000 + 1) << "of " << count.rays << " rays";
     }
 }
 
@@ -309,7 +334,8 @@ TEST(PrimaryVisibility, BeyondAPortalMeetsWhatEmbreeMeetsFromTheExit) {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         std::mt19937 random(11);
-        int compared = 0, other_triangle = 0, rays_beyond = 0, second_crossings = 0;
+        BeyondCount count;
+        int second_crossings = 0;
         const Frame frame = frame_at(scene, at.eye - glm::vec3(scene.anchor), 0, 0, 160, 120, 0.5f);
         EyeViews views;
         views.prepare(visibility, faces, frame.eye, -1);
@@ -344,33 +370,9 @@ TEST(PrimaryVisibility, BeyondAPortalMeetsWhatEmbreeMeetsFromTheExit) {
                         from.ox[k] = float(start.x), from.oy[k] = float(start.y), from.oz[k] = float(start.z);
                     }
                     EXPECT_NEAR(glm::distance(views.eye(view), crossed.apply_point(views.eye(from_view))), 0, 1e-6);
-                    std::copy_n(next.valid, kLanes, from.valid);
-                    std::copy_n(next.dx, kLanes, from.dx), std::copy_n(next.dy, kLanes, from.dy), std::copy_n(next.dz, kLanes, from.dz);
-                    PacketHits ours, embree;
-                    ASSERT_TRUE(visibility.intersect(*views.view(view), bx, by, next.valid, next.dx, next.dy, next.dz, ours, t_min));
-                    intersect_packet(from.valid, rays.handle(), context, {from.ox, from.oy, from.oz, from.dx, from.dy, from.dz},
-                                     kLightMask, embree);
-                    std::uint32_t going_on = 0;
-                    for (int k = 0; k < kLanes; ++k) {
-                        if (!next.valid[k]) continue;
-                        SCOPED_TRACE(testing::Message() << "packet (" << bx << ", " << by << ") lane " << k << " crossing " << crossing);
-                        ++rays_beyond;
-                        if (ours.geometry[k] != embree.geometry[k] ||
-                            (ours.geometry[k] != RTC_INVALID_GEOMETRY_ID && ours.primitive[k] != embree.primitive[k])) {
-                            ++other_triangle;
-                            EXPECT_TRUE(ours.geometry[k] != RTC_INVALID_GEOMETRY_ID && embree.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
-                                        (grazes_an_edge(rays, embree.geometry[k], embree.primitive[k], from, k, embree.t[k])))
-                                << "ours " << ours.geometry[k] << "/" << ours.primitive[k] << ", Embree " << embree.geometry[k] << "/"
-                                << embree.primitive[k];
-                            continue;
-                        }
-                        if (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID) continue;
-                        ++compared;
-                        EXPECT_NEAR(ours.t[k] - t_min[k], embree.t[k] + kBeyond, 1e-4f * ours.t[k]);
-                        EXPECT_NEAR(ours.u[k], embree.u[k], 1e-3f);
-                        EXPECT_NEAR(ours.v[k], embree.v[k], 1e-3f);
-                        going_on |= 1u << k;
-                    }
+                    PacketHits ours;
+                    const std::uint32_t going_on =
+                        segments_beyond(rays, visibility, *views.view(view), bx, by, crossing, next, from, t_min, kBeyond, context, ours, count);
                     for (int k = 0; k < kLanes; ++k) view_t[k] = t_min[k];
                     hits = ours;
                     for (int k = 0; k < kLanes; ++k) hits.t[k] -= t_min[k];
@@ -380,9 +382,11 @@ TEST(PrimaryVisibility, BeyondAPortalMeetsWhatEmbreeMeetsFromTheExit) {
                 }
             }
         }
-        EXPECT_GT(compared, 150) << "rays met something beyond a portal";
-        EXPECT_LE(other_triangle, rays_beyond / 1000 + 1) << "of " << rays_beyond << " rays";
-        if (std::string(at.scene).find("3-infinite") != std::string::npos) EXPECT_GT(second_crossings, 0);
+        EXPECT_GT(count.compared, 150) << "rays met something beyond a portal";
+        EXPECT_LE(count.other_triangle, count.rays / 1000 + 1) << "of " << count.rays << " rays";
+        if (std::string(at.scene).find("3-infinite") != std::string::npos) {
+            EXPECT_GT(second_crossings, 0) << "packets through both ends of the tunnel";
+        }
     }
 }
 
