@@ -1,6 +1,7 @@
 #include "render/eye_views.h"
 
 #include <bit>
+#include <cmath>
 
 #include "scene/mesh.h"
 #include "space/laws.h"
@@ -23,12 +24,16 @@ ViewFaces::ViewFaces(const Scene& scene, const RayScene& rays) {
         factor_[r] = warp.factor, axis_[r] = glm::normalize(warp.axis);
         bent = true;
     }
-    // The face of geometry g in the plane normal . x = offset, added if new.
+    // The face of geometry g in the plane normal . x = offset, added if new. A portal's triangles
+    // in one plane may give normals and offsets a few roundings apart (less than the start
+    // plane's tolerance, PrimaryVisibility::kStartPlaneTolerance).
     auto face_in = [&](unsigned g, const glm::dvec3& normal, double offset) {
+        auto same = [&](const Face& face) {
+            return face.geometry == g && glm::dot(face.normal, normal) >= 1 - 1e-12 &&
+                   std::abs(face.offset - offset) <= 1e-9 * (1 + std::abs(offset));
+        };
         int face = 0;
-        while (face < int(faces_.size()) &&
-               !(faces_[face].geometry == g && faces_[face].normal == normal && faces_[face].offset == offset))
-            ++face;
+        while (face < int(faces_.size()) && !same(faces_[face])) ++face;
         if (face == int(faces_.size())) faces_.push_back({g, -1, normal, offset, 0, {}, {}});
         return face;
     };
