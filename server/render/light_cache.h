@@ -58,9 +58,9 @@ public:
     // seen from behind), the grid read once and the cells found in a vector loop.
     void locate_on_triangle(unsigned geometry, unsigned primitive, const float* u, const float* v, const int* back,
                             Cell* cells) const;
-    // Whether all corners of the triangle's grid agree, on each side: then sides[0] (front) and
-    // sides[1] (back) are what every cell says, nothing uncertain, and no cell need be read (a
-    // wall that sees its lights unshadowed, the far side of a box that sees none).
+    // Whether every cell the triangle's points can fall in says the same, on each side: then
+    // sides[0] (front) and sides[1] (back) are what they say, nothing uncertain, and no cell need
+    // be read (a wall that sees its lights unshadowed, the far side of a box that sees none).
     bool uniform(unsigned geometry, unsigned primitive, Visibility sides[2]) const {
         if (geometry >= grids_.size() || grids_[geometry].empty()) return false;
         const Grid& grid = grids_[geometry][primitive];
@@ -88,8 +88,9 @@ private:
     struct Grid {
         std::size_t first;  // its corners in corners_, (cells_u + 1) per row, cells_v + 1 rows
         unsigned cells_u, cells_v;
-        // Per side: whether all its corners hold one value, and that value twice, a cell of no
-        // columns whose four corners read as it (hot in the core's cache, where corners_ is not).
+        // Per side: whether every cell the triangle's points can fall in has all its corners
+        // equal (triangle_cells_agree), and that value twice, a cell of no columns whose four
+        // corners read as it (hot in the core's cache, where corners_ is not).
         bool uniform[2] = {false, false};
         std::uint8_t same[2][2] = {};
         // Whether every cell the triangle's points fall in has all its corners (this side's,
