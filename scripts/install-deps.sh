@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  cmake ninja-build g++ pkg-config cargo nodejs npm
+  cmake ninja-build g++ pkg-config patch cargo nodejs npm
   libembree-dev libglm-dev nlohmann-json3-dev libturbojpeg0-dev
   libtinyobjloader-dev libstb-dev libcli11-dev libgtest-dev
 )
