@@ -1,7 +1,7 @@
 # Three Bolyai instances behind nginx, which sends each room to one of them by consistent hash of
 # the room name (deploy/nginx.conf.template): `docker compose up --build`, then open
 # http://localhost:8080/?room=NAME. Everything is configured by BOLYAI_* variables (README,
-# "Running at scale"). The same topology without Docker is tests/unit/scale_out_test.cpp.
+# "Running at scale"). The same topology without Docker is tests/integration/scale_out_test.cpp.
 x-instance: &instance
   build:
     context: .
@@ -16,6 +16,8 @@ x-instance-environment: &instance-environment
   # Pages from the address viewers type are allowed without this (same host as the request);
   # list other origins here, e.g. https://bolyai.example.org.
   # BOLYAI_ALLOWED_ORIGINS: https://bolyai.example.org
+  # Requests are served for localhost and IP addresses; the name viewers type, if another, goes here.
+  # BOLYAI_ALLOWED_HOSTS: bolyai.example.org
   BOLYAI_MAX_CONNECTIONS_PER_ADDRESS: "8"
   BOLYAI_JPEG_QUALITY: "80"
 

@@ -17,8 +17,7 @@
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
-#include "net/admission.h"
-#include "net/server.h"
+#include "app/serve.h"
 #include "sim/simulation.h"
 
 namespace bolyai {
@@ -305,64 +304,6 @@ void add_simulate(CLI::App& app) {
     });
 }
 
-void add_serve(CLI::App& app) {
-    auto config = std::make_shared<ServerConfig>();
-    auto* cmd = app.add_subcommand("serve", "Serve the browser client and stream the scenes over WebSocket");
-    cmd->add_option("--host", config->host, "Address to listen on")->capture_default_str();
-    cmd->add_option("--port", config->port, "Port for HTTP and WebSocket")->check(CLI::Range(1, 65535))->capture_default_str();
-    cmd->add_option("--scenes", config->scenes, "Folder of scene files (searched recursively)")->capture_default_str();
-    cmd->add_option("--web", config->web, "The built client (web/dist)")->capture_default_str();
-    cmd->add_option("--default-scene", config->default_scene, "Scene id new rooms start with")->capture_default_str();
-    cmd->add_option("--max-width", config->max_width, "Largest stream width")->check(CLI::Range(16, 8192))->capture_default_str();
-    cmd->add_option("--max-height", config->max_height, "Largest stream height")->check(CLI::Range(16, 8192))->capture_default_str();
-    cmd->add_option("--jpeg-quality", config->jpeg_quality, "1..100")->check(CLI::Range(1, 100))->capture_default_str();
-    cmd->add_option("--tick", config->tick_hz, "Simulation ticks per second")->check(CLI::Range(10, 1000))->capture_default_str();
-    cmd->add_option("--final-jpeg-quality", config->final_jpeg_quality,
-                    "1..100, for a still view's last refinement (sent with full-resolution chroma)")
-        ->check(CLI::Range(1, 100))
-        ->capture_default_str();
-    cmd->add_option("--refine-samples", config->refine_samples, "Samples per pixel a still view is refined to")
-        ->check(CLI::Range(1, 1024))
-        ->capture_default_str();
-    cmd->add_option("--max-viewers-per-room", config->max_viewers_per_room)->check(CLI::Range(1, 1000))->capture_default_str();
-    cmd->add_option("--max-rooms", config->max_rooms)->check(CLI::Range(1, 10000))->capture_default_str();
-    cmd->add_option("--max-viewers", config->max_viewers)->check(CLI::Range(1, 100000))->capture_default_str();
-    cmd->add_option("--max-connections-per-address", config->max_connections_per_address,
-                    "Open WebSockets one client address may hold")
-        ->check(CLI::Range(1, 100000))
-        ->capture_default_str();
-    cmd->add_option("--instance-id", config->instance_id, "Name in welcome and X-Bolyai-Instance (default: hostname:port)")
-        ->check(CLI::Validator(
-            [](std::string& id) -> std::string {
-                bool ok = !id.empty() && id.size() <= 64 && std::all_of(id.begin(), id.end(), [](unsigned char c) {
-                    return std::isalnum(c) || c == '.' || c == '_' || c == '-' || c == ':';
-                });
-                return ok ? "" : "expected 1-64 characters of A-Z a-z 0-9 . _ - :, got '" + id + "'";
-            },
-            "ID"));
-    cmd->add_option("--allowed-origins", config->allowed_origins,
-                    "Origins (https://host[:port], comma-separated, or *) that may open streams; "
-                    "default: the request's own host and localhost")
-        ->delimiter(',');
-    cmd->add_option("--trusted-proxies", config->trusted_proxies,
-                    "Proxy addresses (comma-separated) whose X-Real-IP / X-Forwarded-For name the client")
-        ->delimiter(',')
-        ->check(CLI::Validator(
-            [](std::string& address) -> std::string {
-                return canonical_address(address).empty() ? "expected an IPv4 or IPv6 address, got '" + address + "'" : "";
-            },
-            "ADDRESS"));
-    // Every option can come from the environment, BOLYAI_ and its name (--max-width: BOLYAI_MAX_WIDTH);
-    // a flag on the command line wins over the variable.
-    for (CLI::Option* option : cmd->get_options()) {
-        if (option->get_lnames().empty() || option->get_lnames().front() == "help") continue;
-        std::string name = "BOLYAI_" + option->get_lnames().front();
-        for (char& c : name) c = c == '-' ? '_' : char(std::toupper(static_cast<unsigned char>(c)));
-        option->envname(name);
-    }
-    cmd->callback([config] { g_exit_code = run_server(*config); });
-}
-
 void add_load(CLI::App& app) {
     auto options = std::make_shared<LoadOptions>();
     auto size = std::make_shared<std::string>("800x600");
@@ -443,7 +384,7 @@ void add_commands(CLI::App& app) {
     add_compare(app);
     add_import_thesis(app);
     add_simulate(app);
-    add_serve(app);
+    add_serve(app, g_exit_code);
     add_load(app);
     add_bench(app);
     add_bench_accuracy(app);

@@ -16,7 +16,7 @@
 #include "bench/svg_plot.h"
 #include "encode/jpeg.h"
 #include "image/compare.h"
-#include "net/frame_worker.h"
+#include "stream/frame_policy.h"
 #include "render/reference.h"
 #include "render/renderer.h"
 #include "scene/load.h"
@@ -100,7 +100,7 @@ Shown run_setting(const Setting& setting, const Renderer& renderer, const View& 
                   JpegEncoder& encoder) {
     RenderSettings render = setting.render;
     render.width = options.width, render.height = options.height, render.shading = view.shading;
-    const FrameEncoding sent{setting.jpeg_quality, options.final_jpeg_quality, options.refine_samples};
+    const FramePolicy sent{setting.jpeg_quality, options.final_jpeg_quality, options.refine_samples};
     // A frame rendered at once (at any samples per pixel) stands for a moving view's frame: the
     // first step of a refinement.
     constexpr int kMovingFrame = 1;
@@ -127,7 +127,7 @@ Shown run_setting(const Setting& setting, const Renderer& renderer, const View& 
             for (int total = 1; total <= setting.samples; ++total) {
                 renderer.accumulate(view.camera, render, {}, total - 1, 1, sums);
                 shown.rendered = resolve(sums, total, render);
-                // As net/server.cpp does: every step is resolved, powers of two and the last are sent.
+                // As the server streams (stream/frame_policy.h): every step is resolved, powers of two and the last are sent.
                 if (sent.is_sent(total)) {
                     jpeg.clear();
                     encode_frame(encoder, shown.rendered, total, sent, jpeg);

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "net/server.h"
+#include "stream/frame_policy.h"
 
 namespace bolyai {
 
@@ -27,9 +27,9 @@ struct AccuracyOptions {
     int width = 400, height = 300;                              // of references and sweep alike
     int reference_samples = 128;
     int repetitions = 5;                                        // timed runs of every setting, round-robin
-    int jpeg_quality = ServerConfig{}.jpeg_quality;             // the server's defaults
-    int final_jpeg_quality = ServerConfig{}.final_jpeg_quality;  // of the converged frame, 4:4:4
-    int refine_samples = ServerConfig{}.refine_samples;
+    int jpeg_quality = FramePolicy{}.jpeg_quality;              // the server's defaults
+    int final_jpeg_quality = FramePolicy{}.final_jpeg_quality;  // of the converged frame, 4:4:4
+    int refine_samples = FramePolicy{}.refine_samples;
     std::string only;                                           // one scene (file stem), or empty: all
     bool fresh = false;                                         // render references again even if cached
 };

@@ -18,7 +18,7 @@
 #include "image/image.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
-#include "net/scene_catalog.h"
+#include "stream/scene_catalog.h"
 #include "util/thread_pool.h"
 
 namespace bolyai {

@@ -55,19 +55,37 @@ public:
             std::this_thread::sleep_for(std::chrono::milliseconds(25));
     }
     ~ServerProcess() {
-        if (pid_ <= 0) return;
-        kill(pid_, SIGTERM);
-        int status = 0;
-        for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
+        if (stop(2) < 0 && pid_ > 0) {
+            kill(pid_, SIGKILL);
+            waitpid(pid_, nullptr, 0);
+        }
     }
     ServerProcess(const ServerProcess&) = delete;
     ServerProcess& operator=(const ServerProcess&) = delete;
 
     int port() const { return port_; }
-    bool alive() const { return kill(pid_, 0) == 0; }
+    // False once the process has ended, however it ended (it is reaped here, not left a zombie).
+    bool alive() {
+        if (pid_ <= 0) return false;
+        if (waitpid(pid_, &status_, WNOHANG) == 0) return true;
+        pid_ = -1;
+        return false;
+    }
+    // The wait status of the ended process (waitpid(2)); meaningful once alive() is false.
+    int status() const { return status_; }
+    // SIGTERM, then waits up to `within` seconds: how long it took to exit, or -1 if it still runs.
+    double stop(double within) {
+        if (!alive()) return 0;
+        auto start = std::chrono::steady_clock::now();
+        kill(pid_, SIGTERM);
+        double waited = 0;
+        while (waited < within) {
+            if (!alive()) return waited;
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        }
+        return -1;
+    }
     // CPU seconds the server has used so far (user + system).
     double cpu_seconds() const {
         std::ifstream stat("/proc/" + std::to_string(pid_) + "/stat");
@@ -89,6 +107,7 @@ public:
 private:
     int port_;
     pid_t pid_ = -1;
+    int status_ = 0;
 };
 
 }  // namespace bolyai

@@ -1,10 +1,8 @@
 // A small blocking WebSocket client (RFC 6455) for the server tests and benchmarks: real sockets, real framing,
-// masked client frames, nothing the server could tell from a browser.
+// masked client frames, nothing the server could tell from a browser (unless a test asks for a
+// frame that breaks the rules).
 #pragma once
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -15,6 +13,8 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include "bench/loopback_socket.h"
 
 namespace bolyai {
 
@@ -28,34 +28,16 @@ struct WsMessage {
 
 class WsClient {
 public:
-    // extra_headers: whole lines ("Origin: http://x\r\n"), for the upgrade request; source: the
-    // loopback address to connect from (any of 127.0.0.0/8), so tests can be several clients.
+    // extra_headers: whole lines ("Origin: http://x\r\n"), for the upgrade request (a Host line
+    // there replaces the default one); source and receive_buffer as connect_loopback's.
     explicit WsClient(int port, const std::string& path = "/ws", const std::string& extra_headers = "",
-                      const char* source = nullptr) {
-        fd_ = socket(AF_INET, SOCK_STREAM, 0);
-        // As browsers do for WebSockets: without it, an input sent shortly after an ack waits for
-        // the server's delayed TCP acknowledgement (Nagle), 40-200 ms on Linux.
-        int no_delay = 1;
-        setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &no_delay, sizeof no_delay);
-        if (source) {
-            sockaddr_in local{};
-            local.sin_family = AF_INET;
-            if (inet_pton(AF_INET, source, &local.sin_addr) != 1 ||
-                bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) != 0) {
-                close_socket();
-                return;
-            }
-        }
-        sockaddr_in address{};
-        address.sin_family = AF_INET;
-        address.sin_port = htons(std::uint16_t(port));
-        address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-        if (connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-            close_socket();
-            return;
-        }
-        std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
-                              "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                      const char* source = nullptr, int receive_buffer = 0) {
+        fd_ = connect_loopback(port, source, receive_buffer);
+        if (fd_ < 0) return;
+        bool own_host = extra_headers.rfind("Host:", 0) == 0 || extra_headers.find("\nHost:") != std::string::npos;
+        std::string host = own_host ? "" : "Host: 127.0.0.1:" + std::to_string(port) + "\r\n";
+        std::string request = "GET " + path + " HTTP/1.1\r\n" + host +
+                              "Upgrade: websocket\r\nConnection: Upgrade\r\n"
                               "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n" +
                               extra_headers + "\r\n";
         write_all(request);
@@ -79,6 +61,35 @@ public:
 
     void send_text(const std::string& text) { send_frame(1, text); }
     void send_binary(const std::string& data) { send_frame(2, data); }
+    void send_ping(const std::string& payload = "") { send_frame(9, payload); }
+    // A close frame with any code at all (0: no code), valid or not.
+    void send_close(int code, const std::string& reason = "") {
+        std::string payload;
+        if (code) payload = {char(code >> 8), char(code & 0xff)};
+        send_frame(8, payload + reason);
+    }
+    // One frame as given; masked: as the protocol requires of clients (false breaks that rule).
+    void send_frame(int opcode, const std::string& payload, bool masked = true) {
+        std::string frame;
+        frame += char(0x80 | opcode);
+        const char mask_bit = masked ? char(0x80) : 0;
+        if (payload.size() < 126) {
+            frame += char(mask_bit | payload.size());
+        } else if (payload.size() < 65536) {
+            frame += char(mask_bit | 126);
+            frame += char(payload.size() >> 8);
+            frame += char(payload.size() & 0xff);
+        } else {
+            frame += char(mask_bit | 127);
+            for (int i = 7; i >= 0; --i) frame += char((std::uint64_t(payload.size()) >> (8 * i)) & 0xff);
+        }
+        if (!masked) return write_all(frame + payload);
+        unsigned char mask[4];
+        for (auto& m : mask) m = std::uint8_t(random_());
+        frame.append(reinterpret_cast<char*>(mask), 4);
+        for (std::size_t i = 0; i < payload.size(); ++i) frame += char(payload[i] ^ mask[i % 4]);
+        write_all(frame);
+    }
 
     // The next message, or nothing after timeout_ms (or when the connection ended).
     std::optional<WsMessage> receive(int timeout_ms = 5000) {
@@ -150,26 +161,6 @@ private:
             got += std::size_t(n);
         }
         return true;
-    }
-
-    void send_frame(int opcode, const std::string& payload) {
-        std::string frame;
-        frame += char(0x80 | opcode);
-        if (payload.size() < 126) {
-            frame += char(0x80 | payload.size());
-        } else if (payload.size() < 65536) {
-            frame += char(0x80 | 126);
-            frame += char(payload.size() >> 8);
-            frame += char(payload.size() & 0xff);
-        } else {
-            frame += char(0x80 | 127);
-            for (int i = 7; i >= 0; --i) frame += char((std::uint64_t(payload.size()) >> (8 * i)) & 0xff);
-        }
-        unsigned char mask[4];
-        for (auto& m : mask) m = std::uint8_t(random_());
-        frame.append(reinterpret_cast<char*>(mask), 4);
-        for (std::size_t i = 0; i < payload.size(); ++i) frame += char(payload[i] ^ mask[i % 4]);
-        write_all(frame);
     }
 
     int fd_ = -1;

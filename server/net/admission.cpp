@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <optional>
 
 namespace bolyai {
 namespace {
@@ -27,7 +28,43 @@ std::string_view host_of(std::string_view authority) {
     return authority.substr(0, authority.find(':'));
 }
 
+bool is_address(std::string_view name) {
+    if (name.size() > 2 && name.front() == '[' && name.back() == ']') name = name.substr(1, name.size() - 2);
+    std::string copy(name);
+    unsigned char binary[16];
+    return inet_pton(AF_INET, copy.c_str(), binary) == 1 || inet_pton(AF_INET6, copy.c_str(), binary) == 1;
+}
+
+bool ends_with(std::string_view text, std::string_view end) {
+    return text.size() >= end.size() && text.substr(text.size() - end.size()) == end;
+}
+
+// The name in a Host header ("name", "name:port", "[v6]:port"); nothing if anything else follows it.
+std::optional<std::string> host_name(std::string_view host) {
+    std::string authority = lower(trim(host));
+    std::string name(host_of(authority));
+    std::string_view rest = std::string_view(authority).substr(name.size());
+    if (!rest.empty() && (rest.size() < 2 || rest.size() > 6 || rest[0] != ':' ||
+                          !std::all_of(rest.begin() + 1, rest.end(), [](unsigned char c) { return std::isdigit(c); })))
+        return std::nullopt;
+    if (!name.empty() && name.back() == '.') name.pop_back();  // "localhost." is localhost
+    return name;
+}
+
 }  // namespace
+
+bool host_allowed(std::string_view host, const std::vector<std::string>& allowed, std::string_view own_name) {
+    std::optional<std::string> parsed = host_name(host);
+    if (!parsed) return false;
+    const std::string& name = *parsed;
+    if (name.empty() || is_address(name) || name == "localhost" || ends_with(name, ".localhost")) return true;
+    if (name == lower(own_name)) return true;
+    return std::any_of(allowed.begin(), allowed.end(), [&](const std::string& entry) {
+        std::string wanted = lower(entry);
+        if (wanted == "*" || wanted == name) return true;
+        return wanted.size() > 1 && wanted.front() == '.' && (ends_with(name, wanted) || name == wanted.substr(1));
+    });
+}
 
 bool origin_allowed(std::string_view origin, std::string_view host, const std::vector<std::string>& allowed) {
     if (origin.empty()) return true;

@@ -1,5 +1,6 @@
-// Who may open a WebSocket: the Origin allow-list, the client's address (seen through a trusted
-// proxy), and how many connections one address holds. No sockets here.
+// Who may be served: the names the server answers to (Host), who may open a WebSocket (the Origin
+// allow-list), the client's address (seen through a trusted proxy), and how many connections one
+// address holds. No sockets here.
 #pragma once
 
 #include <map>
@@ -16,6 +17,13 @@ namespace bolyai {
 // 127.0.0.1 or [::1] on any port. Otherwise Origin must equal an entry ("https://host[:port]",
 // compared without case), or an entry is "*".
 bool origin_allowed(std::string_view origin, std::string_view host, const std::vector<std::string>& allowed);
+
+// Whether a request's Host header names this server. Against DNS rebinding: a page of evil.example
+// whose name was made to resolve to this machine would otherwise be served, and be its own origin.
+// Allowed: no Host (HTTP/1.0; not a browser), an IP address, localhost and names under
+// .localhost, the machine's own name, and the allow-list's entries: a name (compared without
+// case), ".name" for it and every name under it, or "*" for any.
+bool host_allowed(std::string_view host, const std::vector<std::string>& allowed, std::string_view own_name);
 
 // The text form (inet_ntop) of a binary IPv4 or IPv6 address as the socket layer reports it;
 // IPv4-mapped IPv6 addresses become plain IPv4. Empty for anything else.

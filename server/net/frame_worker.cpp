@@ -1,14 +1,8 @@
 #include "net/frame_worker.h"
 
-#include <chrono>
-
 namespace bolyai {
 
-bool encode_frame(JpegEncoder& encoder, const Image8& image, int samples, const FrameEncoding& encoding,
-                  std::vector<std::uint8_t>& out) {
-    const bool final = encoding.is_final(samples);
-    return encoder.encode(image, final ? encoding.final_jpeg_quality : encoding.jpeg_quality, out, final);
-}
+using Clock = std::chrono::steady_clock;
 
 FrameWorker::FrameWorker(std::function<void(FrameResult)> deliver)
     : deliver_(std::move(deliver)), spare_images_(2), render_thread_([this] { render_frames(); }),
@@ -29,9 +23,15 @@ FrameWorker::~FrameWorker() {
 void FrameWorker::submit(FrameJob job) {
     {
         std::lock_guard lock(mutex_);
-        jobs_.push_back(std::move(job));
+        int viewer = job.viewer;
+        jobs_.push(viewer, std::move(job));
     }
     job_due_.notify_one();
+}
+
+void FrameWorker::forget(int viewer) {
+    std::lock_guard lock(mutex_);
+    jobs_.forget(viewer);
 }
 
 void FrameWorker::recycle(std::vector<std::uint8_t> message) {
@@ -50,7 +50,6 @@ std::vector<std::uint8_t> FrameWorker::spare_message() {
 }
 
 void FrameWorker::render_frames() {
-    using clock = std::chrono::steady_clock;
     for (;;) {
         Rendered frame;
         {
@@ -58,29 +57,35 @@ void FrameWorker::render_frames() {
             job_due_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
             image_free_.wait(lock, [&] { return stopping_ || !spare_images_.empty(); });
             if (stopping_) return;
-            frame.job = std::move(jobs_.front());
-            jobs_.pop_front();
+            if (jobs_.empty()) continue;  // forgotten while waiting for an image
+            frame.job = jobs_.pop().second;
             frame.image = std::move(spare_images_.back());
             spare_images_.pop_back();
         }
-        FrameJob& job = frame.job;
-        auto start = clock::now();
-        // A refinement step that is not sent only accumulates: its image would never be looked at.
-        const Renderer& renderer = job.scene->renderer;
-        frame.finished = job.encode ? renderer.render_into(job.camera, job.settings, job.avatars, job.first_sample,
-                                                           job.samples, *job.sums, frame.image, job.abandon.get())
-                                    : renderer.accumulate(job.camera, job.settings, job.avatars, job.first_sample,
-                                                          job.samples, *job.sums, job.abandon.get());
-        frame.render_time = std::chrono::duration_cast<std::chrono::microseconds>(clock::now() - start);
-        // Let go of the viewer's buffer before the viewer hears of this frame: unshared, the
-        // server reuses it for the next image rather than touching new pages (server.cpp).
-        job.sums.reset();
+        render(frame);
         {
             std::lock_guard lock(mutex_);
+            jobs_.charge(frame.job.viewer, std::chrono::duration<double>(frame.render_time).count());
             rendered_.push_back(std::move(frame));
         }
         frame_rendered_.notify_one();
     }
+}
+
+void FrameWorker::render(Rendered& frame) {
+    FrameJob& job = frame.job;
+    auto start = Clock::now();
+    const Renderer& renderer = job.scene->renderer;
+    const FrameStep& step = job.step;
+    // A refinement step that is not sent only accumulates: its image would never be looked at.
+    frame.finished = step.encode ? renderer.render_into(job.camera, job.settings, job.avatars, step.first_sample,
+                                                        step.samples, *job.sums, frame.image, job.abandon.get())
+                                 : renderer.accumulate(job.camera, job.settings, job.avatars, step.first_sample,
+                                                       step.samples, *job.sums, job.abandon.get());
+    frame.render_time = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start);
+    // Let go of the viewer's buffer before the viewer hears of this frame: unshared, the
+    // scheduler reuses it for the next image rather than touching new pages.
+    job.sums.reset();
 }
 
 void FrameWorker::encode_frames() {
@@ -104,7 +109,6 @@ void FrameWorker::encode_frames() {
 }
 
 FrameResult FrameWorker::encode(Rendered& frame) {
-    using clock = std::chrono::steady_clock;
     FrameJob& job = frame.job;
     FrameResult result;
     result.viewer = job.viewer;
@@ -112,26 +116,26 @@ FrameResult FrameWorker::encode(Rendered& frame) {
         result.abandoned = true;
         return result;
     }
-    int total = job.first_sample + job.samples;
+    int total = job.step.first_sample + job.step.samples;
     result.version = job.version;
     result.samples = total;
+    if (!job.step.encode) return result;
     protocol::FrameHeader& header = job.header;
     header.width = std::uint16_t(job.settings.width);
     header.height = std::uint16_t(job.settings.height);
     header.samples = std::uint32_t(total);
-    header.flags = std::uint16_t((job.first_sample > 0 ? protocol::kFlagRefined : 0) |
-                                 (job.encoding.is_final(total) ? protocol::kFlagFinal : 0));
-    if (!job.encode) return result;
-    auto start = clock::now();
+    header.flags = std::uint16_t((job.step.first_sample > 0 ? protocol::kFlagRefined : 0) |
+                                 (job.policy.is_final(total) ? protocol::kFlagFinal : 0));
+    auto start = Clock::now();
     result.message = spare_message();
     result.message.resize(protocol::kFrameHeaderSize);
-    if (!encode_frame(encoder_, frame.image, total, job.encoding, result.message)) {
+    if (!encode_frame(encoder_, frame.image, total, job.policy, result.message)) {
         result.message.clear();  // delivered empty: the viewer is free for its next frame
         return result;
     }
     using us = std::chrono::microseconds;
     header.render_us = std::uint32_t(frame.render_time.count());
-    header.encode_us = std::uint32_t(std::chrono::duration_cast<us>(clock::now() - start).count());
+    header.encode_us = std::uint32_t(std::chrono::duration_cast<us>(Clock::now() - start).count());
     auto bytes = protocol::encode_frame_header(header);
     std::copy(bytes.begin(), bytes.end(), result.message.begin());
     result.render_ms = header.render_us / 1000.0;

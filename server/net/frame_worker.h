@@ -1,7 +1,8 @@
 // Renders and encodes frames off the network thread: one job at a time, each spread over all
-// cores by the renderer, so viewers are served in the order their frames became due. Encoding
-// (one core's work) runs on a thread of its own, alongside the next frame's render, so that with
-// several viewers the other core is not left idle while a frame is encoded.
+// cores by the renderer, the next one chosen so that every viewer waiting gets an equal share of
+// render time (stream/fair_queue.h). Encoding (one core's work) runs on a thread of its own,
+// alongside the next frame's render, so that with several viewers the other core is not left idle
+// while a frame is encoded.
 #pragma once
 
 #include <atomic>
@@ -15,29 +16,12 @@
 #include <thread>
 #include <vector>
 
-#include "encode/jpeg.h"
 #include "net/protocol.h"
-#include "net/scene_catalog.h"
+#include "stream/fair_queue.h"
+#include "stream/frame_policy.h"
+#include "stream/scene_catalog.h"
 
 namespace bolyai {
-
-// How frames are sent: every frame at jpeg_quality with chroma at half resolution (4:2:0), but the
-// last step of a refinement, which a still view keeps, at final_jpeg_quality with full-resolution
-// chroma (4:4:4).
-struct FrameEncoding {
-    int jpeg_quality = 80;
-    int final_jpeg_quality = 100;
-    int sample_limit = 1;  // the refinement is final when it reaches this many samples per pixel
-    bool is_final(int samples) const { return samples >= sample_limit; }
-    // Of a refinement's steps only these are sent: 1, 2, 4, 8, ... samples and the last.
-    bool is_sent(int samples) const { return (samples & (samples - 1)) == 0 || is_final(samples); }
-};
-
-// Appends the JPEG of an image of `samples` samples per pixel as it is sent; false if TurboJPEG
-// fails. The server and bench-accuracy both encode through this, so the sweep measures what a
-// viewer receives.
-bool encode_frame(JpegEncoder& encoder, const Image8& image, int samples, const FrameEncoding& encoding,
-                  std::vector<std::uint8_t>& out);
 
 struct FrameJob {
     int viewer = 0;
@@ -46,12 +30,10 @@ struct FrameJob {
     Camera camera;
     RenderSettings settings;
     std::vector<Avatar> avatars;
-    int first_sample = 0, samples = 1;  // first_sample 0: a fresh image; more: refinement
+    FrameStep step;
+    FramePolicy policy;
     std::shared_ptr<std::vector<glm::vec3>> sums;  // the viewer's accumulation, owned by its job
-    protocol::FrameHeader header;        // input seq filled in; size, times, samples by the worker;
-                                         // the id when the frame is sent
-    FrameEncoding encoding;
-    bool encode = true;                  // false: only accumulate (a refinement step not sent)
+    protocol::FrameHeader header;  // input seq filled in; size, times, samples by the worker; the id when sent
     // Set when the view changed under a refinement step: the step stops and is dropped.
     std::shared_ptr<std::atomic<bool>> abandon;
 };
@@ -67,11 +49,13 @@ struct FrameResult {
 
 class FrameWorker {
 public:
-    // deliver is called on the worker thread with each finished frame.
+    // deliver is called on the worker's encoding thread with each finished frame.
     explicit FrameWorker(std::function<void(FrameResult)> deliver);
     ~FrameWorker();
 
     void submit(FrameJob job);
+    // A viewer gone: its waiting job is dropped and its share of render time forgotten.
+    void forget(int viewer);
     // Hands back a sent frame's message, whose buffer a later frame reuses: allocated anew, a
     // buffer this large comes as fresh pages from the kernel, each faulted in on first touch.
     void recycle(std::vector<std::uint8_t> message);
@@ -85,6 +69,7 @@ private:
         std::chrono::microseconds render_time{0};
     };
     void render_frames();
+    void render(Rendered& frame);
     void encode_frames();
     FrameResult encode(Rendered& frame);
     std::vector<std::uint8_t> spare_message();
@@ -92,7 +77,7 @@ private:
     std::function<void(FrameResult)> deliver_;
     std::mutex mutex_;  // guards what follows, up to the encoder
     std::condition_variable job_due_, frame_rendered_, image_free_;
-    std::deque<FrameJob> jobs_;
+    FairQueue<FrameJob> jobs_;
     std::deque<Rendered> rendered_;
     // Images reused frame after frame: one being rendered while one is encoded.
     std::vector<Image8> spare_images_;

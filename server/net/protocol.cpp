@@ -205,6 +205,8 @@ std::array<std::uint8_t, kFrameHeaderSize> encode_frame_header(const FrameHeader
     return bytes;
 }
 
+void set_frame_id(std::vector<std::uint8_t>& frame, std::uint32_t id) { put32(&frame[8], id); }
+
 std::variant<FrameHeader, std::string> decode_frame_header(std::string_view bytes) {
     if (bytes.size() < kFrameHeaderSize) return std::string("too short");
     auto* b = reinterpret_cast<const std::uint8_t*>(bytes.data());

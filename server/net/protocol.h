@@ -28,6 +28,7 @@ constexpr int kCloseVersionMismatch = 4000;
 constexpr int kCloseTooManyBadMessages = 4001;
 constexpr int kCloseFlooding = 4002;
 constexpr int kCloseFull = 4003;
+constexpr int kCloseNotJoined = 4004;  // no room joined within 10 s of opening
 
 struct Hello {
     int protocol;
@@ -78,6 +79,8 @@ struct FrameHeader {
 constexpr std::uint16_t kFlagRefined = 1, kFlagFinal = 2;
 
 std::array<std::uint8_t, kFrameHeaderSize> encode_frame_header(const FrameHeader& header);
+// Numbers an encoded frame (header and JPEG) in place: frames are numbered as they are sent.
+void set_frame_id(std::vector<std::uint8_t>& frame, std::uint32_t id);
 // Rejects short input, a wrong magic and other versions.
 std::variant<FrameHeader, std::string> decode_frame_header(std::string_view bytes);
 

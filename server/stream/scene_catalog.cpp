@@ -1,4 +1,4 @@
-#include "net/scene_catalog.h"
+#include "stream/scene_catalog.h"
 
 #include <algorithm>
 #include <fstream>
@@ -40,6 +40,12 @@ const CatalogEntry* SceneCatalog::find(const std::string& id) const {
     for (const auto& entry : entries_)
         if (entry.id == id) return &entry;
     return nullptr;
+}
+
+std::shared_ptr<const LoadedScene> SceneCatalog::loaded(const std::string& id) const {
+    std::lock_guard lock(*mutex_);
+    auto found = loaded_.find(id);
+    return found == loaded_.end() ? nullptr : found->second;
 }
 
 Expected<std::shared_ptr<const LoadedScene>> SceneCatalog::load(const std::string& id) {

@@ -42,8 +42,11 @@ public:
 
     const std::vector<CatalogEntry>& entries() const { return entries_; }
     const CatalogEntry* find(const std::string& id) const;
-    // Loads (once) and returns the scene; a scene that fails to load says why, every time.
+    // Loads (once) and returns the scene; a scene that fails to load says why, every time. Blocks
+    // while it loads; safe to call from several threads.
     Expected<std::shared_ptr<const LoadedScene>> load(const std::string& id);
+    // The scene if it is loaded already, else null; never blocks on a load.
+    std::shared_ptr<const LoadedScene> loaded(const std::string& id) const;
 
 private:
     std::vector<CatalogEntry> entries_;

@@ -10,114 +10,14 @@
 #include <nlohmann/json.hpp>
 #include <turbojpeg.h>
 
-#include "net/protocol.h"
-#include "bench/server_process.h"
-#include "bench/ws_client.h"
+#include "bench/http_client.h"
+#include "support/scripted_viewer.h"
+#include "support/test_server.h"
 
-namespace bolyai {
+namespace bolyai::testing {
 namespace {
 
 using nlohmann::json;
-using bolyai::http_get;
-using bolyai::WsClient;
-using bolyai::WsMessage;
-
-// The server on a free port, serving a small client folder of its own (and, beside it, a file
-// no request may reach).
-class TestServer {
-public:
-    explicit TestServer(std::vector<std::string> extra = {})
-        : port_(free_loopback_port()),
-          web_(std::filesystem::temp_directory_path() / ("bolyai-web-" + std::to_string(port_))),
-          secret_(web_.parent_path() / ("bolyai-secret-" + std::to_string(port_))),
-          process_(BOLYAI_BINARY, port_, arguments(extra)) {}
-    ~TestServer() {
-        std::filesystem::remove_all(web_);
-        std::filesystem::remove(secret_);
-    }
-    int port() const { return port_; }
-    bool alive() const { return process_.alive(); }
-    long resident_kib() const { return process_.resident_kib(); }
-
-private:
-    std::vector<std::string> arguments(std::vector<std::string> extra) const {
-        std::filesystem::create_directories(web_ / "assets");
-        std::ofstream(web_ / "index.html") << "<!doctype html><title>Bolyai test client</title>";
-        std::ofstream(web_ / "assets" / "app.js") << "console.log('app');";
-        std::ofstream(secret_) << "secret";
-        std::vector<std::string> args = {"--scenes", std::string(BOLYAI_SOURCE_DIR) + "/scenes", "--web", web_.string(),
-                                         "--max-width", "320", "--max-height", "240"};
-        args.insert(args.end(), extra.begin(), extra.end());
-        return args;
-    }
-    int port_;
-    std::filesystem::path web_, secret_;
-    ServerProcess process_;
-};
-
-struct Frame {
-    protocol::FrameHeader header;
-    int width = 0, height = 0;
-    int subsampling = -1;  // TurboJPEG's TJSAMP_*
-    std::vector<std::uint8_t> rgb;
-    glm::vec3 mean(int x0, int y0, int x1, int y1) const {
-        glm::vec3 sum(0);
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x)
-                for (int c = 0; c < 3; ++c) sum[c] += rgb[(std::size_t(y) * width + x) * 3 + c];
-        return sum / float((x1 - x0) * (y1 - y0));
-    }
-};
-
-std::optional<Frame> decode_frame(const WsMessage& message) {
-    auto header = protocol::decode_frame_header(message.data);
-    if (!std::holds_alternative<protocol::FrameHeader>(header)) return std::nullopt;
-    Frame frame;
-    frame.header = std::get<protocol::FrameHeader>(header);
-    auto* jpeg = reinterpret_cast<const unsigned char*>(message.data.data()) + protocol::kFrameHeaderSize;
-    unsigned long size = message.data.size() - protocol::kFrameHeaderSize;
-    tjhandle decoder = tjInitDecompress();
-    int colourspace;
-    bool ok = tjDecompressHeader3(decoder, jpeg, size, &frame.width, &frame.height, &frame.subsampling, &colourspace) == 0;
-    frame.rgb.resize(std::size_t(frame.width) * frame.height * 3);
-    ok = ok && tjDecompress2(decoder, jpeg, size, frame.rgb.data(), frame.width, 0, frame.height, TJPF_RGB, 0) == 0;
-    tjDestroy(decoder);
-    if (!ok) return std::nullopt;
-    return frame;
-}
-
-// Waits for the next frame and acknowledges it, as the browser does once it is drawn.
-std::optional<Frame> next_frame(WsClient& client, int timeout_ms = 5000) {
-    auto message = client.receive_kind(2, timeout_ms);
-    if (!message || message->opcode != 2) return std::nullopt;
-    auto frame = decode_frame(*message);
-    if (frame) client.send_text(json{{"type", "ack"}, {"frame", frame->header.frame_id}}.dump());
-    return frame;
-}
-
-// The next text message of the given type; frames on the way are acknowledged, as the browser
-// acknowledges every frame it draws.
-json receive_json(WsClient& client, const std::string& type, int timeout_ms = 5000) {
-    auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-    while (std::chrono::steady_clock::now() < deadline) {
-        auto message = client.receive(200);
-        if (!message) continue;
-        if (message->opcode == 8) return {{"type", "closed"}, {"code", message->close_code()}};
-        if (message->opcode == 2) {
-            if (auto frame = decode_frame(*message)) client.send_text(json{{"type", "ack"}, {"frame", frame->header.frame_id}}.dump());
-            continue;
-        }
-        json parsed = json::parse(message->data);
-        if (parsed["type"] == type) return parsed;
-    }
-    return {{"type", "timeout"}};
-}
-
-void greet(WsClient& client, const std::string& room, int width = 160, int height = 120) {
-    client.send_text(R"({"type": "hello", "protocol": 1, "client": "test"})");
-    client.send_text(json{{"type", "join"}, {"room", room}}.dump());
-    client.send_text(json{{"type", "view"}, {"width", width}, {"height", height}}.dump());
-}
 
 TEST(Server, ServesTheClientAndNothingElse) {
     TestServer server;
@@ -125,7 +25,7 @@ TEST(Server, ServesTheClientAndNothingElse) {
     EXPECT_NE(index.find("200 OK"), std::string::npos) << index;
     EXPECT_NE(index.find("Bolyai test client"), std::string::npos);
     EXPECT_NE(http_get(server.port(), "/assets/app.js").find("text/javascript"), std::string::npos);
-    std::string secret = "bolyai-secret-" + std::to_string(server.port());
+    std::string secret = server.secret_name();
     for (const std::string& path : std::vector<std::string>{
              "/../" + secret, "/assets/../../" + secret, "/%2e%2e/" + secret, "/%252e%252e/" + secret,
              "/assets/%2e%2e%2f%2e%2e%2f" + secret, "/..%5c" + secret, "/nothing.html",
@@ -369,13 +269,6 @@ TEST(Server, ListensOnLoopbackUnlessToldOtherwise) {
     EXPECT_EQ(listening_addresses(told.port()), std::set<std::string>{"0.0.0.0"});
 }
 
-// The upgrade's answer: 101 when the WebSocket opened, else the HTTP status the server refused with.
-std::string upgrade_status(int port, const std::string& headers, const std::string& path = "/ws") {
-    WsClient client(port, path, headers);
-    const std::string& answer = client.handshake();
-    return answer.substr(answer.find(' ') + 1, 3);
-}
-
 TEST(Server, WebSocketsOpenOnlyFromAllowedOrigins) {
     TestServer server;
     std::string own = "http://127.0.0.1:" + std::to_string(server.port());
@@ -480,4 +373,4 @@ TEST(Server, AConnectionOpenedForARoomJoinsOnlyThatRoom) {
 }
 
 }  // namespace
-}  // namespace bolyai
+}  // namespace bolyai::testing

@@ -34,6 +34,23 @@ TEST(Admission, AListReplacesTheDefault) {
     EXPECT_TRUE(origin_allowed("https://anywhere.example", "x", {"*"}));
 }
 
+TEST(Admission, HostsAreThoseTheServerAnswersTo) {
+    const std::vector<std::string> none;
+    for (const char* host : {"localhost", "localhost:8080", "LOCALHOST.", "app.localhost:5173", "127.0.0.1:8080", "10.0.0.7",
+                             "[::1]:8080", "[2001:db8::1]", "", "bolyai-box:8080", "Bolyai-Box"})
+        EXPECT_TRUE(host_allowed(host, none, "bolyai-box")) << host;
+    for (const char* host : {"evil.example", "evil.example:8080", "localhost.evil.example", "127.0.0.1.evil.example",
+                             "bolyai-box.evil.example", "[::1].evil"})
+        EXPECT_FALSE(host_allowed(host, none, "bolyai-box")) << host;
+    const std::vector<std::string> listed = {"bolyai.example", ".lab.example"};
+    EXPECT_TRUE(host_allowed("Bolyai.Example:443", listed, ""));
+    EXPECT_TRUE(host_allowed("lab.example", listed, ""));
+    EXPECT_TRUE(host_allowed("a.b.lab.example", listed, ""));
+    EXPECT_FALSE(host_allowed("xlab.example", listed, ""));
+    EXPECT_FALSE(host_allowed("bolyai.example.evil", listed, ""));
+    EXPECT_TRUE(host_allowed("anything.example", {"*"}, ""));
+}
+
 TEST(Admission, AddressesInCanonicalText) {
     EXPECT_EQ(address_text(std::string("\x7f\x00\x00\x01", 4)), "127.0.0.1");
     EXPECT_EQ(address_text(std::string("\0\0\0\0\0\0\0\0\0\0\xff\xff\x0a\x00\x00\x07", 16)), "10.0.0.7") << "IPv4-mapped";

@@ -1,0 +1,16 @@
+// `bolyai serve`: its options, and the composition root that builds the server from its parts.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "net/server_config.h"
+
+namespace bolyai {
+
+// The serve subcommand; its exit code goes to exit_code.
+void add_serve(CLI::App& app, int& exit_code);
+
+// Runs until SIGINT or SIGTERM; returns the process exit code. Prints the URL once listening.
+int run_server(const ServerConfig& config);
+
+}  // namespace bolyai

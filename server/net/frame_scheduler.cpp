@@ -1,0 +1,65 @@
+#include "net/frame_scheduler.h"
+
+namespace bolyai {
+
+FrameScheduler::FrameScheduler(FramePolicy policy, std::function<void(FrameResult)> finished)
+    : policy_(policy), worker_(std::move(finished)) {}
+
+void FrameScheduler::schedule(ViewerSocket& socket, const LiveRoom& room) {
+    ViewerConnection& viewer = *socket.getUserData();
+    const ViewStream& stream = viewer.stream;
+    if (stream.width == 0 || stream.job_pending || stream.frames_in_flight() >= kMaxFramesInFlight) return;
+    if (socket.getBufferedAmount() > kMaxBufferedBytes) return;
+    const bool fresh = stream.version != stream.shown_version;
+    auto step = policy_.next_step(fresh, stream.samples);
+    if (!step) return;  // still and converged: nothing to send
+    worker_.submit(job_for(viewer, room, *step, fresh));
+}
+
+FrameJob FrameScheduler::job_for(ViewerConnection& viewer, const LiveRoom& live, FrameStep step, bool fresh) {
+    ViewStream& stream = viewer.stream;
+    const Room& room = live.room;
+    const BodyState& body = room.body(viewer.id);
+    FrameJob job;
+    job.viewer = viewer.id;
+    job.version = stream.version;
+    job.scene = live.scene;
+    job.camera.position = body.eye;
+    job.camera.orientation = body.view();
+    job.camera.fov_deg = room.world().scene.fov_deg;
+    job.settings.width = stream.width;
+    job.settings.height = stream.height;
+    job.settings.shading = stream.phong ? Shading::Phong : Shading::Lambert;
+    job.avatars = room.avatars_seen_by(viewer.id);
+    job.step = step;
+    job.policy = policy_;
+    // A fresh image is written over the viewer's own buffer (the frame worker lets go of it
+    // before delivering), not into new pages faulted in one by one; anew only if still shared.
+    if (fresh && (!stream.sums || stream.sums.use_count() > 1)) stream.sums = std::make_shared<std::vector<glm::vec3>>();
+    job.sums = stream.sums;
+    job.header.last_input_seq = room.last_input_seq(viewer.id);
+    stream.abandon_refinement = fresh ? nullptr : std::make_shared<std::atomic<bool>>(false);
+    job.abandon = stream.abandon_refinement;
+    stream.job_pending = true;
+    return job;
+}
+
+void FrameScheduler::deliver(ViewerSocket& socket, FrameResult result) {
+    ViewStream& stream = socket.getUserData()->stream;
+    stream.job_pending = false;
+    stream.abandon_refinement = nullptr;
+    if (result.abandoned) return;  // the changed view's frame comes next
+    stream.shown_version = result.version;
+    stream.samples = result.samples;
+    if (result.message.empty()) return;
+    // Numbered when sent, so that steps not sent leave no gaps to wait for.
+    protocol::set_frame_id(result.message, ++stream.last_frame_id);
+    socket.send(std::string_view(reinterpret_cast<const char*>(result.message.data()), result.message.size()),
+                uWS::OpCode::BINARY);
+    worker_.recycle(std::move(result.message));  // sent: the socket has its own copy
+    stream.frames_this_second++;
+    stream.render_ms = result.render_ms;
+    stream.encode_ms = result.encode_ms;
+}
+
+}  // namespace bolyai
