@@ -21,6 +21,13 @@ Expected<SceneCatalog> SceneCatalog::scan(const std::filesystem::path& dir) {
         CatalogEntry entry;
         entry.id = file.path().stem().string();
         entry.name = document.value("name", entry.id);
+        // Loading the scene checks these fields; the catalog only passes on the ones that are text.
+        auto text = [&](const char* key) {
+            auto found = document.find(key);
+            return found != document.end() && found->is_string() ? found->get<std::string>() : std::string();
+        };
+        entry.description = text("description");
+        entry.hint = text("hint");
         entry.path = file.path();
         bool thesis = file.path().parent_path().filename() == "thesis";
         if (thesis && !entry.id.empty() && entry.id[0] >= '1' && entry.id[0] <= '8') entry.key = entry.id[0] - '0';

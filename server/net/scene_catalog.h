@@ -30,6 +30,7 @@ inline std::shared_ptr<const World> world_of(const std::shared_ptr<const LoadedS
 
 struct CatalogEntry {
     std::string id, name;
+    std::string description, hint;  // the file's, for the page's start card; empty when absent
     int key = 0;  // 1-8 for the thesis scenes (their file names start with the digit), else 0
     std::filesystem::path path;
 };

@@ -278,7 +278,9 @@ private:
                               {"max_height", config_.max_height},
                               {"tick_hz", 1000.0 / tick_interval_ms()}});
         json scenes = json::array();
-        for (const auto& entry : catalog_.entries()) scenes.push_back({{"id", entry.id}, {"name", entry.name}, {"key", entry.key}});
+        for (const auto& entry : catalog_.entries())
+            scenes.push_back({{"id", entry.id}, {"name", entry.name}, {"key", entry.key},
+                              {"description", entry.description}, {"hint", entry.hint}});
         send(session.socket, {{"type", "scenes"}, {"scenes", scenes}});
     }
 

@@ -180,7 +180,7 @@ public:
                              "; expected finite numbers"};
         }
         Node root(document, path_.string(), "");
-        root.object({"format", "name", "description", "floor_y", "eye_height", "body_radius", "walk_speed", "fov_deg",
+        root.object({"format", "name", "description", "hint", "floor_y", "eye_height", "body_radius", "walk_speed", "fov_deg",
                      "start", "ambient", "max_portal_depth", "exhausted_colour", "sky", "textures", "materials",
                      "objects", "lights", "portals", "regions"});
         if (root["format"].string() != "bolyai-scene/1") root["format"].fail("expected \"bolyai-scene/1\"");
@@ -188,6 +188,7 @@ public:
         scene_.name = root["name"].string();
         if (scene_.name.empty()) root["name"].fail("expected a non-empty name");
         if (root.has("description")) scene_.description = root["description"].string();
+        if (root.has("hint")) root["hint"].string();  // what to try: shown by the page, from the catalog
         if (root.has("floor_y")) scene_.floor_y = root["floor_y"].number();
         if (root.has("eye_height")) scene_.eye_height = root["eye_height"].positive();
         if (root.has("body_radius")) scene_.body_radius = root["body_radius"].positive();

@@ -45,6 +45,15 @@ TEST_F(SceneErrors, ValidSceneLoads) {
     EXPECT_EQ(scene->objects.size(), 1u);
 }
 
+// "hint" (what to try, for the page's start card) is text and changes nothing that renders.
+TEST_F(SceneErrors, HintIsText) {
+    auto path = write("scene.json", R"({"format": "bolyai-scene/1", "name": "t", "hint": "Walk round the cube.",
+        "materials": {"grey": {}}, "objects": )" + std::string(kFloor) + "}");
+    auto scene = load_scene(path);
+    ASSERT_TRUE(scene.ok()) << scene.error();
+    EXPECT_CONTAINS(load_error(R"(, "hint": 3)"), "at /hint: expected a string, got");
+}
+
 TEST_F(SceneErrors, MissingSceneFile) {
     auto scene = load_scene(dir_ / "nowhere.json");
     ASSERT_FALSE(scene.ok());

@@ -152,6 +152,11 @@ TEST(Server, HelloWelcomeScenesAndVersionMismatch) {
     ASSERT_GE(scenes["scenes"].size(), 11u);
     EXPECT_EQ(scenes["scenes"][2]["id"], "3-infinite-tunnel");
     EXPECT_EQ(scenes["scenes"][2]["key"], 3);
+    // Every scene of ours says what it is and what to try (the page's start card).
+    for (const auto& entry : scenes["scenes"]) {
+        EXPECT_FALSE(entry["description"].get<std::string>().empty()) << entry.dump();
+        EXPECT_FALSE(entry["hint"].get<std::string>().empty()) << entry.dump();
+    }
 
     WsClient old(server.port());
     old.send_text(R"({"type": "hello", "protocol": 99})");

@@ -132,6 +132,9 @@ export interface SceneEntry {
   name: string;
   /** The digit key that selects this scene (1-8 for the thesis scenes), 0 for none. */
   key: number;
+  /** What the scene is, and what to try in it (the scene file's; absent or empty when it has none). */
+  description?: string;
+  hint?: string;
 }
 export interface ScenesMessage {
   type: 'scenes';

@@ -10,6 +10,7 @@ import {
   isJsonObject,
   isOneOf,
   isString,
+  optional,
   required,
   type FieldRules,
 } from './json-checks';
@@ -23,6 +24,8 @@ const SCENE_ENTRY_RULES: FieldRules = {
   id: required('a string', isString),
   name: required('a string', isString),
   key: required('an integer from 0 to 9', (value) => isIntegerIn(value, 0, 9)),
+  description: optional('a string', isString),
+  hint: optional('a string', isString),
 };
 
 const ROOM_VIEWER_RULES: FieldRules = {
@@ -51,7 +54,7 @@ const MESSAGE_RULES: Readonly<Record<ServerMessage['type'], FieldRules>> = {
   },
   scenes: {
     type: typeIs('scenes'),
-    scenes: required('an array of {id, name, key}', arrayOf(SCENE_ENTRY_RULES, 'scene')),
+    scenes: required('an array of {id, name, key, description?, hint?}', arrayOf(SCENE_ENTRY_RULES, 'scene')),
   },
   room: {
     type: typeIs('room'),
