@@ -26,6 +26,10 @@ export function webSocketUrl(location: Pick<Location, 'protocol' | 'host'>, room
 }
 
 export class Connection {
+  /** How many sockets were opened (1 + reconnect attempts). */
+  attempts = 0;
+  /** When the next attempt is due (performance.now() time), null while none is waiting. */
+  retryAt: number | null = null;
   private socket: WebSocket | null = null;
   private retryTimer: ReturnType<typeof setTimeout> | null = null;
   private stopped = false;
@@ -44,9 +48,21 @@ export class Connection {
   /** Closes for good: no reconnecting (used when the server speaks another protocol). */
   stop(): void {
     this.stopped = true;
+    this.cancelRetry();
+    this.socket?.close(1000);
+  }
+
+  /** The user would rather not wait: the waiting attempt, now. */
+  retryNow(): void {
+    if (this.stopped || this.retryTimer === null) return;
+    this.cancelRetry();
+    this.open();
+  }
+
+  private cancelRetry(): void {
     if (this.retryTimer !== null) clearTimeout(this.retryTimer);
     this.retryTimer = null;
-    this.socket?.close(1000);
+    this.retryAt = null;
   }
 
   /** The server accepted this client: the next lost connection starts again from short delays. */
@@ -62,6 +78,8 @@ export class Connection {
 
   private open(): void {
     this.retryTimer = null;
+    this.retryAt = null;
+    this.attempts++;
     const socket = new WebSocket(this.url);
     socket.binaryType = 'arraybuffer';
     this.socket = socket;
@@ -94,6 +112,7 @@ export class Connection {
       if (meaning.reconnect === 'slow') this.backoff.skipToMaximum();
       retryInMs = this.backoff.nextDelay();
       this.retryTimer = setTimeout(() => this.open(), retryInMs);
+      this.retryAt = performance.now() + retryInMs;
     }
     this.handlers.closed(code, meaning, retryInMs);
   }

@@ -1,7 +1,9 @@
 // window.__bolyai: a plain object the page keeps up to date for tests and for curious people
 // (read it, do not write it).
 
+import type { LoadingView } from './loading-screen';
 import type { FrameHeader, Mode, RoomMessage, SceneEntry, Shading, StatsMessage } from './protocol';
+import type { Settings } from './settings';
 
 export interface BolyaiDebugState {
   framesDrawn: number;
@@ -28,7 +30,25 @@ export interface BolyaiDebugState {
   pointerLockUnadjusted: boolean;
   /** How many times the socket was opened (1 + reconnects). */
   connections: number;
+  /** Connection attempts, failed ones included. */
+  connectionAttempts: number;
   notices: string[];
+  /** The scene the page is after, and the one its picture shows. */
+  wantedScene: string | null;
+  showingScene: string | null;
+  loading: LoadingView | null;
+  /** The scene whose start card is up, null when none is. */
+  startCard: string | null;
+  helpOpen: boolean;
+  settingsOpen: boolean;
+  statsVisible: boolean;
+  touchStick: boolean;
+  gamepad: boolean;
+  settings: Settings | null;
+  /** Look counts sent so far (after sensitivity and invert-Y), summed. */
+  lookSent: { dx: number; dy: number };
+  /** The page's address as it follows the room and scene. */
+  url: string;
 }
 
 declare global {
@@ -59,7 +79,20 @@ export function createDebugState(roomName: string): BolyaiDebugState {
     pointerLockError: null,
     pointerLockUnadjusted: false,
     connections: 0,
+    connectionAttempts: 0,
     notices: [],
+    wantedScene: null,
+    showingScene: null,
+    loading: null,
+    startCard: null,
+    helpOpen: false,
+    settingsOpen: false,
+    statsVisible: false,
+    touchStick: false,
+    gamepad: false,
+    settings: null,
+    lookSent: { dx: 0, dy: 0 },
+    url: '',
   };
   window.__bolyai = state;
   return state;

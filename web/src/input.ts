@@ -1,29 +1,31 @@
 // Keyboard and mouse on the canvas. A click takes pointer lock (Esc releases it: the browser
 // does that). Keys act while the canvas has focus or the pointer is locked; mouse motion counts
-// only while locked. W A S D are reported as held/released (auto-repeat ignored), the other keys
-// are commands.
+// only while locked. W A S D and the arrows are reported as held/released (auto-repeat
+// ignored); the other keys are commands (controls.ts has the tables).
 
+import {
+  COMMAND_KEY_CODES,
+  HELP_CHARACTER,
+  MOVE_KEY_CODES,
+  TURN_KEY_CODES,
+  sceneDigit,
+  type Command,
+} from './controls';
+import type { TurnDirection } from './look';
 import type { MoveKey } from './protocol';
 
 export interface InputActions {
   moveKey(key: MoveKey, down: boolean): void;
+  turnKey(direction: TurnDirection, down: boolean): void;
+  /** Mouse counts while the pointer is locked. */
   look(dx: number, dy: number): void;
-  toggleShading(): void;
-  reset(): void;
-  toggleMode(): void;
+  command(command: Command): void;
   /** A digit 1-8: the scene with that key. */
   sceneKey(digit: number): void;
-  toggleOverlay(): void;
+  /** Esc while the pointer is free. */
+  escape(): void;
   /** Pointer lock was taken, released or refused. */
   pointerLockChanged(): void;
-}
-
-// Physical key positions (event.code), so WASD stays WASD on other keyboard layouts.
-const MOVE_KEY_CODES: Readonly<Record<string, MoveKey>> = { KeyW: 'w', KeyA: 'a', KeyS: 's', KeyD: 'd' };
-
-function sceneDigit(code: string): number | null {
-  const match = /^(?:Digit|Numpad)([1-8])$/.exec(code);
-  return match === null ? null : Number(match[1]);
 }
 
 export class InputController {
@@ -33,6 +35,9 @@ export class InputController {
   /** Whether the last pointer lock request asked for (and has not been refused) raw motion. */
   unadjustedMovement = false;
   private readonly held = new Set<MoveKey>();
+  private readonly turning = new Set<TurnDirection>();
+  /** Taps on a touch screen do not take the pointer (there is none to take). */
+  private lastPointerType = 'mouse';
 
   constructor(
     private readonly canvas: HTMLCanvasElement,
@@ -47,9 +52,12 @@ export class InputController {
     const canvas = this.canvas;
     canvas.tabIndex = 0;
     canvas.focus();
+    canvas.addEventListener('pointerdown', (event) => {
+      this.lastPointerType = event.pointerType;
+    });
     canvas.addEventListener('click', () => {
       canvas.focus();
-      if (!this.pointerLocked) this.requestPointerLock();
+      if (!this.pointerLocked && this.lastPointerType !== 'touch') this.requestPointerLock();
     });
     document.addEventListener('mousemove', (event) => {
       if (this.pointerLocked) this.actions.look(event.movementX, event.movementY);
@@ -73,6 +81,11 @@ export class InputController {
     document.addEventListener('visibilitychange', () => {
       if (document.hidden) this.releaseAll();
     });
+  }
+
+  /** Gives the pointer back (a dialog is opening). */
+  releasePointer(): void {
+    if (this.pointerLocked) document.exitPointerLock();
   }
 
   private get active(): boolean {
@@ -104,46 +117,46 @@ export class InputController {
   private keyDown(event: KeyboardEvent): void {
     if (!this.active || event.ctrlKey || event.metaKey || event.altKey) return;
     const moveKey = MOVE_KEY_CODES[event.code];
-    if (moveKey !== undefined) {
+    const turn = TURN_KEY_CODES[event.code];
+    if (moveKey !== undefined || turn !== undefined) {
       event.preventDefault();
-      if (!event.repeat && !this.held.has(moveKey)) {
+      if (moveKey !== undefined && !this.held.has(moveKey)) {
         this.held.add(moveKey);
         this.actions.moveKey(moveKey, true);
       }
+      if (turn !== undefined && !this.turning.has(turn)) {
+        this.turning.add(turn);
+        this.actions.turnKey(turn, true);
+      }
       return;
     }
-    const digit = sceneDigit(event.code);
-    const command = this.command(event.code, digit);
-    if (command === null) return;
+    const action = this.commandFor(event);
+    if (action === null) return;
     event.preventDefault();
-    if (!event.repeat) command();
+    if (!event.repeat) action();
   }
 
-  private command(code: string, digit: number | null): (() => void) | null {
+  private commandFor(event: KeyboardEvent): (() => void) | null {
+    const digit = sceneDigit(event.code);
     if (digit !== null) return () => this.actions.sceneKey(digit);
-    switch (code) {
-      case 'KeyQ':
-        return () => this.actions.toggleShading();
-      case 'KeyE':
-        return () => this.actions.reset();
-      case 'KeyF':
-        return () => this.actions.toggleMode();
-      case 'KeyI':
-        return () => this.actions.toggleOverlay();
-      default:
-        return null;
-    }
+    if (event.key === HELP_CHARACTER) return () => this.actions.command('help');
+    if (event.code === 'Escape') return () => this.actions.escape();
+    const command = COMMAND_KEY_CODES[event.code];
+    return command === undefined ? null : () => this.actions.command(command);
   }
 
   private keyUp(event: KeyboardEvent): void {
     // Released wherever focus is, so a key pressed on the canvas never stays held.
     const moveKey = MOVE_KEY_CODES[event.code];
-    if (moveKey === undefined || !this.held.delete(moveKey)) return;
-    this.actions.moveKey(moveKey, false);
+    if (moveKey !== undefined && this.held.delete(moveKey)) this.actions.moveKey(moveKey, false);
+    const turn = TURN_KEY_CODES[event.code];
+    if (turn !== undefined && this.turning.delete(turn)) this.actions.turnKey(turn, false);
   }
 
   private releaseAll(): void {
     for (const key of this.held) this.actions.moveKey(key, false);
+    for (const turn of this.turning) this.actions.turnKey(turn, false);
     this.held.clear();
+    this.turning.clear();
   }
 }

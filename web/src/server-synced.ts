@@ -7,6 +7,7 @@ const IN_TRANSIT_MS = 1500;
 
 export class ServerSyncedSetting<T> {
   private current: T | null = null;
+  private lastChosen: T | null = null;
   private changedLocallyAt = Number.NEGATIVE_INFINITY;
 
   constructor(private readonly inTransitMs = IN_TRANSIT_MS) {}
@@ -16,13 +17,17 @@ export class ServerSyncedSetting<T> {
     return this.current;
   }
 
-  /** Whether the user chose a value (it is then worth restoring after a reconnect). */
-  get chosenByUser(): boolean {
-    return this.changedLocallyAt !== Number.NEGATIVE_INFINITY;
+  /**
+   * What the user chose last (null if never): what to restore after a reconnect or a scene
+   * switch, even when a server that forgot it has reported its default since.
+   */
+  get chosen(): T | null {
+    return this.lastChosen;
   }
 
   setLocally(value: T, now: number): void {
     this.current = value;
+    this.lastChosen = value;
     this.changedLocallyAt = now;
   }
 

@@ -2,7 +2,10 @@
 // tested with a fake `send`: hello -> welcome -> join -> room -> view, then input, acks and the
 // user's commands. Each new connection starts it again and restores what the server forgot
 // about a lost viewer: its room (and the room's scene), shading, mode and the keys still held.
+// A scene switch resets every body in the room, so mode and held keys are restored after each
+// one too; which frames may be drawn around a switch is the scene tracker's business.
 
+import { AckPacer, type AckTimers } from './ack-pacer';
 import { InputBatcher } from './input-batcher';
 import { LatencyTracker } from './latency';
 import {
@@ -27,6 +30,7 @@ import {
   type WelcomeMessage,
 } from './protocol';
 import { OUT_OF_DATE_NOTICE } from './close-reasons';
+import { SceneTracker, type ReadyAction } from './scene-tracker';
 import { ServerSyncedSetting } from './server-synced';
 import { SlidingWindow } from './sliding-window';
 import type { ViewSize } from './view-size';
@@ -61,18 +65,18 @@ export class ViewerSession {
   readonly shading = new ServerSyncedSetting<Shading>();
   readonly mode = new ServerSyncedSetting<Mode>();
   readonly latency = new LatencyTracker();
+  readonly scene: SceneTracker;
 
   private readonly input = new InputBatcher();
   private readonly sentMessages = new SlidingWindow(1000);
   private readonly heldKeys = new Set<MoveKey>();
+  private readonly acks: AckPacer;
   private socketOpen = false;
   private inRoom = false;
   private joinedWithScene: string | null = null;
   private lastSeq = 0;
   private viewSize: ViewSize | null = null;
   private sentView: ViewSize | null = null;
-  /** The scene the room showed last: a room recreated after a server restart starts with it. */
-  private lastRoomScene: string | null;
 
   constructor(
     private readonly send: (text: string) => boolean,
@@ -80,8 +84,10 @@ export class ViewerSession {
     initialScene: string | null,
     private readonly listener: SessionListener,
     private readonly clock: () => number = () => performance.now(),
+    timers?: AckTimers,
   ) {
-    this.lastRoomScene = initialScene;
+    this.scene = new SceneTracker(initialScene);
+    this.acks = new AckPacer((frameId) => this.transmit(encodeAck(frameId)), timers);
   }
 
   /** Has the server welcomed this connection? */
@@ -100,9 +106,12 @@ export class ViewerSession {
     this.socketOpen = true;
     this.inRoom = false;
     this.lastSeq = 0; // seq is per viewer, and a new connection is a new viewer
+    this.stats = null; // the last connection's
     this.latency.reset();
     this.input.clear();
     this.sentView = null;
+    this.scene.connectionOpened();
+    this.acks.clear();
     this.transmit(encodeHello(CLIENT_NAME));
   }
 
@@ -111,6 +120,7 @@ export class ViewerSession {
     this.inRoom = false;
     this.welcome = null;
     this.input.clear();
+    this.acks.clear();
     this.listener.changed();
   }
 
@@ -122,15 +132,15 @@ export class ViewerSession {
           return;
         }
         this.welcome = message;
-        this.join(this.lastRoomScene);
+        this.join(this.scene.wanted);
         break;
       case 'scenes':
         this.scenes = message.scenes;
         break;
       case 'room':
         this.room = message;
-        this.lastRoomScene = message.scene;
         if (!this.inRoom) this.enteredRoom();
+        this.perform(this.scene.roomReported(message, this.welcome?.viewer ?? null, this.sentView !== null));
         break;
       case 'stats': {
         this.stats = message;
@@ -148,16 +158,35 @@ export class ViewerSession {
 
   private join(scene: string | null): void {
     this.joinedWithScene = scene;
+    this.scene.joined(scene);
     this.transmit(scene === null ? encodeJoin(this.roomName) : encodeJoin(this.roomName, scene));
   }
 
   private enteredRoom(): void {
     this.inRoom = true;
-    this.sendViewIfChanged();
-    // The server keeps nothing for a lost viewer: restore what this page knows.
-    if (this.shading.chosenByUser && this.shading.value !== null) this.transmit(encodeShading(this.shading.value));
-    if (this.mode.chosenByUser && this.mode.value !== null) this.input.mode(this.mode.value);
+    // The server keeps nothing for a lost viewer: restore what this page knows. Shading belongs
+    // to the connection; mode and keys to the body, restored once the room shows our scene.
+    const shading = this.shading.chosen;
+    if (shading !== null) this.transmit(encodeShading(shading));
+  }
+
+  /** The room shows the wanted scene: ask for frames of it (scene-tracker.ts says how). */
+  private perform(action: ReadyAction | null): void {
+    if (action === null) return;
+    if (action === 'fresh') {
+      this.sendViewIfChanged();
+      const mode = this.mode.chosen;
+      if (mode !== null) this.input.mode(mode);
+      for (const key of this.heldKeys) this.input.key(key, true);
+      return;
+    }
+    // The switch reset our body: its mode (and held keys) go in the fence input.
+    this.input.mode(this.mode.chosen ?? DEFAULT_MODE);
     for (const key of this.heldKeys) this.input.key(key, true);
+    const seq = this.sendInput();
+    if (seq !== null) this.scene.fenced(seq);
+    this.sentView = null; // a new `view` is answered with a new frame, past the fence
+    this.sendViewIfChanged();
   }
 
   private receivedError(error: ErrorMessage): void {
@@ -165,12 +194,16 @@ export class ViewerSession {
       this.listener.fatal(OUT_OF_DATE_NOTICE);
       return;
     }
-    // A join naming a scene this server cannot start (unknown, or it failed to load) still
-    // deserves a room: join again with the server's default scene.
     const sceneRefused = error.code === 'unknown_scene' || error.code === 'scene_failed';
-    if (sceneRefused && !this.inRoom && this.welcome !== null && this.joinedWithScene !== null) {
-      this.lastRoomScene = null;
-      this.join(null);
+    if (sceneRefused && this.welcome !== null) {
+      if (!this.inRoom && this.joinedWithScene !== null) {
+        // A join naming a scene this server cannot start still deserves a room: join again
+        // with the server's default scene.
+        this.scene.refused(null, false);
+        this.join(null);
+      } else if (this.inRoom) {
+        this.perform(this.scene.refused(this.room, this.sentView !== null));
+      }
     }
     this.listener.serverError(error);
   }
@@ -185,7 +218,8 @@ export class ViewerSession {
 
   private sendViewIfChanged(): void {
     const size = this.viewSize;
-    if (!this.inRoom || size === null) return;
+    // No frames are asked for before the room shows our scene (a new room starts with another).
+    if (!this.inRoom || size === null || (this.sentView === null && !this.scene.isReady)) return;
     const last = this.sentView;
     if (last !== null && last.width === size.width && last.height === size.height && last.dpr === size.dpr) return;
     this.sentView = size;
@@ -215,12 +249,18 @@ export class ViewerSession {
   /** Sends what input accumulated since the last call, if any and if the rate budget allows. */
   flushInput(): void {
     if (!this.inRoom || !this.input.hasPending) return;
-    const now = this.clock();
-    if (this.sentMessages.total(now) >= INPUT_MESSAGE_BUDGET_PER_SECOND) return;
+    if (this.sentMessages.total(this.clock()) >= INPUT_MESSAGE_BUDGET_PER_SECOND) return;
+    this.sendInput();
+  }
+
+  /** One `input` with what is pending; its seq, or null when nothing went. */
+  private sendInput(): number | null {
     const events = this.input.take();
-    if (events === null) return;
+    if (events === null) return null;
     const seq = ++this.lastSeq;
-    if (this.transmit(encodeInput(seq, events))) this.latency.inputSent(seq, now);
+    if (!this.transmit(encodeInput(seq, events))) return null;
+    this.latency.inputSent(seq, this.clock());
+    return seq;
   }
 
   // ---- commands ----
@@ -237,8 +277,26 @@ export class ViewerSession {
     if (this.inRoom) this.transmit(encodeReset());
   }
 
+  /** Switches the room's scene (not when it shows that scene already: that would reset everyone). */
   selectScene(id: string): void {
-    if (this.inRoom) this.transmit(encodeSelectScene(id));
+    if (!this.inRoom || (id === this.scene.wanted && this.scene.isReady)) return;
+    this.scene.selected(id);
+    this.transmit(encodeSelectScene(id));
+    this.listener.changed();
+  }
+
+  /** The catalog entry of the scene this page wants to show (being loaded, or shown). */
+  get wantedScene(): SceneEntry | null {
+    return this.scenes.find((entry) => entry.id === this.scene.wanted) ?? null;
+  }
+
+  /** The scene `step` places after (or before, negative) the wanted one in the catalog, selected. */
+  selectSceneAfter(step: number): SceneEntry | null {
+    if (this.scenes.length === 0) return null;
+    const at = this.scenes.findIndex((entry) => entry.id === this.scene.wanted);
+    const next = this.scenes[(((at + step) % this.scenes.length) + this.scenes.length) % this.scenes.length] ?? null;
+    if (next !== null) this.selectScene(next.id);
+    return next;
   }
 
   /** The scene whose `key` is `digit`, selected; null when the catalog has none on that key. */
@@ -250,18 +308,30 @@ export class ViewerSession {
 
   // ---- frames ----
 
+  /** Whether a frame may be drawn: it shows the scene wanted (checked again once decoded). */
+  acceptsFrame(header: FrameHeader): boolean {
+    return this.inRoom && this.scene.accepts(header);
+  }
+
   /** A frame was drawn: confirm the inputs it shows and acknowledge it. */
   frameDrawn(header: FrameHeader): void {
     this.latency.frameDrawn(header.last_input_seq, this.clock());
+    this.scene.drawn();
     this.frameFinished(header.frame_id);
   }
 
   /**
-   * The client is done with a frame, drawn or not (superseded by a newer one, or undecodable).
-   * Acks are flow control: an unacknowledged frame would hold one of the server's two slots.
+   * The client is done with a frame, drawn or not (superseded, undecodable or not wanted).
+   * Acks are flow control: an unacknowledged frame would hold one of the server's two slots;
+   * the frame-rate cap paces them.
    */
   frameFinished(frameId: number): void {
-    if (this.inRoom) this.transmit(encodeAck(frameId));
+    if (this.inRoom) this.acks.finished(frameId);
+  }
+
+  /** The frame-rate cap (0: none). */
+  setMaxFps(fps: number): void {
+    this.acks.setMaxFps(fps);
   }
 
   private transmit(text: string): boolean {

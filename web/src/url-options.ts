@@ -26,3 +26,16 @@ export function readUrlOptions(search: string): UrlOptions {
   }
   return { room, scene, warnings };
 }
+
+/**
+ * The page's address for a room and scene, keeping anything else in it: what the address bar
+ * shows (history.replaceState) and what "Copy link" copies. A pose cannot go in yet: the server
+ * starts every viewer at the scene's start (a `join` with a start pose would be needed).
+ */
+export function pageUrl(current: string, room: string, scene: string | null): string {
+  const url = new URL(current);
+  url.searchParams.set('room', room);
+  if (scene === null) url.searchParams.delete('scene');
+  else url.searchParams.set('scene', scene);
+  return url.toString();
+}

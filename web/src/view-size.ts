@@ -21,6 +21,22 @@ export function measureView(canvas: HTMLCanvasElement, devicePixelRatio: number)
   };
 }
 
+/**
+ * The view to ask the server for at a resolution scale (settings): fewer device pixels per CSS
+ * pixel, and where that would go below the protocol's smallest dpr, fewer CSS pixels. The canvas
+ * stays at the window's resolution and scales the frames up.
+ */
+export function scaleView(size: ViewSize, scale: number): ViewSize {
+  const dpr = size.dpr * scale;
+  if (dpr >= MIN_DPR) return { ...size, dpr: Math.round(dpr * 1000) / 1000 };
+  const shrink = dpr / MIN_DPR;
+  return {
+    width: Math.max(1, Math.round(size.width * shrink)),
+    height: Math.max(1, Math.round(size.height * shrink)),
+    dpr: MIN_DPR,
+  };
+}
+
 /** Calls `action` once calls have stopped for `delayMs` (a resize fires many events). */
 export function debounce(action: () => void, delayMs: number): () => void {
   let timer: ReturnType<typeof setTimeout> | null = null;

@@ -166,8 +166,8 @@ describe('viewer session', () => {
     expect(sent).toEqual([
       { type: 'hello', protocol: 1, client: 'bolyai-web/1' },
       { type: 'join', room: 'lobby', scene: '3-infinite-tunnel' },
-      { type: 'view', width: 640, height: 360, dpr: 1 },
       { type: 'shading', shading: 'lambert' },
+      { type: 'view', width: 640, height: 360, dpr: 1 },
       {
         type: 'input',
         seq: 1, // a new connection is a new viewer: seqs start again
@@ -354,7 +354,11 @@ describe('small pieces', () => {
     expect(setting.value).toBeNull();
     setting.reportedByServer('phong', 0);
     expect(setting.value).toBe('phong');
-    expect(setting.chosenByUser).toBe(false);
+    expect(setting.chosen).toBeNull();
+    setting.setLocally('lambert', 10);
+    setting.reportedByServer('phong', 5000); // a server that forgot it
+    expect(setting.value).toBe('phong');
+    expect(setting.chosen).toBe('lambert');
   });
 
   it('formats the overlay', () => {
