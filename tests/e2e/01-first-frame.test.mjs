@@ -20,11 +20,12 @@ test('the page loads and draws a frame from the server', { timeout: 180_000 }, a
     assert.ok(header.height > 0 && header.height <= VIEWPORT.height, `frame height ${header.height}`);
     assert.equal(state.lastFrameId, header.frame_id);
 
-    // The scene menu lists the catalog and shows the room's scene; the help line is there.
+    // The scene menu lists the catalog and shows the room's scene; the scene's start card is up.
     const menu = await page.$eval('#scene-menu', (select) => ({ value: select.value, options: select.options.length }));
     assert.equal(menu.options, state.scenes.length);
     assert.equal(menu.value, state.room.scene);
-    assert.match(await page.textContent('#help'), /Click to look around · WASD move · Q shading/);
+    assert.equal(state.startCard, state.room.scene);
+    assert.equal(await page.textContent('#start-card-title'), state.room.scene_name);
     assert.deepEqual(page.errors, [], 'no errors in the page');
   });
 });

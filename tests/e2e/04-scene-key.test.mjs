@@ -32,6 +32,8 @@ test('key 3 switches to the infinite tunnel', { timeout: 180_000 }, async () => 
 
     assert.equal(state.room.scene_name, onKey3.name);
     assert.equal(await page.$eval('#scene-menu', (select) => select.value), '3-infinite-tunnel');
+    await page.keyboard.press('i'); // the stats overlay is off until asked for
+    await waitForState(page, () => window.__bolyai.statsVisible, undefined, 5000);
     assert.match(await page.textContent('#overlay'), new RegExp(`scene ${onKey3.name}`));
     assert.ok(pictureDifference(before, await canvasSamples(page)) > 0.01, 'the picture shows another scene');
     assert.equal((await debugState(page)).room.scene, '3-infinite-tunnel');

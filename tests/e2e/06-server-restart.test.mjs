@@ -5,22 +5,17 @@ import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
   debugState,
-  freePort,
-  launchBrowser,
   openViewer,
   screenshot,
-  startServer,
   waitForFrames,
   waitForState,
   waitForStillPicture,
+  withRestartingServer,
 } from './harness.mjs';
 
 test('the page reconnects after a server restart', { timeout: 240_000 }, async () => {
-  const port = await freePort();
-  let server = await startServer({ port, logName: '06-server-restart' });
-  const browser = await launchBrowser();
-  try {
-    const page = await openViewer(browser, server.url, '?room=e2e-restart');
+  await withRestartingServer('06-server-restart', async ({ url, browser, stopServer, restartServer }) => {
+    const page = await openViewer(browser, url, '?room=e2e-restart');
     await waitForFrames(page, 1);
     await waitForState(page, () => window.__bolyai.stats !== null, undefined, 10_000);
     // Q toggles shading (phong by default); the client must restore it on the new connection.
@@ -30,13 +25,13 @@ test('the page reconnects after a server restart', { timeout: 240_000 }, async (
     await waitForState(page, (shading) => window.__bolyai.stats.shading === shading, wanted, 10_000);
     const before = await waitForStillPicture(page);
 
-    await server.stop();
+    await stopServer();
     const down = await waitForState(page, () => !window.__bolyai.connected, undefined, 10_000);
     assert.ok(down.notices.some((text) => text.startsWith('Reconnecting')), `notices: ${down.notices}`);
     assert.match(await page.textContent('#status'), /Reconnecting…/);
     await screenshot(page, 'restart-reconnecting');
 
-    server = await startServer({ port, logName: '06-server-restart' });
+    await restartServer();
     const back = await waitForState(
       page,
       ({ frames, connections }) =>
@@ -53,8 +48,5 @@ test('the page reconnects after a server restart', { timeout: 240_000 }, async (
     await waitForStillPicture(page);
     await screenshot(page, 'restart-reconnected');
     assert.deepEqual(page.errors.filter((error) => !/WebSocket|ERR_CONNECTION_REFUSED/.test(error)), []);
-  } finally {
-    await browser.close();
-    await server.stop();
-  }
+  });
 });

@@ -2,13 +2,14 @@
 // launch Debian's Chromium through playwright-core (from web/'s node_modules; never a downloaded
 // browser), open viewer pages, wait for frames, compare pictures, save screenshots.
 
-import { spawn } from 'node:child_process';
-import { createWriteStream, mkdirSync } from 'node:fs';
+import { execFile, spawn } from 'node:child_process';
+import { createWriteStream, existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { createServer } from 'node:net';
 import { dirname, isAbsolute, join, resolve } from 'node:path';
 import { setTimeout as sleep } from 'node:timers/promises';
 import { fileURLToPath } from 'node:url';
+import { promisify } from 'node:util';
 
 export const repoRoot = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const artifactsDir = join(repoRoot, 'build', 'test-artifacts', 'e2e');
@@ -124,9 +125,14 @@ export async function launchBrowser() {
   return chromium.launch({ executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS });
 }
 
-/** Opens the client in a fresh browser context (so two viewers do not share anything). */
-export async function openViewer(browser, serverUrl, query = '') {
-  const context = await browser.newContext({ viewport: VIEWPORT });
+/**
+ * Opens the client in a fresh browser context (so two viewers do not share anything).
+ * `contextOptions` go to browser.newContext (hasTouch, permissions, ...); `initScripts` run in
+ * the page before its own scripts.
+ */
+export async function openViewer(browser, serverUrl, query = '', { contextOptions = {}, initScripts = [] } = {}) {
+  const context = await browser.newContext({ viewport: VIEWPORT, ...contextOptions });
+  for (const script of [installPictureSampler, ...initScripts]) await context.addInitScript(script);
   const page = await context.newPage();
   page.errors = [];
   page.on('pageerror', (error) => page.errors.push(String(error)));
@@ -175,12 +181,13 @@ export async function waitForStillPicture(page, { quietMs = 1200, timeout = 60_0
   }
 }
 
-/** The canvas as a grid of RGB samples (every 4th pixel each way), read inside the page. */
-export async function canvasSamples(page) {
-  return page.evaluate(() => {
-    const canvas = document.querySelector('canvas');
-    const context = canvas.getContext('2d');
-    const { width, height } = canvas;
+/**
+ * An init script every viewer page gets: window.__samplePicture(context) reads a 2D context as a
+ * grid of RGB samples (every 4th pixel each way), the form pictureDifference compares.
+ */
+function installPictureSampler() {
+  window.__samplePicture = (context) => {
+    const { width, height } = context.canvas;
     const data = context.getImageData(0, 0, width, height).data;
     const samples = [];
     for (let y = 0; y < height; y += 4) {
@@ -190,7 +197,12 @@ export async function canvasSamples(page) {
       }
     }
     return { width, height, columns: Math.ceil(width / 4), rows: Math.ceil(height / 4), samples };
-  });
+  };
+}
+
+/** The canvas as a grid of RGB samples, read inside the page. */
+export async function canvasSamples(page) {
+  return page.evaluate(() => window.__samplePicture(document.querySelector('canvas').getContext('2d')));
 }
 
 /**
@@ -218,6 +230,61 @@ export function pictureDifference(a, b, { threshold = 40, centre = 1 } = {}) {
   return counted === 0 ? 0 : differing / counted;
 }
 
+/**
+ * An init script that records every frame the page draws: the canvas sampled, with the scene the
+ * page wanted and the room's scene at that moment (the first 60 draws).
+ */
+export function recordDraws() {
+  const original = CanvasRenderingContext2D.prototype.drawImage;
+  window.__draws = [];
+  CanvasRenderingContext2D.prototype.drawImage = function (...args) {
+    original.apply(this, args);
+    if (!(args[0] instanceof ImageBitmap) || window.__draws.length >= 60) return;
+    window.__draws.push({
+      at: performance.now(),
+      wanted: window.__bolyai?.wantedScene ?? null,
+      roomScene: window.__bolyai?.room?.scene ?? null,
+      picture: window.__samplePicture(this),
+    });
+  };
+}
+
+export async function draws(page) {
+  return page.evaluate(() => window.__draws);
+}
+
+/** The scene file of a catalog id (its stem) under scenes/. */
+export function sceneFile(id) {
+  for (const folder of ['thesis', 'showcase']) {
+    const path = join(repoRoot, 'scenes', folder, `${id}.json`);
+    if (existsSync(path)) return path;
+  }
+  throw new Error(`no scene file for '${id}' under scenes/`);
+}
+
+/** `bolyai render` of a scene from its start pose at the viewport's size, as canvas samples read in `page`. */
+export async function renderedStart(page, sceneId, { width, height } = VIEWPORT) {
+  const out = join(artifactsDir, `render-${sceneId}-${width}x${height}.png`);
+  await promisify(execFile)(serverBinary(), ['render', sceneFile(sceneId), '--out', out, '--size', `${width}x${height}`], { cwd: repoRoot });
+  const png = readFileSync(out).toString('base64');
+  return page.evaluate(async (data) => {
+    const image = new Image();
+    image.src = `data:image/png;base64,${data}`;
+    await image.decode();
+    const context = new OffscreenCanvas(image.width, image.height).getContext('2d');
+    context.drawImage(image, 0, 0);
+    return window.__samplePicture(context);
+  }, png);
+}
+
+/** Keeps a screenshot of a new part of the page for the README (docs/images/), as well as in the artifacts. */
+export async function documentationScreenshot(page, name) {
+  const path = await screenshot(page, name);
+  const docs = join(repoRoot, 'docs', 'images', `${name}.png`);
+  if (process.env.BOLYAI_UPDATE_DOCS_IMAGES === '1') await page.screenshot({ path: docs });
+  return path;
+}
+
 export async function screenshot(page, name) {
   const path = join(artifactsDir, `${name}.png`);
   await page.screenshot({ path });
@@ -231,6 +298,30 @@ export async function withServerAndBrowser(logName, body) {
   try {
     browser = await launchBrowser();
     await body({ server, browser });
+  } finally {
+    await browser?.close();
+    await server.stop();
+  }
+}
+
+/**
+ * withServerAndBrowser for tests that stop the server and start it again on the same port:
+ * `stopServer()` and `restartServer()`; whatever runs at the end is stopped.
+ */
+export async function withRestartingServer(logName, body) {
+  const port = await freePort();
+  let server = await startServer({ port, logName });
+  let browser = null;
+  try {
+    browser = await launchBrowser();
+    await body({
+      url: server.url,
+      browser,
+      stopServer: () => server.stop(),
+      async restartServer() {
+        server = await startServer({ port, logName });
+      },
+    });
   } finally {
     await browser?.close();
     await server.stop();
