@@ -38,7 +38,9 @@ void StreamServer::handle(ViewerSocket& socket, const protocol::Hello& hello) {
                   {"max_height", config_.max_height},
                   {"tick_hz", 1000.0 / tick_interval_ms(config_)}});
     json scenes = json::array();
-    for (const auto& entry : catalog_.entries()) scenes.push_back({{"id", entry.id}, {"name", entry.name}, {"key", entry.key}});
+    for (const auto& entry : catalog_.entries())
+        scenes.push_back({{"id", entry.id}, {"name", entry.name}, {"key", entry.key}, {"description", entry.description},
+                          {"hint", entry.hint}});
     send(socket, {{"type", "scenes"}, {"scenes", scenes}});
 }
 
