@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "space/body.h"
@@ -20,12 +21,14 @@ struct InputEvent {
 };
 
 // One JSON object per line, in time order, e.g.
-//   {"t": 0.5, "type": "key", "key": "w", "down": true}
+//   {"t": 0.5, "type": "key", "key": "w", "down": true}   # w a s d
 //   {"t": 1.0, "type": "mouse", "dx": 120, "dy": -30}
 //   {"t": 2.0, "type": "mode", "mode": "fly"}
 //   {"t": 3.0, "type": "reset"}
-// Blank lines and lines starting with # are skipped.
+// A '#' outside a JSON string starts a comment; blank lines are skipped. Fields other than the
+// event type's are refused, with file:line and the field, as scene files refuse theirs.
 Expected<std::vector<InputEvent>> read_input_events(const std::filesystem::path& path);
-Expected<InputEvent> parse_input_event(const std::string& json_text);
+// One line of such a file; where (file:line) starts every complaint.
+Expected<InputEvent> parse_input_event(std::string_view line, const std::string& where);
 
 }  // namespace bolyai
