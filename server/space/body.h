@@ -4,6 +4,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct BodyState {
     MoveMode mode = MoveMode::Walk;
     int warped_region = -1;         // tracked by crossings
     std::vector<int> body_regions;  // scaling and rotating regions containing the eye, ditto
+    // The portals' and regions' triangles (BodySpace's list) the eye lies on, crossed already:
+    // not crossed again until it has moved off them, however the move is cut into ticks.
+    std::vector<int> standing_on;
 
     glm::dquat view() const;        // frame turned by pitch: what the camera uses
 };
@@ -78,12 +82,13 @@ private:
         const ElementTriangle* element;
     };
     ElementHit first_element_crossing(const glm::dvec3& from, const glm::dvec3& direction, double length,
-                                      const ElementTriangle* skip) const;
+                                      const std::vector<int>& skip) const;
     struct Slide {
         glm::dvec3 velocity;
         bool round_a_feature;  // sliding round an edge or corner, whose normal turns as it goes
         // World distance along velocity after which a face slid along ends (infinity: none).
         double release = std::numeric_limits<double>::infinity();
+        bool free = true;  // nothing touched
     };
     Slide slide_along_contacts(const glm::dvec3& centre, double radius, glm::dvec3 velocity) const;
     std::optional<SweepHit> first_contact(const glm::dvec3& centre, const glm::dvec3& direction, double length,
@@ -91,9 +96,45 @@ private:
     std::vector<Triangle> solids_near(const glm::dvec3& centre, double reach) const;
     void refresh_memberships(BodyState& body) const;
 
+    // A straight piece of a move: along the unit direction, world length per own unit at unit
+    // scale speed, the scale changing as exp(log_scale_rate * world distance).
+    struct Chord {
+        glm::dvec3 direction;
+        double speed, log_scale_rate, length;
+        bool partial;        // the move goes on after it
+        double own = 0;      // a curve's secant: the own distance along the curve it spans
+    };
+    // World velocity per unit of own distance at unit scale: the warp applied to the intended
+    // direction local (in the body frame).
+    glm::dvec3 velocity_for(const BodyState& body, const glm::dvec3& local) const;
+    // The scale and turn laws of the body's regions for a straight world distance along direction.
+    void apply_region_laws(BodyState& body, const glm::dvec3& direction, double distance) const;
+    double log_scale_rate(const BodyState& body, const glm::dvec3& direction) const;
+    Chord next_chord(const BodyState& body, const glm::dvec3& local, const Slide& slide, double remaining) const;
+    // Turning, the secant of the curve the body follows for own distance own.
+    Chord secant(const BodyState& body, const glm::dvec3& local, const Slide& slide, double own) const;
+    // The secant ending where the curve meets the plane of the triangle, which the chord's
+    // secant meets after world distance t: the curve, not its secant, crosses there.
+    Chord secant_to(const BodyState& body, const glm::dvec3& local, const Slide& slide, const Chord& chord, double t,
+                    const Triangle& triangle) const;
+    // Where along the chord the body's eye is after world distance l: in walk mode the eye rides
+    // s * eye height above the feet, so it rises and falls with the scale.
+    glm::dvec3 eye_along(const BodyState& body, const Chord& chord, double l) const;
+    void advance(BodyState& body, const Chord& chord, double l) const;
+    std::optional<double> first_scaling_contact(const BodyState& body, const Chord& chord) const;
+    std::optional<double> ceiling_distance(const BodyState& body, const Chord& chord) const;
+    // The crossings of what lies at the crossed triangle, in order; false where the move stops
+    // (the exit has no room).
+    bool cross(BodyState& body, const ElementTriangle& crossed, const glm::dvec3& point, const glm::dvec3& direction,
+               double fraction, MoveResult& result) const;
+    bool exit_has_room(const BodyState& exited) const;
+    // Memberships where the body goes on from the point along direction (coincident.h).
+    void memberships_beyond(BodyState& body, const glm::dvec3& direction) const;
+
     const Scene& scene_;
     const RayScene& rays_;
     std::vector<ElementTriangle> elements_;
+    std::vector<std::vector<int>> coplanar_;  // per element triangle, others' that may lie on it
 };
 
 }  // namespace bolyai

@@ -6,9 +6,10 @@
 #include <limits>
 #include <optional>
 
-#include "space/ray_offset.h"
 #include "scene/mesh.h"
+#include "space/coincident.h"
 #include "space/laws.h"
+#include "space/ray_offset.h"
 #include "util/lane_select.h"
 
 namespace bolyai {
@@ -27,6 +28,11 @@ struct Segment {
     Vec3<T> origin;              // where its ray starts: just off that surface
     Vec3<T> velocity;            // world displacement per unit of intended distance
 };
+
+Triangle triangle_of(const TriangleMesh& mesh, unsigned t) {
+    const auto& tri = mesh.triangles[t];
+    return {glm::dvec3(mesh.positions[tri.x]), glm::dvec3(mesh.positions[tri.y]), glm::dvec3(mesh.positions[tri.z])};
+}
 
 template <typename T>
 Vec3<T> hit_point(const Surface& surface, unsigned primitive, float u, float v) {
@@ -136,7 +142,7 @@ BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, cons
     apparent_ = state.apparent_distance;
     end_.intended_distance = state.intended_distance;
     end_.portal_crossings = state.portal_crossings;
-    boundary_crossings_ = state.boundary_crossings;
+    end_.boundary_crossings = state.boundary_crossings;
     skip_geometry_ = state.skip_geometry;
     skip_primitive_ = state.skip_primitive;
 }
@@ -195,27 +201,66 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
         end_.u = u, end_.v = v;
         return finish(PathEndKind::Solid);
     }
-    if (surface.kind == SurfaceKind::Portal) {
-        if (end_.portal_crossings == max_portal_crossings_) return finish(PathEndKind::Exhausted);
-        ++end_.portal_crossings;
-        const Portal& portal = scene_->portals[surface.index];
-        Vec3<T> exit = portal_point(portal.transform, point);
-        intended_ = portal_direction(portal.transform, intended_);
-        scale_ = T(portal_scale(portal.transform, scale_));
-        // Where the exit lies decides the region the path continues in.
-        move_into(warped_region_at(*scene_, exit));
-        from_ = exit;
-        origin_ = leave_surface(exit, portal_direction(portal.transform, normal), velocity_);
-        // The twin's triangles mirror ours.
-        skip_geometry_ = portal.twin >= 0 ? rays_->portal_geometry(portal.twin) : RTC_INVALID_GEOMETRY_ID;
-        skip_primitive_ = primitive;
+    // What lies on the triangle at the point is crossed with it (space/coincident.h): region
+    // boundaries first, in the scene's order, then the portal of lowest index.
+    const std::span<const SurfaceTriangle> stacked = rays_->stacked_on(geometry, primitive);
+    if (stacked.empty()) {
+        if (surface.kind == SurfaceKind::Portal) return cross_portal(surface.index, primitive, point, normal);
+        if (cross_boundary(surface.index, normal, velocity_)) go_on_from(point, normal, geometry, primitive);
         return;
     }
-    // A warped region's boundary: entering when moving against its outward normal.
-    if (++boundary_crossings_ > boundary_limit_) return finish(PathEndKind::Exhausted);
-    const bool entering = glm::dot(Vec3<T>(normal), velocity_) < 0;
-    const int region = int(surface.index);
+    struct Met {
+        StackedElement element;
+        SurfaceTriangle triangle;
+    };
+    std::vector<Met> met{{{surface.kind == SurfaceKind::Portal, surface.index}, {geometry, primitive}}};
+    for (const SurfaceTriangle& other : stacked) {
+        const Surface& on = rays_->surface(other.geometry);
+        if (passes_through(triangle_of(*on.mesh, other.primitive), glm::dvec3(point)))
+            met.push_back({{on.kind == SurfaceKind::Portal, on.index}, other});
+    }
+    std::stable_sort(met.begin(), met.end(), [](const Met& a, const Met& b) { return a.element < b.element; });
+    met.erase(std::unique(met.begin(), met.end(), [](const Met& a, const Met& b) { return a.element == b.element; }), met.end());
+    const Vec3<T> arrival = velocity_;
+    for (const Met& crossed : met) {
+        const glm::vec3& crossed_normal = rays_->surface(crossed.triangle.geometry).normals[crossed.triangle.primitive];
+        if (crossed.element.portal) return cross_portal(crossed.element.index, crossed.triangle.primitive, point, crossed_normal);
+        if (!cross_boundary(crossed.element.index, crossed_normal, arrival)) return;
+    }
+    go_on_from(point, normal, geometry, primitive);
+}
+
+template <typename T>
+void BasicLightPath<T>::cross_portal(int index, unsigned primitive, const Vec3<T>& point, const glm::vec3& normal) {
+    if (end_.portal_crossings == max_portal_crossings_) return finish(PathEndKind::Exhausted);
+    ++end_.portal_crossings;
+    const Portal& portal = scene_->portals[index];
+    Vec3<T> exit = portal_point(portal.transform, point);
+    intended_ = portal_direction(portal.transform, intended_);
+    scale_ = T(portal_scale(portal.transform, scale_));
+    // Where the exit lies decides the region the path continues in.
+    move_into(warped_region_beyond(*scene_, glm::dvec3(exit), glm::dvec3(intended_)));
+    from_ = exit;
+    origin_ = leave_surface(exit, portal_direction(portal.transform, normal), velocity_);
+    // The twin's triangles mirror ours.
+    skip_geometry_ = portal.twin >= 0 ? rays_->portal_geometry(portal.twin) : RTC_INVALID_GEOMETRY_ID;
+    skip_primitive_ = primitive;
+}
+
+template <typename T>
+bool BasicLightPath<T>::cross_boundary(int region, const glm::vec3& normal, const Vec3<T>& arrival) {
+    if (++end_.boundary_crossings > boundary_limit_) {
+        finish(PathEndKind::Exhausted);
+        return false;
+    }
+    // Entering when moving against its outward normal.
+    const bool entering = glm::dot(Vec3<T>(normal), arrival) < 0;
     move_into(entering ? region : region_ == region ? -1 : region_);
+    return true;
+}
+
+template <typename T>
+void BasicLightPath<T>::go_on_from(const Vec3<T>& point, const glm::vec3& normal, unsigned geometry, unsigned primitive) {
     from_ = point;
     origin_ = leave_surface(point, normal, velocity_);
     skip_geometry_ = geometry;
@@ -298,6 +343,7 @@ LightPathPacket::Tables::Tables(const Scene& scene, const RayScene& rays) {
         map[kScale] = 1;
         const Surface& surface = rays.surface(g);
         if (surface.kind == SurfaceKind::Object) step_[g] = kEndOnSolid;
+        if (rays.has_stacked(g)) continue;  // what lies on its triangles is crossed with them, by LightPath
         if (surface.kind == SurfaceKind::Region && scene.regions[surface.index].affects_rays()) {
             step_[g] = kCrossBoundary;
             region_[g] = surface.index;

@@ -55,12 +55,13 @@ struct BasicPathEnd {
     // distance moves the ray by W r): what a body walking the same path would have to cover.
     T intended_distance = 0;
     int portal_crossings = 0;
+    int boundary_crossings = 0;  // of warped regions' boundaries, each of those lying on one another counted
 
     // The same end in another precision (a double path's end shaded by the float shading law).
     template <typename U>
     explicit operator BasicPathEnd<U>() const {
         return {kind, Vec3<U>(position), Vec3<U>(direction), geometry, primitive, avatar, Vec3<U>(normal), u, v,
-                U(apparent_distance), U(scale), U(intended_distance), portal_crossings};
+                U(apparent_distance), U(scale), U(intended_distance), portal_crossings, boundary_crossings};
     }
 };
 using PathEnd = BasicPathEnd<float>;
@@ -120,6 +121,11 @@ private:
     // Continues in the region (-1: none): its velocity there, and what follows from it.
     void move_into(int region);
     void cover(T world_length);  // the segment just travelled, from from_
+    void cross_portal(int portal, unsigned primitive, const Vec3<T>& point, const glm::vec3& normal);
+    // Crosses the boundary of the region (normal: the triangle's outward one) arriving with the
+    // given velocity; false if that was one crossing too many (the path then ends exhausted).
+    bool cross_boundary(int region, const glm::vec3& normal, const Vec3<T>& arrival);
+    void go_on_from(const Vec3<T>& point, const glm::vec3& normal, unsigned geometry, unsigned primitive);
     void finish(PathEndKind kind);
 
     const Scene* scene_ = nullptr;
@@ -132,7 +138,7 @@ private:
     Vec3<T> intended_{0};  // the direction outside any warped region
     int region_ = -1;
     T scale_ = 1, apparent_ = 0;
-    int max_portal_crossings_ = 0, boundary_limit_ = 0, boundary_crossings_ = 0;
+    int max_portal_crossings_ = 0, boundary_limit_ = 0;
     unsigned skip_geometry_ = RTC_INVALID_GEOMETRY_ID, skip_primitive_ = 0;
     BasicPathEnd<T> end_;
     bool done_ = false;

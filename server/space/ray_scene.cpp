@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "space/coincident.h"
+
 namespace bolyai {
 namespace {
 
@@ -41,6 +43,42 @@ RayScene::RayScene(const Scene& scene) : scene_(rtcNewScene(embree_device())) {
     for (std::size_t i = 0; i < scene.regions.size(); ++i)
         if (scene.regions[i].affects_rays()) add(scene.regions[i].mesh, SurfaceKind::Region, int(i), kWarpedRegionMask);
     rtcCommitScene(scene_);
+    find_stacked();
+}
+
+void RayScene::find_stacked() {
+    std::vector<Triangle> triangles;
+    std::vector<SurfaceTriangle> of;
+    for (unsigned g = 0; g < surfaces_.size(); ++g) {
+        const Surface& surface = surfaces_[g];
+        if (surface.kind == SurfaceKind::Object) continue;
+        for (std::size_t t = 0; t < surface.mesh->triangles.size(); ++t) {
+            const glm::uvec3& tri = surface.mesh->triangles[t];
+            const auto& p = surface.mesh->positions;
+            triangles.push_back({glm::dvec3(p[tri.x]), glm::dvec3(p[tri.y]), glm::dvec3(p[tri.z])});
+            of.push_back({g, unsigned(t)});
+        }
+    }
+    const std::vector<std::vector<int>> neighbours = coplanar_neighbours(triangles);
+    std::size_t next = 0;
+    for (unsigned g = 0; g < surfaces_.size(); ++g) {
+        Surface& surface = surfaces_[g];
+        surface.first_stacked.assign((surface.mesh ? surface.mesh->triangles.size() : 0) + 1, std::uint32_t(stacked_.size()));
+        if (surface.kind == SurfaceKind::Object) continue;
+        for (std::size_t t = 0; t < surface.mesh->triangles.size(); ++t, ++next) {
+            surface.first_stacked[t] = std::uint32_t(stacked_.size());
+            // A mesh's own triangles in one plane are one surface, crossed once.
+            for (int other : neighbours[next])
+                if (of[other].geometry != g) stacked_.push_back(of[other]);
+            surface.stacked = surface.stacked || stacked_.size() > surface.first_stacked[t];
+        }
+        surface.first_stacked.back() = std::uint32_t(stacked_.size());
+    }
+}
+
+std::span<const SurfaceTriangle> RayScene::stacked_on(unsigned geometry, unsigned primitive) const {
+    const std::vector<std::uint32_t>& first = surfaces_[geometry].first_stacked;
+    return {stacked_.data() + first[primitive], stacked_.data() + first[primitive + 1]};
 }
 
 RayScene::~RayScene() { rtcReleaseScene(scene_); }
@@ -58,7 +96,7 @@ unsigned RayScene::add(const TriangleMesh& mesh, SurfaceKind kind, int index, un
     unsigned id = rtcAttachGeometry(scene_, geometry);
     rtcReleaseGeometry(geometry);
 
-    Surface surface{kind, index, &mesh, {}};
+    Surface surface{kind, index, &mesh, {}, {}, false};
     surface.normals.reserve(mesh.triangles.size());
     for (const auto& t : mesh.triangles)
         surface.normals.push_back(glm::normalize(

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <embree3/rtcore.h>
@@ -29,6 +30,13 @@ struct Surface {
     int index;                       // into Scene::objects, portals or regions
     const TriangleMesh* mesh;
     std::vector<glm::vec3> normals;  // per triangle, unit, from the counter-clockwise winding
+    // Per triangle, where its stacked triangles start in RayScene's list (one more at the end).
+    std::vector<std::uint32_t> first_stacked;
+    bool stacked = false;
+};
+
+struct SurfaceTriangle {
+    unsigned geometry, primitive;
 };
 
 RTCDevice embree_device();
@@ -44,13 +52,20 @@ public:
     const Surface& surface(unsigned geometry_id) const { return surfaces_[geometry_id]; }
     unsigned geometry_count() const { return unsigned(surfaces_.size()); }
     unsigned portal_geometry(int portal) const { return portal_geometry_[portal]; }
+    // The portals' and warped regions' triangles that may lie on this one of theirs, where a
+    // crossing of it is a crossing of them too (space/coincident.h); none for most.
+    std::span<const SurfaceTriangle> stacked_on(unsigned geometry, unsigned primitive) const;
+    // Whether any triangle of the geometry has some.
+    bool has_stacked(unsigned geometry) const { return surfaces_[geometry].stacked; }
 
 private:
     unsigned add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsigned mask);
+    void find_stacked();
 
     RTCScene scene_;
     std::vector<Surface> surfaces_;
     std::vector<unsigned> portal_geometry_;  // Embree geometry of each portal
+    std::vector<SurfaceTriangle> stacked_;
 };
 
 }  // namespace bolyai

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include "scene/load.h"
@@ -10,6 +11,7 @@
 #include "sim/simulation.h"
 #include "space/laws.h"
 #include "space/ray_path.h"
+#include "angles.h"
 #include "stress.h"
 
 namespace bolyai {
@@ -34,13 +36,6 @@ struct World {
         return World(std::move(scene.value()));
     }
 };
-
-// In degrees; atan2 of the relative rotation's parts stays accurate near zero, where acos of
-// a dot product near 1 loses half the digits.
-double angle_between(const glm::dquat& a, const glm::dquat& b) {
-    glm::dquat r = glm::conjugate(a) * b;
-    return glm::degrees(2 * std::atan2(glm::length(glm::dvec3(r.x, r.y, r.z)), std::abs(r.w)));
-}
 
 TEST(Body, ThesisPortalMovesTheBodyByExitMinusCentre) {
     World world = World::thesis("1-3d-portal.json");
@@ -215,15 +210,100 @@ TEST(Body, ScalingRegionForwardBackAndTenThousandRoundTrips) {
     EXPECT_NEAR(body.eye.z, 100, 1e-6);
 }
 
-TEST(Body, GrowingPastTheCeilingIsRefused) {
+// Scene 6 walked from its narrow end back towards the mouth: the body grows until its sphere
+// meets the roof. In walk mode the eye is s * 200 above the floor (y = -200) and the sphere's
+// radius s * 20, so its top -200 + 220 s meets the roof's underside (y = 200) at s = 400/220; the
+// scale is f^(d/L) of the axial distance d, so that happens d = L ln(400/220) / ln(1/f) into the
+// region from its far face (z = -395). The body stops there, a skin (1e-9 of the radius) short,
+// at every tick rate.
+TEST(Body, GrowingIntoTheRoofStopsAtTheContactAtEveryTickRate) {
     World world = World::thesis("6-shrinking-tunnel.json");
-    // Enter from the far end walking against the axis: the body grows.
-    BodyState body = world.space->at({650, 0, -500}, 180, 0);
-    MoveResult moved = world.space->move(body, kForward, 1000);
-    EXPECT_EQ(moved.stop, MoveStop::Ceiling);
-    EXPECT_GT(body.scale, 1.5);
-    EXPECT_LE(body.eye.y, 205);
-    EXPECT_FALSE(world.space->overlaps_solid(body.eye, world.space->radius(body)));
+    const double f = 0.3, length = 390, contact = 400.0 / 220;
+    const glm::dvec3 expected(650, -200 + 200 * contact, -395 + length * std::log(contact) / std::log(1 / f));
+    const BodyState start = world.space->at({650, 0, -500}, 180, 0);
+    std::vector<InputEvent> walk = {{InputEvent::Type::Key, 0, 'w', true}};
+    std::optional<glm::dvec3> first;
+    for (double hz : {10.0, 30.0, 60.0, 144.0, 1000.0}) {
+        Simulation walked = replay(world.scene, *world.space, walk, hz, 3, &start);
+        const BodyState& body = walked.body();
+        std::printf("[ contact ] %6g Hz: scale - 400/220 = %.3g, eye off the closed form by %.3g\n", hz,
+                    body.scale - contact, glm::length(body.eye - expected));
+        EXPECT_NEAR(body.scale, contact, 1e-9) << hz << " Hz";
+        EXPECT_LT(glm::length(body.eye - expected), 1e-6) << hz << " Hz";
+        if (!first) first = body.eye;
+        EXPECT_LT(glm::length(body.eye - *first), 1e-9) << hz << " Hz";
+        // Stopped: pressing on moves it no further.
+        BodyState pressed = body;
+        EXPECT_EQ(world.space->move(pressed, kForward, 100).stop, MoveStop::Ceiling);
+        EXPECT_LT(glm::length(pressed.eye - body.eye), 1e-12);
+        EXPECT_FALSE(world.space->overlaps_solid(body.eye, world.space->radius(body)));
+    }
+}
+
+// The same tunnel without its roof: now the eye meets the region's ceiling (y = 205) first, at
+// -200 + 200 s = 205, s = 405/200, and stops there.
+TEST(Body, GrowingEyeStopsAtTheCeilingAtEveryTickRate) {
+    auto loaded = load_scene(kSource / "scenes/thesis/6-shrinking-tunnel.json");
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    std::erase_if(loaded->objects, [](const SceneObject& object) { return object.name == "roof"; });
+    World world(std::move(loaded.value()));
+    const double f = 0.3, length = 390, ceiling = 405.0 / 200;
+    const glm::dvec3 expected(650, 205, -395 + length * std::log(ceiling) / std::log(1 / f));
+    const BodyState start = world.space->at({650, 0, -500}, 180, 0);
+    std::vector<InputEvent> walk = {{InputEvent::Type::Key, 0, 'w', true}};
+    for (double hz : {10.0, 30.0, 60.0, 144.0, 1000.0}) {
+        Simulation walked = replay(world.scene, *world.space, walk, hz, 3, &start);
+        std::printf("[ ceiling ] %6g Hz: scale - 405/200 = %.3g, eye off the closed form by %.3g\n", hz,
+                    walked.body().scale - ceiling, glm::length(walked.body().eye - expected));
+        EXPECT_NEAR(walked.body().scale, ceiling, 1e-9) << hz << " Hz";
+        EXPECT_LT(glm::length(walked.body().eye - expected), 1e-9) << hz << " Hz";
+    }
+}
+
+// A doorway that scales by 3 into a room where the grown body does not fit: under a slab, or in
+// a scaling region whose ceiling lies below the exit's eye. Either way the door stops the body
+// as a wall would, a skin (1e-9 of its radius) short of it, at every tick rate, and it can walk
+// away again.
+TEST(Body, AScalingPortalsExitWithoutRoomStopsTheBodyAtTheDoorAtEveryTickRate) {
+    for (bool slab : {true, false}) {
+        SCOPED_TRACE(slab ? "under a slab" : "below a ceiling");
+        Scene scene;
+        scene.materials.push_back({});
+        Portal door;
+        door.name = "door";
+        door.mesh = make_quad({-60, -200, -300}, {60, 100, -300}, 2, true, 0);
+        door.transform.scale = 3;
+        door.transform.translation = {5000, 400, 900};  // the eye at (0, 0, -300) comes out at (5000, 400, 0)
+        scene.portals.push_back(door);
+        if (slab) {
+            // 3 * 20 = 60 is the grown radius: a slab 40 above the exit's eye.
+            scene.objects.push_back({"slab", make_box({4800, 440, -200}, {5200, 480, 200}, {}, Facing::Outward, 0), 0});
+        } else {
+            Region low{};
+            low.kind = Region::Kind::Scaling;
+            low.name = "low room";
+            low.mesh = make_box({4800, -300, -200}, {5200, 1000, 200}, {}, Facing::Outward, 0);
+            low.scaling = {{0, 0, -1}, 0.5, 300, 390};  // ceiling below the exit's eye at 400
+            scene.regions.push_back(low);
+        }
+        World world(std::move(scene));
+        const BodyState start = world.space->at({0, 0, 0}, 0, 0);
+        std::vector<InputEvent> walk = {{InputEvent::Type::Key, 0, 'w', true}};
+        const double stop = -300 + 1e-9 * world.scene.body_radius;
+        for (double hz : {10.0, 30.0, 60.0, 144.0, 1000.0}) {
+            Simulation walked = replay(world.scene, *world.space, walk, hz, 3, &start);
+            std::printf("[ door ] %6g Hz: eye off the door less the skin by %.3g\n", hz, walked.body().eye.z - stop);
+            EXPECT_TRUE(walked.crossings().empty()) << hz << " Hz";
+            EXPECT_NEAR(walked.body().eye.z, stop, 1e-12) << hz << " Hz";
+            EXPECT_NEAR(walked.body().eye.x, 0, 1e-12);
+            EXPECT_EQ(walked.body().scale, 1);
+            BodyState body = walked.body();
+            EXPECT_EQ(world.space->move(body, kForward, 10).stop, MoveStop::BlockedExit);
+            EXPECT_NEAR(body.eye.z, stop, 1e-12);
+            world.space->move(body, kBackward, 100);
+            EXPECT_NEAR(body.eye.z, stop + 100, 1e-9);
+        }
+    }
 }
 
 TEST(Body, RotatingTunnelRollsHalfATurn) {
