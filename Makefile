@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
-.PHONY: all deps test-deps fuzz-deps build web test unit-tests web-tests e2e-tests run render bench bench-accuracy references fuzz stress clean
+.PHONY: all deps test-deps fuzz-deps build web test unit-tests web-tests e2e-tests run thesis render bench bench-accuracy references fuzz stress clean
 
 all: build
 
@@ -55,6 +55,13 @@ run: build
 .PHONY: load
 load: build
 	$(BUILD)/bolyai load --scenes scenes --web web/dist --out bench/load.json
+
+# The thesis' own eight scenes, imported from its resources folder as it ships (THESIS_RESOURCES,
+# ../shared/thesis-resources by default) into scenes/imported/, which the server's menu lists
+# beside the authored scenes (the folder is not in git).
+THESIS_RESOURCES ?= ../shared/thesis-resources
+thesis: build
+	$(BUILD)/bolyai import-thesis $(THESIS_RESOURCES) --out scenes/imported
 
 # Renders the default scene to an image, no browser needed.
 render: build

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config cargo nodejs npm
   libembree-dev libglm-dev nlohmann-json3-dev libturbojpeg0-dev
-  libtinyobjloader-dev libstb-dev libcli11-dev libgtest-dev
+  libtinyobjloader-dev libtinygltf-dev libstb-dev libcli11-dev libgtest-dev
 )
 for option in "$@"; do
   case "$option" in

@@ -2,6 +2,7 @@ find_package(embree 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -28,7 +29,7 @@ target_include_directories(bolyai_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(bolyai_core PRIVATE -Wall -Wextra)
 target_compile_definitions(bolyai_core PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(bolyai_core PUBLIC
-  embree glm::glm nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader CLI11::CLI11
+  embree glm::glm nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF CLI11::CLI11
   PkgConfig::TURBOJPEG PkgConfig::STB uwebsockets Threads::Threads mvec)
 
 add_executable(bolyai app/main.cpp)

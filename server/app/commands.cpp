@@ -80,6 +80,7 @@ int run_render(const RenderOptions& options) {
         std::fprintf(stderr, "%s\n", scene.error().c_str());
         return 1;
     }
+    for (const std::string& warning : scene->warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
     RenderSettings settings;
     if (!parse_size(options.size, settings.width, settings.height)) {
         std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", options.size.c_str());
@@ -169,6 +170,7 @@ void add_check(CLI::App& app) {
                 g_exit_code = 1;
                 continue;
             }
+            for (const std::string& warning : scene->warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
             std::printf("%s: ok (%s: %zu objects, %zu lights, %zu portals, %zu regions)\n", path.c_str(),
                         scene->name.c_str(), scene->objects.size(), scene->lights.size(), scene->portals.size(),
                         scene->regions.size());
@@ -215,7 +217,7 @@ void add_compare(CLI::App& app) {
 
 void add_import_thesis(CLI::App& app) {
     auto dirs = std::make_shared<std::pair<std::string, std::string>>();
-    auto* cmd = app.add_subcommand("import-thesis", "Convert the thesis' OBJ/MTL resources into Bolyai scenes");
+    auto* cmd = app.add_subcommand("import-thesis", "Convert the thesis' own resources folder (flat, as its program ships it) into Bolyai scenes");
     cmd->add_option("resources", dirs->first, "The thesis' resources folder")->required()->check(CLI::ExistingDirectory);
     cmd->add_option("--out,-o", dirs->second, "Folder for the scene files")->required();
     cmd->callback([dirs] {

@@ -13,6 +13,7 @@
 
 #include "render/colour.h"
 #include "render/lane_math.h"
+#include "render/shading_normals.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
 #include "space/ray_path.h"
@@ -100,6 +101,7 @@ Renderer::Renderer(const Scene& scene)
         look.positions = object.mesh.positions.data();
         look.triangles = object.mesh.triangles.data();
         look.normals = surface.normals.data();
+        if (!object.mesh.normals.empty()) look.vertex_normals = object.mesh.normals.data();
         if (material.texture >= 0 && !object.mesh.uvs.empty()) {
             look.texture = material.texture;
             look.uvs = object.mesh.uvs.data();
@@ -218,7 +220,8 @@ void Renderer::add_solid_hit(ShadingPoints& points, int lane, unsigned geometry,
     const bool back = glm::dot(normal, direction) > 0;
     if (back) normal = -normal;  // surfaces are two-sided
     points.px[k] = position.x, points.py[k] = position.y, points.pz[k] = position.z;
-    points.nx[k] = normal.x, points.ny[k] = normal.y, points.nz[k] = normal.z;
+    const glm::vec3 shading = look.vertex_normals ? interpolated_normal(look.vertex_normals, tri, u, v, normal) : normal;
+    points.nx[k] = shading.x, points.ny[k] = shading.y, points.nz[k] = shading.z;
     points.vx[k] = -direction.x, points.vy[k] = -direction.y, points.vz[k] = -direction.z;
     points.ka[k] = material.ka, points.kd[k] = material.kd, points.ks[k] = material.ks, points.ns[k] = material.ns;
     points.cache_cell[k] = cached_shadows ? light_cache_.locate(geometry, primitive, u, v, back) : LightVisibilityCache::Cell{};
@@ -265,6 +268,7 @@ void Renderer::add_triangle_hits(ShadingPoints& points, unsigned geometry, unsig
         points.albedo_r[k] = material.albedo.x, points.albedo_g[k] = material.albedo.y, points.albedo_b[k] = material.albedo.z;
         points.texture[k] = -1, points.footprint_texels[k] = 0;
     }
+    if (look.vertex_normals) interpolate_normals(look.vertex_normals, tri, u, v, points.nx, points.ny, points.nz);
     LightVisibilityCache::Visibility sides[2];
     if (cached_shadows && light_cache_.uniform(geometry, primitive, sides)) {
         points.shadows_known = true;

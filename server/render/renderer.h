@@ -157,6 +157,7 @@ private:
         const glm::vec3* positions = nullptr;
         const glm::uvec3* triangles = nullptr;
         const glm::vec3* normals = nullptr;  // per triangle
+        const glm::vec3* vertex_normals = nullptr;  // per vertex, for shading; null: shaded flat
         int texture = -1;                      // in textures_; -1: untextured
         const glm::vec2* uvs = nullptr;       // with a texture
         std::vector<float> texel_density;     // with a texture: texels per unit of length, per triangle

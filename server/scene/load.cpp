@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "image/procedural.h"
+#include "scene/gltf.h"
 #include "scene/mesh.h"
+#include "scene/obj.h"
 
 namespace bolyai {
 namespace {
@@ -53,7 +55,7 @@ public:
     std::size_t size() const { return value_.size(); }
 
     // An object whose keys all come from allowed.
-    const Node& object(std::initializer_list<const char*> allowed) const {
+    const Node& object(const std::vector<const char*>& allowed) const {
         if (!value_.is_object()) fail("expected an object, got " + describe());
         for (const auto& item : value_.items()) {
             bool known = false;
@@ -182,7 +184,7 @@ public:
         Node root(document, path_.string(), "");
         root.object({"format", "name", "description", "floor_y", "eye_height", "body_radius", "walk_speed", "fov_deg",
                      "start", "ambient", "max_portal_depth", "exhausted_colour", "sky", "textures", "materials",
-                     "objects", "lights", "portals", "regions"});
+                     "objects", "imports", "lights", "portals", "regions"});
         if (root["format"].string() != "bolyai-scene/1") root["format"].fail("expected \"bolyai-scene/1\"");
         scene_.source_path = path_.string();
         scene_.name = root["name"].string();
@@ -204,10 +206,12 @@ public:
         if (root.has("sky")) read_sky(root["sky"]);
         if (root.has("textures")) read_textures(root["textures"]);
         if (root.has("materials")) read_materials(root["materials"]);
-        read_objects(root["objects"]);
+        if (root.has("objects")) read_objects(root["objects"]);
         if (root.has("lights")) read_lights(root["lights"]);
         if (root.has("portals")) read_portals(root["portals"]);
         if (root.has("regions")) read_regions(root["regions"]);
+        if (root.has("imports")) read_imports(root["imports"]);
+        if (scene_.objects.empty() && !root.has("objects")) root["objects"];  // reports the missing objects
         return std::move(scene_);
     }
 
@@ -324,33 +328,50 @@ private:
         }
     }
 
+    // A mesh for a portal or region (not shaded): any source, one mesh.
     TriangleMesh read_mesh(const Node& node) {
-        node.object({"obj", "box", "quad", "uv_scale", "transform"});
+        node.object({"obj", "box", "quad", "uv_scale", "transform", "crease_deg"});
         int sources = node.has("obj") + node.has("box") + node.has("quad");
         if (sources != 1) node.fail("expected exactly one of 'obj', 'box', 'quad'");
+        if (node.has("obj")) {
+            std::vector<ObjPart> parts = read_obj_parts(node);
+            std::vector<const TriangleMesh*> meshes;
+            for (const ObjPart& part : parts) meshes.push_back(&part.mesh);
+            return merge_meshes(meshes);
+        }
+        if (node.has("crease_deg")) node["crease_deg"].fail("'crease_deg' applies to obj meshes only");
         float uv_scale = node.has("uv_scale") ? node["uv_scale"].single(node["uv_scale"].positive()) : 0;
-        TriangleMesh mesh;
         std::string where = node.file() + ": at " + node.pointer();
         // Boxes and quads without a transform are made relative to the anchor from their double
-        // corners; everything else on the way through transform_mesh, in double too.
+        // corners; with one, on the way through transform_mesh, in double too.
         const bool transformed = node.has("transform");
         const glm::dvec3 offset = transformed ? glm::dvec3(0) : scene_.anchor;
-        if (node.has("obj")) {
-            if (node.has("uv_scale")) node["uv_scale"].fail("'uv_scale' applies to box and quad meshes only");
-            auto path = resolve(node["obj"]);
-            auto loaded = read_obj(path);
-            if (!loaded) throw SceneError{loaded.error()};
-            mesh = std::move(loaded.value());
-            where = path.string();
-            if (!transformed) transform_mesh(mesh, Similarity{}, scene_.anchor);
-        } else if (node.has("box")) {
-            mesh = read_box(node["box"], uv_scale, offset);
-        } else {
-            mesh = read_quad(node["quad"], uv_scale, offset);
-        }
+        TriangleMesh mesh = node.has("box") ? read_box(node["box"], uv_scale, offset) : read_quad(node["quad"], uv_scale, offset);
         if (transformed) transform_mesh(mesh, read_similarity(node["transform"]), scene_.anchor);
         if (auto checked = check_mesh_geometry(mesh, where); !checked) throw SceneError{checked.error()};
         return mesh;
+    }
+
+    // An OBJ mesh node's file, its faces by material, placed in the scene and checked.
+    std::vector<ObjPart> read_obj_parts(const Node& node, ObjFile* file_out = nullptr) {
+        if (node.has("uv_scale")) node["uv_scale"].fail("'uv_scale' applies to box and quad meshes only");
+        ObjOptions options;
+        if (node.has("crease_deg")) {
+            options.crease_deg = node["crease_deg"].non_negative();
+            if (options.crease_deg > 180) node["crease_deg"].fail("expected an angle from 0 to 180 degrees");
+        }
+        const auto path = resolve(node["obj"]);
+        auto loaded = read_obj_file(path, options);
+        if (!loaded) throw SceneError{loaded.error()};
+        scene_.warnings.insert(scene_.warnings.end(), loaded->warnings.begin(), loaded->warnings.end());
+        const Similarity transform = node.has("transform") ? read_similarity(node["transform"]) : Similarity{};
+        for (ObjPart& part : loaded->parts) {
+            transform_mesh(part.mesh, transform, scene_.anchor);
+            if (auto checked = check_mesh_geometry(part.mesh, path.string()); !checked) throw SceneError{checked.error()};
+        }
+        std::vector<ObjPart> parts = std::move(loaded->parts);
+        if (file_out) *file_out = std::move(loaded.value());
+        return parts;
     }
 
     // The corners relative to offset (the anchor, or 0 for a mesh that is transformed later).
@@ -422,20 +443,90 @@ private:
         return t;
     }
 
+    int material_named(const Node& node) {
+        std::string material = node.string();
+        auto found = material_index_.find(material);
+        if (found == material_index_.end()) node.fail("no material named '" + material + "' in /materials");
+        return found->second;
+    }
+
+    int add_texture_file(const Node& where, const std::string& name, const std::filesystem::path& file) {
+        auto image = read_image(file, kTextureLimits);
+        if (!image) where.fail(image.error());
+        return add_texture_image(where, name, std::move(image.value()));
+    }
+
+    int add_texture_image(const Node& where, const std::string& name, Image8 image) {
+        if (scene_.textures.size() >= kMaxTextures)
+            where.fail("expected at most " + std::to_string(kMaxTextures) + " textures in all; '" + name +
+                       "' would be one more");
+        scene_.textures.push_back({name, std::move(image)});
+        return int(scene_.textures.size()) - 1;
+    }
+
+    // A material of an OBJ's MTL as a scene material: Kd the albedo (map_Kd replacing it, as the
+    // renderer's textures do), the mean of Ks the specular factor, Ns the exponent.
+    int material_from_obj(const Node& where, const std::string& file, const ObjMaterial& source) {
+        const std::string name = file + ":" + source.name;
+        if (auto found = material_index_.find(name); found != material_index_.end()) return found->second;
+        Material material;
+        material.name = name;
+        material.albedo = glm::max(source.diffuse, glm::vec3(0));
+        material.ks = std::max(0.0f, (source.specular.x + source.specular.y + source.specular.z) / 3);
+        material.ns = std::max(0.0f, source.shininess);
+        if (!source.diffuse_map.empty()) {
+            if (!std::filesystem::is_regular_file(source.diffuse_map))
+                where.fail(file + ": material '" + source.name + "': map_Kd file not found: '" +
+                           source.diffuse_map.string() + "'");
+            material.texture = add_texture_file(where, name, source.diffuse_map);
+        }
+        material_index_[name] = int(scene_.materials.size());
+        scene_.materials.push_back(material);
+        return material_index_[name];
+    }
+
     void read_objects(const Node& node) {
         node.array();
         for (std::size_t i = 0; i < node.size(); ++i) {
             Node o = node.at(i);
             o.object({"name", "mesh", "material"});
-            SceneObject object;
-            object.name = o.has("name") ? o["name"].string() : "object " + std::to_string(i);
-            std::string material = o["material"].string();
-            auto found = material_index_.find(material);
-            if (found == material_index_.end()) o["material"].fail("no material named '" + material + "' in /materials");
-            object.material = found->second;
-            object.mesh = read_mesh(o["mesh"]);
-            scene_.objects.push_back(std::move(object));
+            const std::string name = o.has("name") ? o["name"].string() : "object " + std::to_string(i);
+            Node mesh = o["mesh"];
+            if (!(mesh.raw().is_object() && mesh.has("obj"))) {
+                SceneObject object;
+                object.name = name;
+                object.material = material_named(o["material"]);
+                object.mesh = read_mesh(mesh);
+                scene_.objects.push_back(std::move(object));
+                continue;
+            }
+            // An OBJ: one object per material its faces use, unless the scene gives one.
+            mesh.object({"obj", "uv_scale", "transform", "crease_deg"});
+            const int given = o.has("material") ? material_named(o["material"]) : -1;
+            ObjFile file;
+            std::vector<ObjPart> parts = read_obj_parts(mesh, &file);
+            const std::string file_name = mesh["obj"].string();
+            if (given < 0 && file.materials.empty())
+                o.fail("missing field 'material': " + file_name + " names no materials of its own (mtllib, usemtl)");
+            for (ObjPart& part : parts) {
+                SceneObject object;
+                object.name = parts.size() > 1 && part.material >= 0 ? name + "/" + file.materials[part.material].name : name;
+                object.material = given >= 0        ? given
+                                  : part.material >= 0 ? material_from_obj(o, file_name, file.materials[part.material])
+                                                       : default_material();
+                object.mesh = std::move(part.mesh);
+                scene_.objects.push_back(std::move(object));
+            }
         }
+    }
+
+    // For faces of an OBJ with materials that come before any usemtl (or name an unknown one).
+    int default_material() {
+        const std::string name = "(default)";
+        if (auto found = material_index_.find(name); found != material_index_.end()) return found->second;
+        material_index_[name] = int(scene_.materials.size());
+        scene_.materials.push_back(Material{name});
+        return material_index_[name];
     }
 
     void read_lights(const Node& node) {
@@ -466,79 +557,206 @@ private:
         for (std::size_t i = 0; i < node.size(); ++i) {
             Node p = node.at(i);
             p.object({"name", "mesh", "centre", "exit", "transform", "two_way"});
-            Portal portal;
-            portal.name = p.has("name") ? p["name"].string() : "portal " + std::to_string(i);
-            portal.mesh = read_mesh(p["mesh"]);
-            bool thesis_form = p.has("centre") || p.has("exit");
-            if (thesis_form == p.has("transform")) p.fail("expected either 'centre' and 'exit' (thesis form) or 'transform'");
-            if (thesis_form) {
-                portal.transform.translation = p["exit"].vec3() - p["centre"].vec3();
-            } else {
-                portal.transform = read_similarity(p["transform"]);
-            }
-            portal.transform = relative(portal.transform);
-            bool two_way = p.has("two_way") && p["two_way"].boolean();
-            int index = int(scene_.portals.size());
-            if (two_way) portal.twin = index + 1;
-            scene_.portals.push_back(portal);
-            if (two_way) {
-                // The twin is the image of this surface; crossing it maps back by the inverse.
-                Portal twin;
-                twin.name = portal.name + " (return)";
-                twin.mesh = portal.mesh;
-                const Similarity& m = portal.transform;
-                for (auto& v : twin.mesh.positions) v = glm::vec3(m.apply_point(glm::dvec3(v)));
-                twin.transform = m.inverse();
-                twin.twin = index;
-                scene_.portals.push_back(std::move(twin));
-            }
+            add_portal(p, read_mesh(p["mesh"]), "portal " + std::to_string(i));
+        }
+    }
+
+    // p's fields (less its mesh, which is given) make the portal.
+    void add_portal(const Node& p, TriangleMesh mesh, const std::string& default_name) {
+        Portal portal;
+        portal.name = p.has("name") ? p["name"].string() : default_name;
+        portal.mesh = std::move(mesh);
+        bool thesis_form = p.has("centre") || p.has("exit");
+        if (thesis_form == p.has("transform")) p.fail("expected either 'centre' and 'exit' (thesis form) or 'transform'");
+        if (thesis_form) {
+            portal.transform.translation = p["exit"].vec3() - p["centre"].vec3();
+        } else {
+            portal.transform = read_similarity(p["transform"]);
+        }
+        portal.transform = relative(portal.transform);
+        bool two_way = p.has("two_way") && p["two_way"].boolean();
+        int index = int(scene_.portals.size());
+        if (two_way) portal.twin = index + 1;
+        scene_.portals.push_back(portal);
+        if (two_way) {
+            // The twin is the image of this surface; crossing it maps back by the inverse.
+            Portal twin;
+            twin.name = portal.name + " (return)";
+            twin.mesh = portal.mesh;
+            const Similarity& m = portal.transform;
+            for (auto& v : twin.mesh.positions) v = glm::vec3(m.apply_point(glm::dvec3(v)));
+            twin.transform = m.inverse();
+            twin.twin = index;
+            scene_.portals.push_back(std::move(twin));
         }
     }
 
     void read_regions(const Node& node) {
         node.array();
-        std::vector<std::string> pointers;
         for (std::size_t i = 0; i < node.size(); ++i) {
             Node r = node.at(i);
-            std::string kind = (r.raw().is_object() && r.has("kind")) ? r["kind"].one_of({"warped", "scaling", "rotating"}) : "";
-            Region region{};
-            if (kind == "scaling") {
-                r.object({"name", "kind", "mesh", "axis", "final_size", "length", "ceiling"});
-                region.kind = Region::Kind::Scaling;
-                region.scaling = {r["axis"].axis(), r["final_size"].positive(), r["length"].positive(),
-                                  r["ceiling"].number() - scene_.anchor.y};
-            } else if (kind == "rotating") {
-                r.object({"name", "kind", "mesh", "axis", "angle_deg", "body_axis", "length"});
-                region.kind = Region::Kind::Rotating;
-                region.rotating = {r["axis"].axis(), r["angle_deg"].number(), r["body_axis"].axis(), r["length"].positive()};
-            } else {
-                r.object({"name", "kind", "mesh", "axis", "mode", "intensity"});
-                r["kind"];  // reports the missing kind
-                region.kind = Region::Kind::Warped;
-                bool compressed = r["mode"].one_of({"compressed", "stretched"}) == "compressed";
-                double intensity = r["intensity"].positive();
-                if (!compressed && intensity >= 1)
-                    r["intensity"].fail("expected a stretched intensity below 1 (1 would be an endless tunnel)");
-                region.warped = {r["axis"].axis(), intensity, compressed};
-            }
-            region.name = r.has("name") ? r["name"].string() : kind + " region " + std::to_string(i);
-            region.mesh = read_mesh(r["mesh"]);
-            std::string where = r.file() + ": at " + r.pointer() + "/mesh";
-            if (auto closed = check_mesh_closed(region.mesh, where); !closed) throw SceneError{closed.error()};
-            for (std::size_t other = 0; other < scene_.regions.size(); ++other) {
-                const Region& earlier = scene_.regions[other];
-                if (region.affects_rays() && earlier.affects_rays() && closed_meshes_overlap(region.mesh, earlier.mesh))
-                    r.fail("this warped region overlaps the warped region at " + pointers[other] +
-                           "; regions that bend rays may not overlap");
-            }
-            pointers.push_back(r.pointer());
-            scene_.regions.push_back(std::move(region));
+            // The fields first, so that a wrong one is named before the mesh is read.
+            Region region = region_fields(r, {"mesh"});
+            add_region(r, std::move(region), read_mesh(r["mesh"]), r.pointer() + "/mesh", std::to_string(i));
         }
+    }
+
+    // A region's kind and parameters from r, whose other allowed fields are name, kind and extra.
+    Region region_fields(const Node& r, std::vector<const char*> extra) {
+        std::string kind = (r.raw().is_object() && r.has("kind")) ? r["kind"].one_of({"warped", "scaling", "rotating"}) : "";
+        auto allowed = [&](std::vector<const char*> fields) {
+            fields.insert(fields.end(), {"name", "kind"});
+            fields.insert(fields.end(), extra.begin(), extra.end());
+            return fields;
+        };
+        Region region{};
+        if (kind == "scaling") {
+            r.object(allowed({"axis", "final_size", "length", "ceiling"}));
+            region.kind = Region::Kind::Scaling;
+            region.scaling = {r["axis"].axis(), r["final_size"].positive(), r["length"].positive(),
+                              r["ceiling"].number() - scene_.anchor.y};
+        } else if (kind == "rotating") {
+            r.object(allowed({"axis", "angle_deg", "body_axis", "length"}));
+            region.kind = Region::Kind::Rotating;
+            region.rotating = {r["axis"].axis(), r["angle_deg"].number(), r["body_axis"].axis(), r["length"].positive()};
+        } else {
+            r.object(allowed({"axis", "mode", "intensity"}));
+            r["kind"];  // reports the missing kind
+            region.kind = Region::Kind::Warped;
+            bool compressed = r["mode"].one_of({"compressed", "stretched"}) == "compressed";
+            double intensity = r["intensity"].positive();
+            if (!compressed && intensity >= 1)
+                r["intensity"].fail("expected a stretched intensity below 1 (1 would be an endless tunnel)");
+            region.warped = {r["axis"].axis(), intensity, compressed};
+        }
+        region.name = r.has("name") ? r["name"].string() : kind + " region ";
+        return region;
+    }
+
+    void add_region(const Node& r, Region region, TriangleMesh mesh, const std::string& mesh_pointer,
+                    const std::string& default_suffix) {
+        if (!r.has("name")) region.name += default_suffix;
+        region.mesh = std::move(mesh);
+        if (auto closed = check_mesh_closed(region.mesh, r.file() + ": at " + mesh_pointer); !closed)
+            throw SceneError{closed.error()};
+        for (std::size_t other = 0; other < scene_.regions.size(); ++other) {
+            const Region& earlier = scene_.regions[other];
+            if (region.affects_rays() && earlier.affects_rays() && closed_meshes_overlap(region.mesh, earlier.mesh))
+                r.fail("this warped region overlaps the warped region at " + region_places_[other] +
+                       "; regions that bend rays may not overlap");
+        }
+        region_places_.push_back(r.file() == path_.string() ? r.pointer() : r.file() + " " + r.pointer());
+        scene_.regions.push_back(std::move(region));
+    }
+
+    // ---- glTF imports: meshes with their materials; nodes whose extras say "bolyai": "portal"
+    // or "region" are elements, with the fields of the scene format's portals and regions.
+
+    void read_imports(const Node& node) {
+        node.array();
+        for (std::size_t i = 0; i < node.size(); ++i) {
+            Node entry = node.at(i);
+            entry.object({"gltf"});
+            const auto path = resolve(entry["gltf"]);
+            auto file = read_gltf(path, kTextureLimits);
+            if (!file) throw SceneError{file.error()};
+            scene_.warnings.insert(scene_.warnings.end(), file->warnings.begin(), file->warnings.end());
+            import_gltf(entry["gltf"], path, file.value());
+        }
+    }
+
+    void import_gltf(const Node& where, const std::filesystem::path& path, GltfFile& file) {
+        std::map<int, std::vector<GltfPrimitive*>> by_node;
+        for (GltfPrimitive& primitive : file.primitives) {
+            transform_mesh(primitive.mesh, Similarity{}, scene_.anchor);
+            if (auto checked = check_mesh_geometry(primitive.mesh, path.string()); !checked) throw SceneError{checked.error()};
+            by_node[primitive.node].push_back(&primitive);
+        }
+        std::map<int, int> materials;  // glTF material -> scene material
+        for (auto& [index, primitives] : by_node) {
+            const GltfNode& gltf_node = file.nodes[index];
+            const std::string name = gltf_node.name.empty() ? "node " + std::to_string(index) : gltf_node.name;
+            const std::string place = path.string() + " (node '" + name + "')";
+            const std::string pointer = "/nodes/" + std::to_string(index) + "/extras";
+            json extras = gltf_node.extras.empty() ? json::object() : json::parse(gltf_node.extras, nullptr, false);
+            if (extras.is_discarded()) throw SceneError{place + ": at " + pointer + ": invalid JSON"};
+            if (!extras.is_object() || !extras.contains("bolyai")) {
+                for (GltfPrimitive* primitive : primitives) {
+                    SceneObject object;
+                    object.name = name;
+                    auto [known, added] = materials.try_emplace(primitive->material, -1);
+                    if (added) known->second = material_from_gltf(where, path, file, primitive->material);
+                    object.material = known->second;
+                    object.mesh = std::move(primitive->mesh);
+                    scene_.objects.push_back(std::move(object));
+                }
+                continue;
+            }
+            extras = nested_at_dots(extras, Node(extras, place, pointer));
+            Node fields(extras, place, pointer);
+            std::vector<const TriangleMesh*> meshes;
+            for (GltfPrimitive* primitive : primitives) meshes.push_back(&primitive->mesh);
+            TriangleMesh mesh = merge_meshes(meshes);
+            const std::string role = fields["bolyai"].one_of({"portal", "region"});
+            if (role == "portal") {
+                fields.object({"bolyai", "name", "centre", "exit", "transform", "two_way"});
+                if (!fields.has("name")) extras["name"] = name;
+                add_portal(Node(extras, place, pointer), std::move(mesh), name);
+            } else {
+                if (!fields.has("name")) extras["name"] = name;
+                Node named(extras, place, pointer);
+                Region region = region_fields(named, {"bolyai"});
+                add_region(named, std::move(region), std::move(mesh), pointer + " (its mesh)", "");
+            }
+        }
+    }
+
+    // Blender's custom properties are flat: "transform.translation" stands for
+    // {"transform": {"translation": ...}}, so that every field can be typed in its panel.
+    static json nested_at_dots(const json& flat, const Node& where) {
+        json nested = json::object();
+        for (const auto& item : flat.items()) {
+            json* target = &nested;
+            std::string key = item.key();
+            for (std::size_t dot; (dot = key.find('.')) != std::string::npos; key = key.substr(dot + 1)) {
+                json& inner = (*target)[key.substr(0, dot)];
+                if (inner.is_null()) inner = json::object();
+                if (!inner.is_object()) where.fail("'" + item.key() + "' and '" + key.substr(0, dot) + "' both set one field");
+                target = &inner;
+            }
+            if (target->contains(key)) where.fail("'" + item.key() + "' is given twice");
+            (*target)[key] = item.value();
+        }
+        return nested;
+    }
+
+    // glTF's base colour as the albedo (its factor baked into the texture, which replaces the
+    // albedo in the renderer); its roughness as a highlight: ks = (1 - roughness) / 2 and the
+    // Blinn-Phong exponent of the same width, 2 / roughness^4 - 2.
+    int material_from_gltf(const Node& where, const std::filesystem::path& path, const GltfFile& file, int index) {
+        if (index < 0 || std::size_t(index) >= file.materials.size()) return default_material();
+        const GltfMaterial& source = file.materials[index];
+        Material material;
+        material.name = path.filename().string() + ":" + (source.name.empty() ? std::to_string(index) : source.name);
+        material.albedo = glm::clamp(glm::vec3(source.base_colour), 0.0f, 1.0f);
+        const float roughness = std::clamp(source.roughness, 0.01f, 1.0f);
+        material.ks = (1 - roughness) / 2;
+        material.ns = std::min(10000.0f, 2 / std::pow(roughness, 4.0f) - 2);
+        if (source.image >= 0 && !file.images[source.image].pixels.empty()) {
+            const Image8& image = file.images[source.image];
+            material.texture = add_texture_image(where, material.name, material.albedo == glm::vec3(1)
+                                                                            ? image
+                                                                            : tinted_image(image, material.albedo));
+        }
+        material_index_[material.name] = int(scene_.materials.size());
+        scene_.materials.push_back(material);
+        return int(scene_.materials.size()) - 1;
     }
 
     std::filesystem::path path_, dir_;
     Scene scene_;
     std::map<std::string, int> texture_index_, material_index_;
+    std::vector<std::string> region_places_;  // where each region was given, for messages
 };
 
 }  // namespace

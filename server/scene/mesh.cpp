@@ -1,12 +1,11 @@
 #include "scene/mesh.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <tuple>
-
-#include <tiny_obj_loader.h>
 
 namespace bolyai {
 namespace {
@@ -75,77 +74,140 @@ TriangleMesh make_quad(const glm::vec3& min, const glm::vec3& max, int normal_ax
     return mesh;
 }
 
-Expected<TriangleMesh> read_obj(const std::filesystem::path& path) {
-    std::ifstream file(path);
-    if (!file) return Error{path.string() + ": cannot open the OBJ file"};
-    // tinyobjloader keeps faces in file order but not their lines; recover them for messages.
-    std::vector<int> face_lines;
-    std::string line;
-    for (int number = 1; std::getline(file, line); ++number) {
-        auto start = line.find_first_not_of(" \t");
-        if (start != std::string::npos && line[start] == 'f' && start + 1 < line.size() &&
-            (line[start + 1] == ' ' || line[start + 1] == '\t'))
-            face_lines.push_back(number);
-    }
-    tinyobj::attrib_t attrib;
-    std::vector<tinyobj::shape_t> shapes;
-    std::vector<tinyobj::material_t> materials;
-    std::string warnings, errors;
-    std::string base_dir = path.parent_path().string() + "/";
-    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &errors, path.string().c_str(), base_dir.c_str(),
-                          /*triangulate=*/false))
-        return Error{path.string() + ": " + (errors.empty() ? "not a readable OBJ file" : errors)};
-
-    TriangleMesh mesh;
-    std::map<std::pair<int, int>, std::uint32_t> corner_ids;  // (position, uv) -> mesh vertex
-    std::size_t face_number = 0;
-    const int vertex_count = int(attrib.vertices.size() / 3), uv_count = int(attrib.texcoords.size() / 2);
-    for (const auto& shape : shapes) {
-        // tinyobjloader counts a face's corners in an unsigned char: a longer face wraps round
-        // and every later face would be read from the wrong corners.
-        std::size_t counted = 0;
-        for (unsigned char corners : shape.mesh.num_face_vertices) counted += corners;
-        if (counted != shape.mesh.indices.size())
-            return Error{path.string() + ": a face has more than 255 vertices; expected faces of 3 to 255 vertices"};
-        std::size_t index = 0;
-        for (unsigned char corners : shape.mesh.num_face_vertices) {
-            int source_line = face_number < face_lines.size() ? face_lines[face_number] : 0;
-            ++face_number;
-            std::string where = path.string() + ":" + std::to_string(source_line);
-            if (corners < 3) return Error{where + ": a face needs at least 3 vertices"};
-            std::vector<std::uint32_t> ids;
-            for (unsigned c = 0; c < corners; ++c) {
-                const tinyobj::index_t& corner = shape.mesh.indices[index + c];
-                if (corner.vertex_index < 0 || corner.vertex_index >= vertex_count)
-                    return Error{where + ": vertex index out of range"};
-                if (corner.texcoord_index >= uv_count) return Error{where + ": texture coordinate index out of range"};
-                auto key = std::make_pair(corner.vertex_index, corner.texcoord_index);
-                auto [it, inserted] = corner_ids.try_emplace(key, std::uint32_t(mesh.positions.size()));
-                if (inserted) {
-                    const float* v = &attrib.vertices[3 * corner.vertex_index];
-                    mesh.positions.emplace_back(v[0], v[1], v[2]);
-                    glm::vec2 uv(0);
-                    if (corner.texcoord_index >= 0) {
-                        const float* t = &attrib.texcoords[2 * corner.texcoord_index];
-                        uv = {t[0], 1 - t[1]};  // OBJ's v points up, our images' rows go down
-                    }
-                    mesh.uvs.push_back(uv);
-                }
-                ids.push_back(it->second);
-            }
-            for (unsigned c = 1; c + 1 < corners; ++c) {
-                mesh.triangles.emplace_back(ids[0], ids[c], ids[c + 1]);
-                mesh.source_lines.push_back(source_line);
-            }
-            index += corners;
-        }
-    }
-    if (mesh.triangles.empty()) return Error{path.string() + ": the OBJ file has no faces"};
-    return mesh;
-}
-
 void transform_mesh(TriangleMesh& mesh, const Similarity& transform, const glm::dvec3& anchor) {
     for (auto& p : mesh.positions) p = glm::vec3(transform.apply_point(glm::dvec3(p)) - anchor);
+    for (auto& n : mesh.normals) n = glm::vec3(glm::normalize(transform.rotation * glm::dvec3(n)));
+}
+
+bool is_degenerate_triangle(const TriangleMesh& mesh, std::size_t t) {
+    const auto& tri = mesh.triangles[t];
+    const glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x];
+    const glm::vec3 e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
+    const float longest = std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
+    return !(glm::length(glm::cross(e1, e2)) > 1e-6f * longest * longest);
+}
+
+namespace {
+
+// Positions equal in value, numbered in order of first appearance: an open-addressing table of
+// their coordinates' bit patterns (-0 as +0), twice as large as the positions, probed linearly.
+// A std::unordered_map did the same at 0.2 s for a million triangles; this is a tenth of it.
+class PositionWelder {
+public:
+    explicit PositionWelder(std::size_t count) {
+        std::size_t capacity = 16;
+        while (capacity < 2 * count) capacity *= 2;
+        mask_ = capacity - 1;
+        slots_.assign(capacity, Slot{});
+    }
+    std::uint32_t id(const glm::vec3& p) {
+        const glm::vec3 q = p + glm::vec3(0.0f);  // -0 + 0 is +0
+        const std::uint32_t x = std::bit_cast<std::uint32_t>(q.x), y = std::bit_cast<std::uint32_t>(q.y),
+                            z = std::bit_cast<std::uint32_t>(q.z);
+        std::uint64_t h = (std::uint64_t(x) * 0x9E3779B97F4A7C15ull) ^ (std::uint64_t(y) * 0xBF58476D1CE4E5B9ull) ^
+                          (std::uint64_t(z) * 0x94D049BB133111EBull);
+        for (std::size_t i = std::size_t(h ^ (h >> 29)) & mask_;; i = (i + 1) & mask_) {
+            Slot& slot = slots_[i];
+            if (slot.id == kEmpty) {
+                slot = {x, y, z, count_};
+                return count_++;
+            }
+            if (slot.x == x && slot.y == y && slot.z == z) return slot.id;
+        }
+    }
+    std::uint32_t count() const { return count_; }
+
+private:
+    static constexpr std::uint32_t kEmpty = ~0u;
+    struct Slot {
+        std::uint32_t x = 0, y = 0, z = 0, id = kEmpty;
+    };
+    std::vector<Slot> slots_;
+    std::size_t mask_;
+    std::uint32_t count_ = 0;
+};
+
+}  // namespace
+
+std::vector<glm::vec3> crease_normals(const TriangleMesh& mesh, double crease_deg) {
+    const std::size_t count = mesh.triangles.size();
+    std::vector<glm::vec3> face(count), corners(3 * count);
+    std::vector<float> angle(3 * count);  // at each corner: the weight of its face there
+    for (std::size_t t = 0; t < count; ++t) {
+        const glm::uvec3 tri = mesh.triangles[t];
+        const glm::vec3 p[3] = {mesh.positions[tri.x], mesh.positions[tri.y], mesh.positions[tri.z]};
+        face[t] = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+        for (int i = 0; i < 3; ++i) {
+            const glm::vec3 a = p[(i + 1) % 3] - p[i], b = p[(i + 2) % 3] - p[i];
+            angle[3 * t + i] = std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+            corners[3 * t + i] = face[t];
+        }
+    }
+    if (crease_deg <= 0) return corners;
+    // Corners by welded position, in compressed rows: point -> its corners.
+    PositionWelder welder(mesh.positions.size());
+    std::vector<std::uint32_t> id_of(mesh.positions.size(), ~0u), point(3 * count);
+    for (std::size_t c = 0; c < 3 * count; ++c) {
+        std::uint32_t& id = id_of[mesh.triangles[c / 3][c % 3]];
+        if (id == ~0u) id = welder.id(mesh.positions[mesh.triangles[c / 3][c % 3]]);
+        point[c] = id;
+    }
+    const std::size_t points = welder.count();
+    std::vector<std::uint32_t> first(points + 1, 0), around(3 * count);
+    for (std::uint32_t p : point) ++first[p + 1];
+    for (std::size_t p = 0; p < points; ++p) first[p + 1] += first[p];
+    std::vector<std::uint32_t> filled(first.begin(), first.end() - 1);
+    for (std::size_t c = 0; c < 3 * count; ++c) around[filled[point[c]]++] = std::uint32_t(c);
+    const float cos_crease = float(std::cos(glm::radians(std::min(crease_deg, 180.0))));
+    for (std::size_t p = 0; p < points; ++p)
+        for (std::uint32_t a = first[p]; a < first[p + 1]; ++a) {
+            const std::uint32_t corner = around[a];
+            const glm::vec3 own = face[corner / 3];
+            glm::vec3 sum(0);
+            for (std::uint32_t b = first[p]; b < first[p + 1]; ++b) {
+                const std::uint32_t other = around[b];
+                const glm::vec3 n = face[other / 3];
+                if (glm::dot(own, n) >= cos_crease) sum += angle[other] * n;
+            }
+            const float length = glm::length(sum);
+            corners[corner] = length > 0 ? sum / length : own;
+        }
+    return corners;
+}
+
+void drop_flat_normals(TriangleMesh& mesh) {
+    if (mesh.normals.empty()) return;
+    // 1e-4 radians: a hundredth of a degree, far below what shading shows and far above float
+    // rounding of a normal summed from coplanar faces.
+    constexpr float kFlat = 1e-4f;
+    for (const glm::uvec3& tri : mesh.triangles) {
+        const glm::vec3 face = glm::normalize(
+            glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x], mesh.positions[tri.z] - mesh.positions[tri.x]));
+        for (unsigned vertex : {tri.x, tri.y, tri.z}) {
+            const glm::vec3 n = mesh.normals[vertex];
+            if (!(glm::dot(n, face) > 0 && glm::length(glm::cross(n, face)) < kFlat)) return;
+        }
+    }
+    mesh.normals.clear();
+}
+
+TriangleMesh merge_meshes(const std::vector<const TriangleMesh*>& meshes) {
+    TriangleMesh merged;
+    const bool textured = std::any_of(meshes.begin(), meshes.end(), [](const TriangleMesh* m) { return !m->uvs.empty(); });
+    for (const TriangleMesh* mesh : meshes) {
+        const auto first = std::uint32_t(merged.positions.size());
+        merged.positions.insert(merged.positions.end(), mesh->positions.begin(), mesh->positions.end());
+        if (textured) {
+            if (mesh->uvs.empty())
+                merged.uvs.resize(merged.positions.size(), glm::vec2(0));
+            else
+                merged.uvs.insert(merged.uvs.end(), mesh->uvs.begin(), mesh->uvs.end());
+        }
+        for (const glm::uvec3& tri : mesh->triangles) merged.triangles.push_back(tri + first);
+        merged.source_lines.insert(merged.source_lines.end(), mesh->source_lines.begin(), mesh->source_lines.end());
+        merged.source_lines.resize(merged.triangles.size(), 0);
+    }
+    return merged;
 }
 
 Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& where) {
@@ -163,12 +225,7 @@ Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& 
             for (unsigned corner : {tri.x, tri.y, tri.z})
                 if (!std::isfinite(mesh.uvs[corner].x) || !std::isfinite(mesh.uvs[corner].y))
                     return Error{at() + ": a texture coordinate is not finite; expected finite numbers"};
-        glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x];
-        glm::vec3 e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
-        float longest = std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
-        // Relative to the longest edge: a sliver whose area is at float rounding level has no
-        // usable normal, whatever the scene's scale.
-        if (glm::length(glm::cross(e1, e2)) <= 1e-6f * longest * longest)
+        if (is_degenerate_triangle(mesh, t))
             return Error{at() + ": degenerate triangle (zero area); expected three distinct, non-collinear corners"};
     }
     return {};

@@ -1,10 +1,13 @@
-// Mesh sources of the scene format (OBJ files, boxes, quads) and the checks a mesh must pass.
+// Mesh sources of the scene format (boxes, quads; OBJ files in scene/obj.h, glTF in
+// scene/gltf.h), what every source shares (shading normals, degenerate triangles, merging) and the
+// checks a mesh must pass.
 #pragma once
 
 #include <array>
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -28,11 +31,26 @@ TriangleMesh make_box(const glm::vec3& min, const glm::vec3& max, BoxFaces faces
 // An axis-aligned rectangle in the plane where min and max agree; normal along +/- that axis.
 TriangleMesh make_quad(const glm::vec3& min, const glm::vec3& max, int normal_axis, bool positive, float uv_scale,
                        const glm::vec3& uv_shift = glm::vec3(0));
-// Reads v, vt and f (polygons are fanned into triangles); records each triangle's line.
-Expected<TriangleMesh> read_obj(const std::filesystem::path& path);
 
-// p -> transform(p) - anchor, in double precision, so that a far translation loses nothing.
+// p -> transform(p) - anchor, in double precision, so that a far translation loses nothing;
+// normals turn with the rotation.
 void transform_mesh(TriangleMesh& mesh, const Similarity& transform, const glm::dvec3& anchor);
+
+// Zero area, relative to the longest edge: a sliver whose area is at float rounding level has no
+// usable normal, whatever the scene's scale.
+bool is_degenerate_triangle(const TriangleMesh& mesh, std::size_t triangle);
+// Per corner (three per triangle) of mesh's triangles, the unit shading normal that smooths across
+// the edges where faces meet at less than crease_deg: the angle-weighted mean of the normals of
+// the faces around the corner's position (positions equal in value count as one) that lie within
+// crease_deg of the corner's own face. crease_deg <= 0 gives every corner its face's normal.
+// Degenerate triangles must be gone.
+std::vector<glm::vec3> crease_normals(const TriangleMesh& mesh, double crease_deg);
+// Clears mesh.normals if every corner's normal is its face's (within 1e-4 radians), as for a mesh
+// shaded flat: the renderer then uses the geometric normal, exactly and at no cost.
+void drop_flat_normals(TriangleMesh& mesh);
+// One mesh of all the triangles, for surfaces that are not shaded (portals, regions): no normals;
+// texture coordinates where any mesh has them (zero for the others).
+TriangleMesh merge_meshes(const std::vector<const TriangleMesh*>& meshes);
 
 // Zero-area triangles and non-finite coordinates; where names the mesh (a path or a JSON pointer).
 Expected<void> check_mesh_geometry(const TriangleMesh& mesh, const std::string& where);

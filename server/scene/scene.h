@@ -16,11 +16,14 @@
 
 namespace bolyai {
 
-// Triangles with per-corner texture coordinates. Counter-clockwise faces; the geometric normal
-// is normalize(cross(v1 - v0, v2 - v0)).
+// Triangles with per-vertex texture coordinates and shading normals. Counter-clockwise faces;
+// the geometric normal is normalize(cross(v1 - v0, v2 - v0)).
 struct TriangleMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec2> uvs;              // empty, or one per position
+    // Empty (shaded flat, by the geometric normal), or one unit normal per position, interpolated
+    // across each triangle for shading (a smooth surface made of flat triangles).
+    std::vector<glm::vec3> normals;
     std::vector<glm::uvec3> triangles;
     std::vector<int> source_lines;           // per triangle: OBJ line it came from (0: generated)
 };
@@ -123,6 +126,9 @@ struct StartPose {
 struct Scene {
     std::string name, description;
     std::string source_path;
+    // What loading let pass but a user may want to know (triangles dropped, materials not found),
+    // one line each, naming the file.
+    std::vector<std::string> warnings;
     // Where the scene's coordinates start, in the file's (world) coordinates: every position in
     // the scene (meshes, lights, start, floor, ceilings, portal translations) is relative to it,
     // so that float geometry and rays keep their precision in a scene far from the file's origin.

@@ -92,18 +92,19 @@ bool is_zero(const ThesisVec3& v) { return v[0] == 0 && v[1] == 0 && v[2] == 0; 
 
 struct ElementKey {
     std::string_view keyword;
-    std::size_t count;
+    std::size_t least, most;  // numbers after the keyword
     std::string_view meaning;
 };
 
-constexpr ElementKey portal_keys[] = {{"c", 3, "portal centre"}, {"e", 3, "portal exit"}};
+// The exit may carry a homogeneous w (portal1.obj writes "e 10000.0 25.0 0.0 1.0").
+constexpr ElementKey portal_keys[] = {{"c", 3, 3, "portal centre"}, {"e", 3, 4, "portal exit"}};
 constexpr ElementKey warped_keys[] = {
-    {"c", 1, "compressed flag"}, {"d", 3, "tunnel direction"}, {"i", 1, "intensity"}};
+    {"c", 1, 1, "compressed flag"}, {"d", 3, 3, "tunnel direction"}, {"i", 1, 1, "intensity"}};
 constexpr ElementKey scaling_keys[] = {
-    {"d", 3, "tunnel direction"}, {"i", 1, "final size"}, {"l", 1, "tunnel length"}, {"c", 1, "ceiling y"}};
+    {"d", 3, 3, "tunnel direction"}, {"i", 1, 1, "final size"}, {"l", 1, 1, "tunnel length"}, {"c", 1, 1, "ceiling y"}};
 constexpr ElementKey rotating_keys[] = {
-    {"d", 3, "tunnel direction"}, {"i", 1, "total rotation in degrees"}, {"a", 3, "rotation axis flags"},
-    {"l", 1, "tunnel length"}};
+    {"d", 3, 3, "tunnel direction"}, {"i", 1, 1, "total rotation in degrees"}, {"a", 3, 3, "rotation axis flags"},
+    {"l", 1, 1, "tunnel length"}};
 
 std::span<const ElementKey> element_keys(ThesisRole role) {
     switch (role) {
@@ -137,8 +138,15 @@ Error value_error(const std::string& source, const ElementLine& line, const std:
     return at_line(source, line.line, what);
 }
 
-ThesisElement portal_from(const ElementLines& lines) {
-    return ThesisPortal{vec3(lines.at("c").numbers), vec3(lines.at("e").numbers)};
+Expected<ThesisElement> portal_from(const ElementLines& lines, const std::string& source) {
+    const ElementLine& exit = lines.at("e");
+    ThesisVec3 point = vec3(exit.numbers);
+    if (exit.numbers.size() == 4) {
+        const double w = exit.numbers[3];
+        if (w == 0) return value_error(source, exit, "expected w != 0 as the fourth number after 'e' (the exit is a point)");
+        for (double& coordinate : point) coordinate /= w;
+    }
+    return ThesisElement{ThesisPortal{vec3(lines.at("c").numbers), point}};
 }
 
 Expected<ThesisElement> warped_from(const ElementLines& lines, const std::string& source) {
@@ -184,7 +192,7 @@ Expected<ThesisElement> element_from(ThesisRole role, const ElementLines& lines,
             return Error{source + ": missing the '" + std::string(key.keyword) + "' line (" + std::string(key.meaning) +
                          ") that a " + std::string(role_name(role)) + " file needs"};
     switch (role) {
-        case ThesisRole::Portal: return portal_from(lines);
+        case ThesisRole::Portal: return portal_from(lines, source);
         case ThesisRole::Warped: return warped_from(lines, source);
         case ThesisRole::Scaling: return scaling_from(lines, source);
         case ThesisRole::Rotating: return rotating_from(lines, source);
@@ -251,7 +259,7 @@ Expected<void> parse_face(const Tokens& tokens, int line, const std::string& sou
 
 Expected<void> parse_element_line(const Tokens& tokens, const ElementKey& key, int line, const std::string& source,
                                   ObjState& state) {
-    auto numbers = numbers_after(tokens, key.count, key.count, source, line);
+    auto numbers = numbers_after(tokens, key.least, key.most, source, line);
     if (!numbers) return Error{numbers.error()};
     auto [existing, inserted] = state.elements.try_emplace(tokens[0], ElementLine{line, std::move(*numbers)});
     if (!inserted)
@@ -399,47 +407,68 @@ void add_element(SceneDocument& document, const std::string& name, const Json& m
                element);
 }
 
-Expected<void> add_object(SceneDocument& document, const ThesisPart& part, const Json& mesh, const fs::path& mtl) {
-    auto material = read_thesis_mtl(mtl);
+// Resource files are read from source, and written (clean OBJ copies) or copied (images) into
+// target, which the scene files name as relative.
+struct SceneFolders {
+    fs::path source, target;
+    std::string relative;
+};
+
+Expected<void> copy_resource(const std::string& file, const SceneFolders& folders) {
+    const fs::path from = folders.source / file;
+    std::error_code error;
+    if (!fs::is_regular_file(from, error)) return cannot_open(from);
+    fs::copy_file(from, folders.target / file, fs::copy_options::overwrite_existing, error);
+    if (error) return Error{(folders.target / file).string() + ": cannot write the file (" + error.message() + ")"};
+    return {};
+}
+
+Expected<void> add_object(SceneDocument& document, const ThesisPart& part, const Json& mesh, const SceneFolders& folders) {
+    auto material = read_thesis_mtl(folders.source / part.material);
     if (!material) return Error{material.error()};
-    std::string name = stem_of(part.file);
-    document.textures[part.texture] = {{"procedural", part.texture}};
-    document.materials[name] = {{"texture", part.texture}, {"ka", material->ka}, {"kd", material->kd},
+    auto copied = copy_resource(part.texture, folders);
+    if (!copied) return copied;
+    const std::string name = stem_of(part.file), texture = stem_of(part.texture);
+    document.textures[texture] = {{"file", folders.relative + "/" + part.texture}};
+    // One material per object: the thesis pairs an MTL with a texture object by object.
+    document.materials[name] = {{"texture", texture}, {"ka", material->ka}, {"kd", material->kd},
                                 {"ks", material->ks}, {"ns", material->ns}};
     document.objects.push_back({{"name", name}, {"mesh", mesh}, {"material", name}});
     return {};
 }
 
-struct SceneFolders {
-    fs::path source, target;
-    std::string relative;  // of target, from the scene file
-};
+// The thesis looks a texture coordinate v up from the image's top row; OBJ readers (ours too)
+// from its bottom row, so the clean copy holds 1 - v.
+void count_texture_rows_from_the_top(ThesisGeometry& geometry) {
+    for (auto& texcoord : geometry.texcoords) texcoord[1] = 1 - texcoord[1];
+}
 
 Expected<void> import_part(const ThesisPart& part, const SceneFolders& folders, SceneDocument& document) {
     auto obj = read_thesis_obj(folders.source / part.file, part.role);
     if (!obj) return Error{obj.error()};
+    count_texture_rows_from_the_top(obj->geometry);
     std::ostringstream clean;
     write_clean_obj(clean, obj->geometry, part.file);
     auto written = write_text(folders.target / part.file, clean.str());
     if (!written) return written;
     Json mesh = {{"obj", folders.relative + "/" + part.file}};
-    if (part.role == ThesisRole::Object)
-        return add_object(document, part, mesh, folders.source / (stem_of(part.file) + ".mtl"));
+    if (part.role == ThesisRole::Object) return add_object(document, part, mesh, folders);
     add_element(document, stem_of(part.file), mesh, obj->element);
     return {};
 }
 
-Json scene_json(const ThesisScene& scene, SceneDocument document) {
+Json scene_json(const ThesisScene& scene, SceneDocument document, const SceneFolders& folders) {
     Json json;
     json["format"] = "bolyai-scene/1";
     json["name"] = scene.name;
     json["description"] = scene.description +
-                          " Imported by bolyai import-thesis: point intensities are the thesis' times 2e4/255, distant"
-                          " ones divided by 255, textures procedural look-alikes.";
+                          " Imported by bolyai import-thesis from the thesis' own files: point intensities are the"
+                          " thesis' times 2e4/255, distant ones divided by 255.";
     json["floor_y"] = scene.floor_y;
     json["eye_height"] = scene.eye_height;
     json["start"] = {{"position", {0, 0, 0}}, {"yaw_deg", 0}, {"pitch_deg", 0}};
-    json["sky"] = {{"procedural", "stars"}};
+    json["ambient"] = Json::array({kThesisAmbient / 255, kThesisAmbient / 255, kThesisAmbient / 255});
+    json["sky"] = {{"cube_cross", folders.relative + "/" + kThesisSky}};
     json["textures"] = std::move(document.textures);
     json["materials"] = std::move(document.materials);
     json["objects"] = std::move(document.objects);
@@ -453,6 +482,15 @@ Json scene_json(const ThesisScene& scene, SceneDocument document) {
 // ---- the composition table -------------------------------------------------------------------
 
 using Kind = ThesisLight::Kind;
+using Role = ThesisRole;
+
+constexpr const char* kDiffuse = "diffuseMaterial.mtl";
+constexpr const char* kPhong = "phongMaterial.mtl";
+
+ThesisPart object(std::string file, std::string material, std::string texture) {
+    return {std::move(file), Role::Object, std::move(material), std::move(texture)};
+}
+ThesisPart element(std::string file, ThesisRole role) { return {std::move(file), role, "", ""}; }
 
 // Light values are the thesis' (SPEC 5); they are converted when a scene file is written.
 std::vector<ThesisLight> with_distant_lights(std::vector<ThesisLight> lights) {
@@ -461,52 +499,60 @@ std::vector<ThesisLight> with_distant_lights(std::vector<ThesisLight> lights) {
     return lights;
 }
 
-std::vector<ThesisPart> walled_tunnel(const std::string& element_file, ThesisRole role) {
-    return {{"floor.obj", ThesisRole::Object, "tiles"}, {"tunnel.obj", ThesisRole::Object, "bricks"},
-            {element_file, role, ""}};
+// A tunnel's four wall files: prefix + Front, Back, Outer, In.
+std::vector<ThesisPart> tunnel(const std::string& prefix, const std::string& floor_material, const std::string& floor_texture,
+                               const std::string& wall_texture, std::vector<ThesisPart> elements) {
+    std::vector<ThesisPart> parts = {object("tunnelFloor.obj", floor_material, floor_texture)};
+    for (const char* wall : {"Front", "Back", "Outer", "In"}) parts.push_back(object(prefix + wall + ".obj", kPhong, wall_texture));
+    parts.insert(parts.end(), elements.begin(), elements.end());
+    return parts;
 }
 
 std::vector<ThesisScene> make_thesis_scenes() {
     const auto lights_4 = with_distant_lights({{Kind::Point, {650, 55, 100}, 10000}, {Kind::Point, {650, 55, -700}, 10000}});
     const auto lights_6 = with_distant_lights({{Kind::Point, {650, 70, 100}, 10000}});
-    auto rotating_8 = walled_tunnel("rotation1.obj", ThesisRole::Rotating);
-    rotating_8.push_back({"rotation2.obj", ThesisRole::Rotating, ""});
     return {
-        {"1", "1-3d-portal.json", "3D portal (thesis import)",
+        {"thesis-1-3d-portal.json", "3D portal (thesis' files)",
          "Thesis scene 1: a floor, a textured cube and a portal that is a whole cube.", -200, 200,
-         {{"floor.obj", ThesisRole::Object, "tiles"}, {"cube.obj", ThesisRole::Object, "bricks"},
-          {"portal.obj", ThesisRole::Portal, ""}},
+         {object("testingCube.obj", kPhong, "wall.jpg"), object("floor.obj", kDiffuse, "tilesFloor.jpg"),
+          element("portal3d.obj", Role::Portal)},
          {{Kind::Point, {100, 100, -150}, 7000}, {Kind::Distant, {-1, -1, -1}, 80}, {Kind::Distant, {1, -1, 1}, 80}}},
-        {"2", "2-simple-portal.json", "Simple portal (thesis import)",
-         "Thesis scene 2: two floors 10000 units apart and a wall whose doorway is a portal. The exit is taken from"
-         " the file as it is: the thesis' (10000,25,0) lifts whatever is seen or reached through the portal by 50"
-         " units (scenes/thesis/2-simple-portal.json uses (10000,-25,0)). The eye is 100 above the floor at y=-100,"
-         " so the start stays at the origin.",
+        {"thesis-2-simple-portal.json", "Simple portal (thesis' files)",
+         "Thesis scene 2: two floors 10000 units apart and a wall whose doorway is a portal. The exit is the file's:"
+         " (10000,25,0) lifts whatever is seen or reached through the portal by 50 units"
+         " (scenes/thesis/2-simple-portal.json uses (10000,-25,0)). The eye is 100 above the floor at y=-100, so the"
+         " start stays at the origin.",
          -100, 100,
-         {{"floor.obj", ThesisRole::Object, "tiles"}, {"exit-floor.obj", ThesisRole::Object, "tiles"},
-          {"wall.obj", ThesisRole::Object, "wall"}, {"portal.obj", ThesisRole::Portal, ""}},
+         {object("portalFloor1.obj", kDiffuse, "tilesFloor2.jpg"), object("portalFloor2.obj", kDiffuse, "tilesFloor2.jpg"),
+          object("simpleMidWall.obj", kDiffuse, "simplePortalTexture.jpg"),
+          object("simpleFrontWall.obj", kDiffuse, "simplePortalTexture.jpg"),
+          object("simpleBackWall.obj", kDiffuse, "simplePortalTexture.jpg"), element("portal1.obj", Role::Portal)},
          with_distant_lights({{Kind::Point, {10000, 100, -250}, 20000}})},
-        {"3", "3-infinite-tunnel.json", "Infinite tunnel (thesis import)",
-         "Thesis scene 3: an open-ended tunnel whose two ends are portals onto each other.", -200, 200,
-         {{"tunnel.obj", ThesisRole::Object, "rock"}, {"far-portal.obj", ThesisRole::Portal, ""},
-          {"near-portal.obj", ThesisRole::Portal, ""}},
+        {"thesis-3-infinite-tunnel.json", "Infinite tunnel (thesis' files)",
+         "Thesis scene 3: an open-ended tunnel whose two ends are portals onto each other. The thesis gives it no floor"
+         " level; walking, the eye stands 200 above the tunnel's floor at y=-200.",
+         -200, 200,
+         {object("infiniteTunnel.obj", kPhong, "rock.jpg"), element("infinitePortal1.obj", Role::Portal),
+          element("infinitePortal2.obj", Role::Portal)},
          {{Kind::Point, {-200, 0, -400}, 15000}, {Kind::Point, {200, 0, -400}, 15000}}},
-        {"4", "4-compressed-tunnel.json", "Compressed tunnel (thesis import)",
-         "Thesis scene 4: a walled tunnel whose inside is a warped region.", -200, 200,
-         walled_tunnel("warped.obj", ThesisRole::Warped), lights_4},
-        {"5", "5-expanded-tunnel.json", "Expanded tunnel (thesis import)",
-         "Thesis scene 5: a walled tunnel whose inside is a warped region.", -200, 200,
-         walled_tunnel("warped.obj", ThesisRole::Warped), lights_4},
-        {"6", "6-shrinking-tunnel.json", "Shrinking tunnel (thesis import)",
-         "Thesis scene 6: a walled tunnel whose inside is a scaling region.", -200, 200,
-         walled_tunnel("scaling.obj", ThesisRole::Scaling), lights_6},
-        {"7", "7-rotating-tunnel.json", "Rotating tunnel (thesis import)",
-         "Thesis scene 7: a walled tunnel whose inside is a rotating region.", -200, 200,
-         walled_tunnel("rotation.obj", ThesisRole::Rotating), lights_6},
-        {"8", "8-rotating-tunnel-2.json", "Rotating tunnel 2 (thesis import)",
-         "Thesis scene 8: a wider walled tunnel holding two overlapping rotating regions. The thesis gives no lights"
-         " of its own for it; those of scene 7 are used.",
-         -200, 200, rotating_8, lights_6},
+        {"thesis-4-compressed-tunnel.json", "Compressed tunnel (thesis' files)",
+         "Thesis scene 4: a walled tunnel whose inside is a compressed warped region.", -200, 200,
+         tunnel("tunnel", kPhong, "tiles.jpg", "tiles3.jpg", {element("shortTunnel.obj", Role::Warped)}), lights_4},
+        {"thesis-5-expanded-tunnel.json", "Expanded tunnel (thesis' files)",
+         "Thesis scene 5: the tunnel of scene 4, its inside a stretched warped region.", -200, 200,
+         tunnel("tunnel", kPhong, "tiles.jpg", "tiles3.jpg", {element("longTunnel.obj", Role::Warped)}), lights_4},
+        {"thesis-6-shrinking-tunnel.json", "Shrinking tunnel (thesis' files)",
+         "Thesis scene 6: a taller walled tunnel whose inside is a scaling region.", -200, 200,
+         tunnel("shrinkTunnel", kDiffuse, "rocks2.jpg", "bricks.jpg", {element("shrinkTunnel.obj", Role::Scaling)}),
+         lights_6},
+        {"thesis-7-rotating-tunnel.json", "Rotating tunnel (thesis' files)",
+         "Thesis scene 7: the tunnel of scene 4, its inside a rotating region.", -200, 200,
+         tunnel("tunnel", kDiffuse, "rocks4.jpg", "wall.jpg", {element("rotationTunnel1.obj", Role::Rotating)}), lights_6},
+        {"thesis-8-rotating-tunnel-2.json", "Rotating tunnel 2 (thesis' files)",
+         "Thesis scene 8: a wider walled tunnel holding two overlapping rotating regions.", -200, 200,
+         tunnel("rotateTunnel", kDiffuse, "rocks4.jpg", "wall.jpg",
+                {element("rotationTunnel21.obj", Role::Rotating), element("rotationTunnel22.obj", Role::Rotating)}),
+         lights_6},
     };
 }
 
@@ -545,9 +591,16 @@ Expected<ThesisMaterial> parse_thesis_mtl(std::istream& in, const std::string& s
         std::string keyword = lower(tokens[0]);
         double* field = material_field(material, keyword);
         if (!field) continue;
-        auto numbers = numbers_after(tokens, 1, 1, source_name, line);
+        const bool factor = keyword != "ns";  // ka, kd, ks: a grey written as one number or three
+        auto numbers = numbers_after(tokens, 1, factor ? 3 : 1, source_name, line);
         if (!numbers) return Error{numbers.error()};
-        if ((*numbers)[0] < 0) return at_line(source_name, line, "expected a number >= 0 after '" + tokens[0] + "'");
+        if (numbers->size() == 2)
+            return at_line(source_name, line, "expected 1 or 3 numbers after '" + tokens[0] + "', " + what_was_given(tokens));
+        if (std::any_of(numbers->begin(), numbers->end(), [&](double x) { return x != numbers->front(); }))
+            return at_line(source_name, line,
+                           "expected three equal numbers (a grey) after '" + tokens[0] + "', " + what_was_given(tokens) +
+                               "; Bolyai's material factors are single numbers");
+        if ((*numbers)[0] < 0) return at_line(source_name, line, "expected numbers >= 0 after '" + tokens[0] + "'");
         auto [first, inserted] = seen_on_line.try_emplace(keyword, line);
         if (!inserted)
             return at_line(source_name, line,
@@ -593,7 +646,7 @@ const std::vector<ThesisScene>& thesis_scenes() {
 
 Expected<std::filesystem::path> import_thesis_scene(const ThesisScene& scene, const std::filesystem::path& resources_dir,
                                                     const std::filesystem::path& out_dir) {
-    SceneFolders folders{resources_dir / scene.folder, out_dir / scene.folder, scene.folder};
+    SceneFolders folders{resources_dir, out_dir / kThesisFilesFolder, kThesisFilesFolder};
     auto created = create_folder(folders.target);
     if (!created) return Error{created.error()};
     SceneDocument document;
@@ -601,14 +654,19 @@ Expected<std::filesystem::path> import_thesis_scene(const ThesisScene& scene, co
         auto imported = import_part(part, folders, document);
         if (!imported) return Error{imported.error()};
     }
+    auto sky = copy_resource(kThesisSky, folders);
+    if (!sky) return Error{sky.error()};
     fs::path scene_file = out_dir / scene.output_file;
-    auto written = write_text(scene_file, scene_json(scene, std::move(document)).dump(2) + "\n");
+    auto written = write_text(scene_file, scene_json(scene, std::move(document), folders).dump(2) + "\n");
     if (!written) return Error{written.error()};
     return scene_file;
 }
 
 Expected<std::vector<std::filesystem::path>> import_thesis(const std::filesystem::path& resources_dir,
                                                            const std::filesystem::path& out_dir) {
+    std::error_code error;
+    if (!fs::is_directory(resources_dir, error))
+        return Error{resources_dir.string() + ": not a folder (expected the thesis' resources folder)"};
     std::vector<fs::path> written;
     for (const ThesisScene& scene : thesis_scenes()) {
         auto scene_file = import_thesis_scene(scene, resources_dir, out_dir);

@@ -1,18 +1,15 @@
-// Import of the thesis' own scene data (SPEC 5 and 5.1) into Bolyai scene files.
+// Import of the thesis' own resource folder (SPEC 5 and 5.1) into Bolyai scene files.
 //
-// The thesis keeps each object in an OBJ file plus a tiny MTL (lines "ka v", "kd v", "ks v",
-// "ns v"); its non-Euclidean objects add lines to the OBJ whose meaning depends on the object's
-// kind, which only the scene knows. The thesis' file names are unknown, so a built-in
-// composition table (thesis_scenes()) says which file plays which part in which scene.
+// The thesis ships every file of its eight demo scenes in one flat resources/ folder (OBJ meshes,
+// two tiny MTL materials, JPEG textures, a 4x3 cross skybox.png) and composes the scenes in code.
+// Its non-Euclidean objects add lines to their OBJ whose meaning depends on the object's kind,
+// which only the scene knows; a built-in composition table (thesis_scenes(), the table of
+// ../shared/thesis-resources/MANIFEST.md) says which file plays which part in which scene, with
+// which material and texture.
 //
-// Layout expected under resources_dir: one folder per thesis scene, named 1 to 8, each holding
-// the files its table entry names, for example
-//   resources/1/floor.obj  resources/1/floor.mtl  resources/1/cube.obj  resources/1/cube.mtl
-//   resources/1/portal.obj
-// Every visible object has an MTL of the same name; portals and regions have none.
-// out_dir receives one scene file per thesis scene (1-3d-portal.json ...) and, under 1/ to 8/,
-// clean copies of the OBJ files that the scene files refer to. scenes/thesis/README.md lists
-// the whole table.
+// out_dir receives one scene file per thesis scene (thesis-1-3d-portal.json ...) and, in
+// thesis-files/, what they refer to: clean copies of the OBJ files (geometry only, texture rows
+// counted from the top as the thesis reads them) and copies of the images.
 #pragma once
 
 #include <array>
@@ -45,7 +42,8 @@ struct ThesisGeometry {
     std::vector<std::vector<ThesisCorner>> faces;
 };
 
-// Element parameters exactly as the file states them (no normalisation, no unit conversion).
+// Element parameters as the file states them (no normalisation, no unit conversion; an exit
+// written with a fourth, homogeneous coordinate w is divided by it).
 struct ThesisPortal {
     ThesisVec3 centre, exit;  // c, e
 };
@@ -81,7 +79,8 @@ struct ThesisMaterial {
 // it for their length) are dropped. source_name starts every message: "name:line: ...".
 Expected<ThesisObj> parse_thesis_obj(std::istream& in, const std::string& source_name, ThesisRole role);
 Expected<ThesisObj> read_thesis_obj(const std::filesystem::path& path, ThesisRole role);
-// Needs ka, kd, ks and ns once each (case-insensitive), one number >= 0 each; other lines are
+// Needs ka, kd, ks and ns once each (case-insensitive), numbers >= 0: ka, kd and ks one number or
+// three equal ones (a grey: Bolyai's material factors are single numbers), ns one; other lines are
 // ignored.
 Expected<ThesisMaterial> parse_thesis_mtl(std::istream& in, const std::string& source_name);
 Expected<ThesisMaterial> read_thesis_mtl(const std::filesystem::path& path);
@@ -97,9 +96,10 @@ double point_intensity_from_thesis(double thesis_intensity);
 
 // The composition table.
 struct ThesisPart {
-    std::string file;     // in the scene's folder, e.g. "floor.obj"
+    std::string file;      // in the resources folder, e.g. "tunnelFloor.obj"
     ThesisRole role;
-    std::string texture;  // Object: the procedural look-alike of its thesis texture; empty otherwise
+    std::string material;  // Object: its MTL file, e.g. "phongMaterial.mtl"; empty otherwise
+    std::string texture;   // Object: its image file, e.g. "tiles.jpg"; empty otherwise
 };
 
 struct ThesisLight {
@@ -109,24 +109,30 @@ struct ThesisLight {
 };
 
 struct ThesisScene {
-    std::string folder;       // under resources_dir and out_dir: "1" .. "8"
-    std::string output_file;  // "1-3d-portal.json", as in scenes/thesis/
+    std::string output_file;  // "thesis-1-3d-portal.json"
     std::string name, description;
     double floor_y, eye_height;
     std::vector<ThesisPart> parts;
     std::vector<ThesisLight> lights;
 };
 
+// The thesis' sky, shared by every scene; its ambient light, in 0..255 units.
+inline constexpr const char* kThesisSky = "skybox.png";
+inline constexpr double kThesisAmbient = 0;
+// Where the scene files find their meshes and images, relative to out_dir.
+inline constexpr const char* kThesisFilesFolder = "thesis-files";
+
 const std::vector<ThesisScene>& thesis_scenes();
 
-// Writes one scene file (2-space JSON, format bolyai-scene/1) and its clean OBJ copies.
+// Writes one scene file (2-space JSON, format bolyai-scene/1), the clean OBJ copies and images
+// it refers to.
 Expected<std::filesystem::path> import_thesis_scene(const ThesisScene& scene, const std::filesystem::path& resources_dir,
                                                     const std::filesystem::path& out_dir);
 
-// Reads the thesis' own OBJ/MTL files (with the extra element lines of SPEC 5.1) from
-// resources_dir and writes the eight thesis scenes as Bolyai scene files (plus clean OBJ
-// copies) into out_dir. Returns the written scene paths, or an error naming the file, the
-// line and what was expected.
+// Reads the thesis' resources folder as it ships (flat: its OBJ/MTL files with the extra element
+// lines of SPEC 5.1, its images and sky) and writes the eight thesis scenes as Bolyai scene files
+// into out_dir. Returns the written scene paths, or an error naming the file, the line and what
+// was expected.
 Expected<std::vector<std::filesystem::path>> import_thesis(const std::filesystem::path& resources_dir,
                                                            const std::filesystem::path& out_dir);
 

@@ -15,6 +15,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 find_package(embree 3 REQUIRED)  # headers only: protocol.h reaches space/body.h through sim/input.h
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
@@ -41,11 +42,11 @@ function(bolyai_fuzz_target name)
 endfunction()
 
 bolyai_fuzz_target(scene_load
-  ${SERVER}/scene/load.cpp ${SERVER}/scene/mesh.cpp ${SERVER}/image/image.cpp ${SERVER}/image/procedural.cpp
+  ${SERVER}/scene/load.cpp ${SERVER}/scene/mesh.cpp ${SERVER}/scene/obj.cpp ${SERVER}/scene/gltf.cpp ${SERVER}/image/image.cpp ${SERVER}/image/procedural.cpp
   ${SERVER}/util/thread_pool.cpp)
-target_link_libraries(fuzz_scene_load PRIVATE fuzz_tinyobjloader PkgConfig::TURBOJPEG PkgConfig::STB)
+target_link_libraries(fuzz_scene_load PRIVATE fuzz_tinyobjloader PkgConfig::TURBOJPEG PkgConfig::STB TinyGLTF::TinyGLTF)
 
-bolyai_fuzz_target(obj_mtl ${SERVER}/scene/mesh.cpp)
+bolyai_fuzz_target(obj_mtl ${SERVER}/scene/mesh.cpp ${SERVER}/scene/obj.cpp)
 target_link_libraries(fuzz_obj_mtl PRIVATE fuzz_tinyobjloader)
 
 bolyai_fuzz_target(thesis_import ${SERVER}/scene/thesis_import.cpp)

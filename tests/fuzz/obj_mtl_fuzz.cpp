@@ -6,6 +6,7 @@
 
 #include "fuzz_files.h"
 #include "scene/mesh.h"
+#include "scene/obj.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     std::string_view text = bolyai::fuzz::as_text(data, size);

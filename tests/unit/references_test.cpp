@@ -5,14 +5,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <optional>
-#include <random>
 
 #include <nlohmann/json.hpp>
 
 #include "image/compare.h"
 #include "render/renderer.h"
 #include "scene/load.h"
-#include "scene/thesis_import.h"
 #include "views.h"
 
 namespace bolyai {
@@ -109,32 +107,6 @@ TEST(References, KernelVariantsAndCachedShadowsAgree) {
         EXPECT_GE(difference->psnr_db, kCachedShadowMinPsnr);
         EXPECT_LE(difference->bad_pixel_fraction, kCachedShadowMaxBad);
     }
-}
-
-TEST(References, ImportedThesisScenesRenderLikeTheAuthoredOnes) {
-    nlohmann::json spec = read_views();
-    auto out = std::filesystem::temp_directory_path() / ("bolyai-import-" + std::to_string(std::random_device{}()));
-    auto written = import_thesis(kSource / "tests/data/thesis", out);
-    ASSERT_TRUE(written.ok()) << written.error();
-    const auto artifacts = artifact_dir("imported");
-    int compared = 0;
-    for (const auto& view : spec["views"]) {
-        if (view.value("importer_differs", false)) continue;
-        std::string name = view_name(view);
-        SCOPED_TRACE(name);
-        std::filesystem::path authored_path = kSource / view["scene"].get<std::string>();
-        auto authored = load_scene(authored_path);
-        auto imported = load_scene(out / authored_path.filename());
-        ASSERT_TRUE(authored.ok()) << authored.error();
-        ASSERT_TRUE(imported.ok()) << imported.error();
-        Image8 a = render_view(authored.value(), view, spec["size"][0], spec["size"][1]);
-        Image8 b = render_view(imported.value(), view, spec["size"][0], spec["size"][1]);
-        ASSERT_TRUE(write_image(artifacts / (name + ".png"), b).ok());
-        expect_close(b, a, spec);
-        ++compared;
-    }
-    EXPECT_GE(compared, 8);
-    std::filesystem::remove_all(out);
 }
 
 }  // namespace

@@ -101,10 +101,11 @@ TEST_F(SceneErrors, UnknownMaterial) {
     EXPECT_CONTAINS(error, "at /objects/0/material: no material named 'gold' in /materials");
 }
 
-TEST_F(SceneErrors, DegenerateTriangleInObjNamesTheLine) {
-    write("sliver.obj", "# a sliver\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\n");
+// Degenerate triangles are dropped with a warning (obj_test.cpp); a mesh of nothing else is an error.
+TEST_F(SceneErrors, ObjOfDegenerateTrianglesOnly) {
+    write("sliver.obj", "# a sliver\nv 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
     std::string error = load_error("", R"([{"mesh": {"obj": "sliver.obj"}, "material": "grey"}])");
-    EXPECT_CONTAINS(error, "sliver.obj:7: degenerate triangle (zero area)");
+    EXPECT_CONTAINS(error, "sliver.obj: every face has zero area");
 }
 
 TEST_F(SceneErrors, NonFiniteTextureCoordinateInObjNamesTheLine) {
@@ -137,7 +138,7 @@ TEST_F(SceneErrors, TextureWiderThanTheLimit) {
 
 TEST_F(SceneErrors, ObjIndexOutOfRange) {
     write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-    EXPECT_CONTAINS(load_error("", R"([{"mesh": {"obj": "bad.obj"}, "material": "grey"}])"), "bad.obj:4: vertex index out of range");
+    EXPECT_CONTAINS(load_error("", R"([{"mesh": {"obj": "bad.obj"}, "material": "grey"}])"), "bad.obj:4: vertex 9 does not exist (the file has 3)");
 }
 
 TEST_F(SceneErrors, ZeroAxis) {
