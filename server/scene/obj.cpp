@@ -68,7 +68,11 @@ void triangulate_polygon(const std::vector<glm::vec3>& points, std::vector<int>&
     };
     bool convex = true;
     for (int i = 0; i < n && convex; ++i) convex = turn(i, (i + 1) % n, (i + 2) % n) >= 0;
-    if (convex) {
+    // Ear clipping looks at every corner for each ear it cuts: cubic at worst. A concave polygon
+    // of thousands of corners is no modeller's (a capped cylinder's cap is convex); it is fanned,
+    // so that no file can hold loading up for minutes.
+    constexpr int kMaxEarClipped = 2048;
+    if (convex || n > kMaxEarClipped) {
         for (int i = 1; i + 1 < n; ++i) triangles.insert(triangles.end(), {0, i, i + 1});
         return;
     }
