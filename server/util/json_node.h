@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
@@ -41,7 +42,7 @@ public:
     std::size_t size() const { return value_.size(); }
 
     // An object whose keys all come from allowed.
-    const JsonNode& object(std::initializer_list<const char*> allowed) const {
+    const JsonNode& object(const std::vector<const char*>& allowed) const {
         if (!value_.is_object()) fail("expected an object, got " + describe());
         for (const auto& item : value_.items()) {
             bool known = false;
