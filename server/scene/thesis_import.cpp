@@ -464,6 +464,7 @@ Json scene_json(const ThesisScene& scene, SceneDocument document, const SceneFol
     json["description"] = scene.description +
                           " Imported by bolyai import-thesis from the thesis' own files: point intensities are the"
                           " thesis' times 2e4/255, distant ones divided by 255.";
+    json["hint"] = scene.hint;
     json["floor_y"] = scene.floor_y;
     json["eye_height"] = scene.eye_height;
     json["start"] = {{"position", {0, 0, 0}}, {"yaw_deg", 0}, {"pitch_deg", 0}};
@@ -513,7 +514,8 @@ std::vector<ThesisScene> make_thesis_scenes() {
     const auto lights_6 = with_distant_lights({{Kind::Point, {650, 70, 100}, 10000}});
     return {
         {"thesis-1-3d-portal.json", "3D portal (thesis' files)",
-         "Thesis scene 1: a floor, a textured cube and a portal that is a whole cube.", -200, 200,
+         "Thesis scene 1: a floor, a textured cube and a portal that is a whole cube.",
+         "Turn round to the small cube behind you on the left: it is a portal. Walk into it and you come out 550 units further on, beyond the brick cube.", -200, 200,
          {object("testingCube.obj", kPhong, "wall.jpg"), object("floor.obj", kDiffuse, "tilesFloor.jpg"),
           element("portal3d.obj", Role::Portal)},
          {{Kind::Point, {100, 100, -150}, 7000}, {Kind::Distant, {-1, -1, -1}, 80}, {Kind::Distant, {1, -1, 1}, 80}}},
@@ -522,6 +524,7 @@ std::vector<ThesisScene> make_thesis_scenes() {
          " (10000,25,0) lifts whatever is seen or reached through the portal by 50 units"
          " (scenes/thesis/2-simple-portal.json uses (10000,-25,0)). The eye is 100 above the floor at y=-100, so the"
          " start stays at the origin.",
+         "Walk through the doorway ahead: you land on a second floor 10 000 units away, 50 units above it as the thesis' exit has it. There is no way back; E takes you to the start.",
          -100, 100,
          {object("portalFloor1.obj", kDiffuse, "tilesFloor2.jpg"), object("portalFloor2.obj", kDiffuse, "tilesFloor2.jpg"),
           object("simpleMidWall.obj", kDiffuse, "simplePortalTexture.jpg"),
@@ -531,25 +534,31 @@ std::vector<ThesisScene> make_thesis_scenes() {
         {"thesis-3-infinite-tunnel.json", "Infinite tunnel (thesis' files)",
          "Thesis scene 3: an open-ended tunnel whose two ends are portals onto each other. The thesis gives it no floor"
          " level; walking, the eye stands 200 above the tunnel's floor at y=-200.",
+         "Walk forward as long as you like: the tunnel's far end leads into its near end, so it never ends. Turn round: it goes on behind you too.",
          -200, 200,
          {object("infiniteTunnel.obj", kPhong, "rock.jpg"), element("infinitePortal1.obj", Role::Portal),
           element("infinitePortal2.obj", Role::Portal)},
          {{Kind::Point, {-200, 0, -400}, 15000}, {Kind::Point, {200, 0, -400}, 15000}}},
         {"thesis-4-compressed-tunnel.json", "Compressed tunnel (thesis' files)",
-         "Thesis scene 4: a walled tunnel whose inside is a compressed warped region.", -200, 200,
+         "Thesis scene 4: a walled tunnel whose inside is a compressed warped region.",
+         "The tunnel is on your right: step back (S), walk right (D) until its open end is ahead, and walk in (W). Compressed inside, it is crossed in a quarter of the steps.", -200, 200,
          tunnel("tunnel", kPhong, "tiles.jpg", "tiles3.jpg", {element("shortTunnel.obj", Role::Warped)}), lights_4},
         {"thesis-5-expanded-tunnel.json", "Expanded tunnel (thesis' files)",
-         "Thesis scene 5: the tunnel of scene 4, its inside a stretched warped region.", -200, 200,
+         "Thesis scene 5: the tunnel of scene 4, its inside a stretched warped region.",
+         "The tunnel is on your right: step back (S), walk right (D) until its open end is ahead, and walk in (W). Stretched inside, it takes five times the steps.", -200, 200,
          tunnel("tunnel", kPhong, "tiles.jpg", "tiles3.jpg", {element("longTunnel.obj", Role::Warped)}), lights_4},
         {"thesis-6-shrinking-tunnel.json", "Shrinking tunnel (thesis' files)",
-         "Thesis scene 6: a taller walled tunnel whose inside is a scaling region.", -200, 200,
+         "Thesis scene 6: a taller walled tunnel whose inside is a scaling region.",
+         "The tunnel on your right shrinks you: step back (S), walk right (D) until its open end is ahead, and walk in (W). Walk back through it (S) to grow again.", -200, 200,
          tunnel("shrinkTunnel", kDiffuse, "rocks2.jpg", "bricks.jpg", {element("shrinkTunnel.obj", Role::Scaling)}),
          lights_6},
         {"thesis-7-rotating-tunnel.json", "Rotating tunnel (thesis' files)",
-         "Thesis scene 7: the tunnel of scene 4, its inside a rotating region.", -200, 200,
+         "Thesis scene 7: the tunnel of scene 4, its inside a rotating region.",
+         "The tunnel on your right turns you upside down: step back (S), walk right (D) until its open end is ahead, and walk in (W) and on through it.", -200, 200,
          tunnel("tunnel", kDiffuse, "rocks4.jpg", "wall.jpg", {element("rotationTunnel1.obj", Role::Rotating)}), lights_6},
         {"thesis-8-rotating-tunnel-2.json", "Rotating tunnel 2 (thesis' files)",
-         "Thesis scene 8: a wider walled tunnel holding two overlapping rotating regions.", -200, 200,
+         "Thesis scene 8: a wider walled tunnel holding two overlapping rotating regions.",
+         "The wide tunnel on your right turns you as you walk along or across it: step back (S), walk right (D) until its open end is ahead, and walk in (W), then try diagonals.", -200, 200,
          tunnel("rotateTunnel", kDiffuse, "rocks4.jpg", "wall.jpg",
                 {element("rotationTunnel21.obj", Role::Rotating), element("rotationTunnel22.obj", Role::Rotating)}),
          lights_6},

@@ -111,6 +111,7 @@ struct ThesisLight {
 struct ThesisScene {
     std::string output_file;  // "thesis-1-3d-portal.json"
     std::string name, description;
+    std::string hint;  // what to try, for the page's start card
     double floor_y, eye_height;
     std::vector<ThesisPart> parts;
     std::vector<ThesisLight> lights;

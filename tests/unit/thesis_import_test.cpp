@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "net/scene_catalog.h"
+#include "stream/scene_catalog.h"
 #include "scene/load.h"
 #include "scene/mesh.h"
 #include "shared_files.h"
@@ -287,6 +287,7 @@ TEST_F(ImportedThesis, TheServerMenuOffersThemBesideTheAuthoredScenes) {
         ASSERT_NE(entry, nullptr) << imported_files[number - 1];
         EXPECT_EQ(entry->key, 0);
         EXPECT_EQ(entry->name, thesis_scenes()[number - 1].name);
+        EXPECT_FALSE(entry->hint.empty());  // the page's start card says what to try
         auto loaded = catalog->load(entry->id);
         EXPECT_TRUE(loaded) << loaded.error();
     }
