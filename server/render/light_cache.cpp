@@ -33,7 +33,18 @@ glm::vec2 corner_sample(float u, float v) {
 
 LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& rays) {
     if (scene.lights.size() > kMaxLights) return;
+    const std::vector<Corners> jobs = lay_out_grids(rays);
+    ThreadPool::shared().parallel_for(jobs.size(), [&](std::size_t job, unsigned) { see_lights(scene, rays, jobs[job]); });
+    for (auto& geometry : grids_)
+        for (Grid& grid : geometry)
+            for (int side = 0; side < 2; ++side) {
+                const std::uint8_t* corner = &corners_[side][grid.first];
+                grid.same[side][0] = grid.same[side][1] = corner[0];
+                grid.uniform[side] = grid.triangle_cells_agree(corner);
+            }
+}
 
+std::vector<LightVisibilityCache::Corners> LightVisibilityCache::lay_out_grids(const RayScene& rays) {
     // The grid spans each triangle's edge vectors from its first vertex: a parallelogram, of which
     // the triangle is half. Its cells are square-ish, of one size for the whole scene, chosen so
     // that the corners fit the budget.
@@ -46,14 +57,11 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
             area += double(glm::length(p[t.y] - p[t.x])) * double(glm::length(p[t.z] - p[t.x]));
         }
     }
-    if (area <= 0) return;
+    if (area <= 0) return {};
     cell_size_ = float(std::sqrt(area / double(kCornerBudget)));
 
     grids_.resize(rays.geometry_count());
-    struct Job {
-        unsigned geometry, primitive;
-    };
-    std::vector<Job> jobs;
+    std::vector<Corners> jobs;
     std::size_t corners = 0;
     for (unsigned g = 0; g < rays.geometry_count(); ++g) {
         const Surface& surface = rays.surface(g);
@@ -71,56 +79,50 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
         }
     }
     for (auto& side : corners_) side.assign(corners, 0);
+    return jobs;
+}
 
-    ThreadPool::shared().parallel_for(jobs.size(), [&](std::size_t job, unsigned) {
-        const Surface& surface = rays.surface(jobs[job].geometry);
-        const auto& triangle = surface.mesh->triangles[jobs[job].primitive];
-        const Grid& grid = grids_[jobs[job].geometry][jobs[job].primitive];
-        const glm::vec3 front = surface.normals[jobs[job].primitive];
-        const unsigned columns = grid.cells_u + 1, count = columns * (grid.cells_v + 1);
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
-        // Sixteen corners at a time, one packet of shadow rays per light and side.
-        for (unsigned first = 0; first < count; first += kPacketLanes) {
-            glm::vec3 positions[kPacketLanes];
-            const unsigned lanes = std::min(kPacketLanes, count - first);
-            for (unsigned k = 0; k < lanes; ++k) {
-                unsigned corner = first + k;
-                const glm::vec2 at = corner_sample(float(corner % columns) / float(grid.cells_u),
-                                                   float(corner / columns) / float(grid.cells_v));
-                positions[k] = point_at(*surface.mesh, triangle, at.x, at.y);
-            }
-            for (unsigned side = 0; side < 2; ++side) {
-                const glm::vec3 normal = side == 0 ? front : -front;
-                for (std::size_t l = 0; l < scene.lights.size(); ++l) {
-                    alignas(64) int valid[kPacketLanes] = {};
-                    bool any = false;
-                    empty_packet_rays(shadows);
-                    for (unsigned k = 0; k < lanes; ++k) {
-                        LightSample sample = sample_light(scene.lights[l], positions[k], normal);
-                        if (sample.cosine <= 0) continue;
-                        valid[k] = -1;
-                        any = true;
-                        set_packet_ray(shadows, int(k), offset_ray_origin(positions[k], normal), sample.to_light,
-                                       sample.distance, kSolidMask);
-                    }
-                    if (!any) continue;
-                    occluded_packet(valid, rays.handle(), context, shadows);
-                    for (unsigned k = 0; k < lanes; ++k)
-                        if (valid[k] && shadows.tfar[k] >= 0)  // -inf when occluded
-                            corners_[side][grid.first + first + k] |= std::uint8_t(1u << l);
+void LightVisibilityCache::see_lights(const Scene& scene, const RayScene& rays, const Corners& job) {
+    const Surface& surface = rays.surface(job.geometry);
+    const auto& triangle = surface.mesh->triangles[job.primitive];
+    const Grid& grid = grids_[job.geometry][job.primitive];
+    const glm::vec3 front = surface.normals[job.primitive];
+    const unsigned columns = grid.cells_u + 1, count = columns * (grid.cells_v + 1);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
+    // Sixteen corners at a time, one packet of shadow rays per light and side.
+    for (unsigned first = 0; first < count; first += kPacketLanes) {
+        glm::vec3 positions[kPacketLanes];
+        const unsigned lanes = std::min(kPacketLanes, count - first);
+        for (unsigned k = 0; k < lanes; ++k) {
+            unsigned corner = first + k;
+            const glm::vec2 at = corner_sample(float(corner % columns) / float(grid.cells_u),
+                                               float(corner / columns) / float(grid.cells_v));
+            positions[k] = point_at(*surface.mesh, triangle, at.x, at.y);
+        }
+        for (unsigned side = 0; side < 2; ++side) {
+            const glm::vec3 normal = side == 0 ? front : -front;
+            for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+                alignas(64) int valid[kPacketLanes] = {};
+                bool any = false;
+                empty_packet_rays(shadows);
+                for (unsigned k = 0; k < lanes; ++k) {
+                    const LightArrival arrival = light_arrival(scene.lights[l], positions[k]);
+                    if (light_cosine(arrival, normal.x, normal.y, normal.z) <= 0) continue;
+                    valid[k] = -1;
+                    any = true;
+                    set_packet_ray(shadows, int(k), offset_ray_origin(positions[k], normal), {arrival.tx, arrival.ty, arrival.tz},
+                                   arrival.distance, kSolidMask);
                 }
+                if (!any) continue;
+                occluded_packet(valid, rays.handle(), context, shadows);
+                for (unsigned k = 0; k < lanes; ++k)
+                    if (valid[k] && shadows.tfar[k] >= 0)  // -inf when occluded
+                        corners_[side][grid.first + first + k] |= std::uint8_t(1u << l);
             }
         }
-    });
-    for (auto& geometry : grids_)
-        for (Grid& grid : geometry)
-            for (int side = 0; side < 2; ++side) {
-                const std::uint8_t* corner = &corners_[side][grid.first];
-                grid.same[side][0] = grid.same[side][1] = corner[0];
-                grid.uniform[side] = grid.triangle_cells_agree(corner);
-            }
+    }
 }
 
 bool LightVisibilityCache::Grid::triangle_cells_agree(const std::uint8_t* corner) const {

@@ -25,8 +25,7 @@ public:
     static constexpr std::size_t kMaxLights = 8;
     // About this many corners in all, whatever the scene's size: 2 MiB a side, built in a
     // fraction of a second on two cores. Lookups miss the processor's caches all the same, and a
-    // budget of 2^22 (cells 0.7 as wide) rendered scene 3 at 1.04 of this one's time, with the
-    // same images but one pixel of scene 1 (exact shadows: 72.8 dB at 800x600 against inf).
+    // finer grid is slower for no visible gain (docs/decisions/0002-light-visibility-cache.md).
     static constexpr std::size_t kCornerBudget = std::size_t(1) << 21;
 
     // An empty cache (every lookup uncertain) when the scene has more than kMaxLights lights.
@@ -104,6 +103,15 @@ private:
             return std::uint32_t(j) * (cells_u + 1) + std::uint32_t(i);
         }
     };
+
+    // A triangle whose grid's corners are to be sampled.
+    struct Corners {
+        unsigned geometry, primitive;
+    };
+    // Sizes the cells, lays out every object triangle's grid (corners all unseen) and returns them.
+    std::vector<Corners> lay_out_grids(const RayScene& rays);
+    // Sets the bits of the lights each of the triangle's grid corners sees, on each side.
+    void see_lights(const Scene& scene, const RayScene& rays, const Corners& triangle);
 
     std::vector<std::vector<Grid>> grids_;  // per Embree geometry, per triangle; empty: not an object
     // Per side (front, back), per corner: bit l set when light l is seen from that side. The

@@ -1,12 +1,14 @@
 // Renders images of a loaded scene: Embree for visibility, Lambert or Phong shading with hard
 // shadows, trilinear textures, a cube-map sky, linear shading written as sRGB.
 //
-// Rays go sixteen at a time (4x4 pixels) through one fused kernel: generate, intersect (in scenes
-// of few triangles, primary rays without Embree: render/primary_visibility.h), follow
-// the lanes that meet portals or warped regions, shade in structure-of-arrays loops, write. The
-// kernel is compiled in variants without texture, specular or element work, and each scene is
-// rendered by the leanest variant that still draws it exactly (the same image as the general
-// one, tests/unit/render_test.cpp).
+// A frame is traced in strips of packets of 4x4 rays (render/packet.h), each packet stage by stage
+// (trace_packet): generate the camera's rays; find what they meet (in scenes of few triangles
+// without Embree: render/primary_visibility.h); follow the light paths of the lanes that meet
+// portals, warped regions or avatars (render/packet_paths.h); queue what each lane met for
+// shading; shade the points and look up the sky, sixteen lanes at once; add the colours to the
+// film. The kernel is compiled in variants without texture, specular or element work
+// (KernelFeatures), and each scene is rendered by the leanest variant that still draws it
+// exactly (the same image as the general one, tests/unit/render_test.cpp).
 #pragma once
 
 #include <atomic>
@@ -21,13 +23,23 @@
 #include "render/light_cache.h"
 #include "render/primary_visibility.h"
 #include "render/shading.h"
+#include "render/shading_inputs.h"
 #include "render/sky.h"
 #include "render/texture.h"
 #include "scene/scene.h"
+#include "space/ray_packet.h"
 #include "space/ray_path.h"
 #include "space/ray_scene.h"
 
 namespace bolyai {
+
+// The packet's stages pass these (render/packet.h, render/packet_paths.h).
+struct CameraRays;
+struct AvatarsMet;
+struct ShadingQueue;
+struct SkyRays;
+struct PacketColours;
+class PacketPaths;
 
 struct RenderSettings {
     int width = 800, height = 600;  // of the image delivered
@@ -54,8 +66,11 @@ void resolve_into(const std::vector<glm::vec3>& sums, int samples, const RenderS
 
 class Renderer {
 public:
-    // The scene must outlive the renderer.
+    // The scene must outlive the renderer, which builds its own Embree scene of it; or shares
+    // rays, the scene's, which must outlive it too.
     explicit Renderer(const Scene& scene);
+    Renderer(const Scene& scene, const RayScene& rays);
+    ~Renderer();
 
     Image8 render(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars = {}) const;
     // Adds samples more samples per pixel (numbers first_sample on: sample 0 is the pixel
@@ -93,75 +108,79 @@ public:
     }
 
 private:
-    struct ShadingPoints;
+    Renderer(const Scene& scene, std::unique_ptr<RayScene> own_rays, const RayScene* shared_rays);
+
     // What every packet of one image shares.
     struct Frame {
         int width, height;
         float tan_half_fov, footprint;
         glm::mat3 to_world;
         glm::vec3 origin;
-        int eye_region;
+        int eye_region;  // the warped region the eye is in, or -1
         int max_portal_depth;
         Shading shading;
         bool cached_shadows;
         std::span<const Avatar> avatars;
         // The primary rays' hits without Embree, and their paths' beyond warped regions' square
-        // faces, where the scene is small enough (null: Embree's).
+        // faces and portals, where the scene is small enough (null: Embree's).
         const EyeViews* views = nullptr;
     };
+    Frame frame_of(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars) const;
+    KernelFeatures kernel_features(const Frame& frame, const RenderSettings& settings) const;
+    // The frame's views, kept per thread from frame to frame; null where they cannot serve it.
+    const EyeViews* prepare_views(const Frame& frame) const;
     // accumulate, and with resolved (an image of traced_size(settings)) each strip of packets
     // written to it as sRGB as soon as it is traced.
     bool accumulate_strips(const Camera& camera, const RenderSettings& settings, std::span<const Avatar> avatars,
-                          int first_sample, int samples, std::vector<glm::vec3>& sums, const std::atomic<bool>* abandon,
-                          Image8* resolved) const;
-    template <bool kTextures, bool kSpecular, bool kElements>
+                           int first_sample, int samples, std::vector<glm::vec3>& sums, const std::atomic<bool>* abandon,
+                           Image8* resolved) const;
+
+    // One packet of 4x4 rays, whose top left pixel is (bx, by), stage by stage (render/packet_kernel.cpp).
+    template <KernelFeatures kFeatures>
     void trace_packet(const Frame& frame, int bx, int by, int sample, std::vector<glm::vec3>& sums) const;
     using PacketKernel = void (Renderer::*)(const Frame&, int, int, int, std::vector<glm::vec3>&) const;
-    PacketKernel kernel_for(const KernelFeatures& features) const;
-
-    struct SkyRays;
-    // Adds a solid's hit to the points to shade, with the cache's word on its shadows.
+    static PacketKernel kernel_for(const KernelFeatures& features);
+    // 1. The camera's rays through the packet's pixels; warped: from an eye inside a warped region.
+    void generate_camera_rays(const Frame& frame, int bx, int by, int sample, bool warped, CameraRays& rays) const;
+    // 2. Their nearest hits, and those of the segments of their paths.
+    class PacketVisibility;
+    // 3. Where nothing bends light, the hits are where the rays end.
     template <bool kTextures>
-    void add_solid_hit(ShadingPoints& points, int lane, unsigned geometry, unsigned primitive, float u, float v,
-                       const glm::vec3& direction, float apparent_distance, float footprint, bool cached_shadows) const;
-    // add_solid_hit for all sixteen lanes of a packet (as the first points) when they met one
-    // triangle, as most packets do: its data read once, the points filled in vector loops.
+    void queue_hits(const Frame& frame, const CameraRays& rays, const PacketHits& hits, ShadingQueue& queue) const;
+    // 3. Elsewhere, lanes that meet a portal, a warped region's boundary or an avatar follow their
+    // light paths (the others are queued at once) and are queued where the paths end.
     template <bool kTextures>
-    void add_triangle_hits(ShadingPoints& points, unsigned geometry, unsigned primitive, const float* u, const float* v,
-                           const float* dx, const float* dy, const float* dz, const float* apparent_distance,
-                           float footprint, bool cached_shadows) const;
-    // Replaces the albedo of textured points by their textures' colours.
-    void sample_textures(ShadingPoints& points) const;
-    // A light path's end on the avatar at position, travelling along the unit direction.
-    void add_avatar_hit(ShadingPoints& points, int lane, const glm::vec3& position, const glm::vec3& direction,
-                        const Avatar& avatar) const;
-    // Lambert or Phong with hard shadows for up to sixteen points at once, in linear RGB: point k's
-    // colour is (red[k], green[k], blue[k]).
-    template <bool kSpecular>
-    void shade_points(ShadingPoints& points, Shading shading, float* red, float* green, float* blue) const;
+    void follow_light_paths(const Frame& frame, const CameraRays& rays, PacketVisibility& visibility, PacketHits& hits,
+                            ShadingQueue& queue) const;
+    // Queues the lanes whose primary ray ends at its hit, and returns those whose path goes on.
+    template <bool kTextures>
+    std::uint32_t queue_primary_hits(const Frame& frame, const CameraRays& rays, const PacketHits& hits, AvatarsMet& met,
+                                     ShadingQueue& queue) const;
+    template <bool kTextures>
+    void queue_path_ends(const Frame& frame, const PacketPaths& paths, ShadingQueue& queue) const;
+    // What is done where a path ends: on a solid or an avatar, a point to shade; in the sky, a
+    // direction to look up; out of crossings, the scene's colour for that.
+    template <bool kTextures>
+    void queue_end(const Frame& frame, int lane, const PathEnd& end, ShadingQueue& queue) const;
+    // 4. The queued points shaded, 5. the sky looked up: every lane's colour.
+    template <KernelFeatures kFeatures>
+    void shade(ShadingQueue& queue, Shading shading) const;
+    void look_up_sky(SkyRays& sky, PacketColours& colours) const;
+    // One path's end, shaded as a packet of one lane.
     glm::vec3 shade_end(const PathEnd& end, float footprint, Shading shading, std::span<const Avatar> avatars,
                         bool cached_shadows = true) const;
 
     const Scene& scene_;
-    RayScene rays_;
+    std::unique_ptr<RayScene> own_rays_;  // null where the rays are shared
+    const RayScene& rays_;
     LightVisibilityCache light_cache_;
     SkyMap sky_;
     LightPathPacket::Tables path_tables_;
     PrimaryVisibility primary_visibility_;
     ViewFaces view_faces_;
     TextureSet textures_;
-    // What shading needs of a solid, one lookup away from its Embree geometry id rather than a
-    // chain of them through the scene: a hit costs a few hundred instructions, and this saves tens.
-    struct SolidLook {
-        const Material* material = nullptr;  // null: not a solid (a portal or a region)
-        const glm::vec3* positions = nullptr;
-        const glm::uvec3* triangles = nullptr;
-        const glm::vec3* normals = nullptr;  // per triangle
-        int texture = -1;                      // in textures_; -1: untextured
-        const glm::vec2* uvs = nullptr;       // with a texture
-        std::vector<float> texel_density;     // with a texture: texels per unit of length, per triangle
-    };
-    std::vector<SolidLook> solids_;  // by geometry id
+    ShadingInputs inputs_;
+    PointShader shader_;
     // By geometry id (one entry at least): all ones where a light path goes on beyond what it
     // meets (a portal, a region's boundary), 0 on a solid.
     std::vector<int> paths_go_on_;

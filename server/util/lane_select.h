@@ -35,4 +35,10 @@ std::uint32_t lane_bits(const int* mask) {
     return bits;
 }
 
+// f(lane) for each lane whose bit is set, lowest first.
+template <typename F>
+void for_each_lane(std::uint32_t lanes, F f) {
+    for (; lanes != 0; lanes &= lanes - 1) f(std::countr_zero(lanes));
+}
+
 }  // namespace bolyai

@@ -1,6 +1,7 @@
 // Rays of light through portals and warped regions, against closed forms.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -12,6 +13,7 @@
 #include "space/laws.h"
 #include "space/ray_packet.h"
 #include "space/ray_path.h"
+#include "render/packet_paths.h"
 #include "stress.h"
 
 namespace bolyai {
@@ -461,8 +463,9 @@ TEST(LightPath, SkippingTheSurfaceLeftEndsWhereEmbreeRoundsTheHitBeforeTnear) {
 }
 
 // The packet's steps against LightPath's: sixteen rays at a time from eyes inside and outside
-// the scene's elements, every other packet among avatars, each packet path followed to its end
-// (a LightPath taking over where the packet hands a lane over), against the same ray traced alone.
+// the scene's elements, every other packet among avatars, each packet's paths followed to their
+// ends by the renderer's driver (a LightPath taking over where the packet hands a lane over),
+// against the same ray traced alone.
 class PacketPaths : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
@@ -514,59 +517,23 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
             glm::vec3 d = glm::normalize(glm::vec3(sym(random), sym(random), sym(random)) * spread + aim);
             dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
         }
-        LightPathPacket packet;
-        packet.clear();
-        packet.start(0xffffu, eye, dx, dy, dz, region, depth, tables);
-        std::optional<PathEnd> ends[kLanes];
-        while (packet.active()) {
-            alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], vx[kLanes], vy[kLanes], vz[kLanes];
-            packet.segments(eye, dx, dy, dz, ox, oy, oz, vx, vy, vz);
-            alignas(64) int active[kLanes];
-            for (int k = 0; k < kLanes; ++k) active[k] = packet.active() >> k & 1u ? -1 : 0;
-            PacketHits hits;
-            intersect_packet(active, rays.handle(), context, {ox, oy, oz, vx, vy, vz}, kLightMask, hits);
+        // Through the renderer's own driver, with Embree finding every packet of segments' hits.
+        bolyai::PacketPaths paths;  // the driver (this suite shares its name)
+        paths.start({&scene, &rays, &tables, depth, avatars, &context}, 0xffffu, eye, dx, dy, dz, region);
+        PacketHits hits;
+        paths.follow(hits, [&](const bolyai::PacketPaths::Segments& segments, PacketHits& next) {
+            intersect_packet(segments.active, rays.handle(), context, segments.rays(), kLightMask, next);
+            const std::uint32_t in_packet = segments.lanes & ~segments.on_own_path;
             for (int k = 0; k < kLanes; ++k)
-                if (active[k] && hits.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
-                    rays.surface(hits.geometry[k]).kind != SurfaceKind::Object)
+                if (in_packet >> k & 1u && next.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
+                    rays.surface(next.geometry[k]).kind != SurfaceKind::Object)
                     ++crossed;
-            alignas(64) int avatar[kLanes];
-            alignas(64) float t_max[kLanes], avatar_t[kLanes];
-            for (int k = 0; k < kLanes; ++k)
-                t_max[k] = hits.geometry[k] == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : hits.t[k];
-            avatars_before(avatars, ox, oy, oz, vx, vy, vz, t_max, avatar, avatar_t);
-            const std::uint32_t handed = packet.advance(hits, tables, avatars.empty() ? nullptr : avatar, avatar_t);
-            for (int k = 0; k < kLanes; ++k) {
-                if (!(handed >> k & 1u)) continue;
-                ++handed_over;
-                LightPath path(scene, rays, packet.state(k), depth, avatars);
-                const unsigned geometry = hits.geometry[k];
-                if (geometry != RTC_INVALID_GEOMETRY_ID && path.skips(geometry, hits.primitive[k]))
-                    path.advance_single(context);
-                else
-                    path.advance(geometry, hits.primitive[k], hits.u[k], hits.v[k], hits.t[k]);
-                while (!path.done()) path.advance_single(context);
-                ends[k] = path.end();
-            }
-        }
-        LightPathPacket::Ends packet_ends;
-        packet.ends(packet_ends);
+        });
+        handed_over += std::popcount(paths.on_own_paths());
+        ASSERT_EQ(paths.ended_in_packet() | paths.on_own_paths(), 0xffffu) << "a lane neither ended nor was handed over";
+        std::optional<PathEnd> ends[kLanes];
+        paths.for_each_end(paths.ended_in_packet(), [&](int k, const PathEnd& end) { ends[k] = end; });
         for (int k = 0; k < kLanes; ++k) {
-            if (!ends[k]) {
-                ASSERT_TRUE(packet.ended() >> k & 1u) << "lane " << k << " neither ended nor was handed over";
-                PathEnd end;
-                end.kind = PathEndKind(packet_ends.kind[k]);
-                end.geometry = end.kind == PathEndKind::Solid ? packet_ends.geometry[k] : RTC_INVALID_GEOMETRY_ID;
-                end.primitive = end.kind == PathEndKind::Solid ? packet_ends.primitive[k] : 0;
-                end.direction = {packet_ends.dx[k], packet_ends.dy[k], packet_ends.dz[k]};
-                end.apparent_distance = packet_ends.apparent_distance[k];
-                end.intended_distance = packet_ends.intended_distance[k];
-                end.portal_crossings = packet_ends.portal_crossings[k];
-                if (end.kind == PathEndKind::Avatar) {
-                    end.avatar = packet_ends.avatar[k];
-                    end.position = {packet_ends.px[k], packet_ends.py[k], packet_ends.pz[k]};
-                }
-                ends[k] = end;
-            }
             const glm::vec3 d(dx[k], dy[k], dz[k]);
             const PathEnd alone = trace_light_path(scene, rays, {eye, d, region, 1}, depth, context, avatars);
             ++compared;

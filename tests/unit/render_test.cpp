@@ -2,12 +2,15 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <bit>
 #include <filesystem>
 #include <numbers>
+#include <random>
 
 #include "render/colour.h"
 #include "render/lane_math.h"
 #include "render/renderer.h"
+#include "render/shading.h"
 #include "scene/load.h"
 #include "scene/mesh.h"
 
@@ -66,6 +69,53 @@ Light point(glm::vec3 position, float intensity) {
     light.position = position;
     light.intensity = intensity;
     return light;
+}
+
+// The light law is written once, for one point; the lanes' form applies it in vector loops, where
+// the compiler could round it differently (fused multiply-adds). Both must give the same bits, and
+// the closed forms: E = I / (4 pi r^2) from a point light, the direction to it, N.L.
+TEST(Shading, TheLightLawOfALaneIsTheLightLawOfAPoint) {
+    std::mt19937 random(25);
+    std::uniform_real_distribution<float> coordinate(-500, 500), unit(-1, 1);
+    const Light lights[] = {distant({0.3f, -1, 0.2f}, 2), point({12.5f, 300, -7}, 5e5f), point({0.1f, 0.2f, 0.3f}, 1)};
+    for (const Light& light : lights)
+        for (int packet = 0; packet < 64; ++packet) {
+            alignas(64) float px[kShadingLanes], py[kShadingLanes], pz[kShadingLanes];
+            alignas(64) float nx[kShadingLanes], ny[kShadingLanes], nz[kShadingLanes];
+            for (int k = 0; k < kShadingLanes; ++k) {
+                px[k] = coordinate(random), py[k] = coordinate(random), pz[k] = coordinate(random);
+                const glm::vec3 n = glm::normalize(glm::vec3(unit(random), unit(random), unit(random)) + glm::vec3(1e-3f));
+                nx[k] = n.x, ny[k] = n.y, nz[k] = n.z;
+            }
+            LightArrivals lanes;
+            light_arrivals(light, px, py, pz, nx, ny, nz, lanes);
+            for (int k = 0; k < kShadingLanes; ++k) {
+                const glm::vec3 p(px[k], py[k], pz[k]);
+                const LightArrival one = light_arrival(light, p);
+                SCOPED_TRACE("lane " + std::to_string(k));
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(lanes.tx[k]), std::bit_cast<std::uint32_t>(one.tx));
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(lanes.ty[k]), std::bit_cast<std::uint32_t>(one.ty));
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(lanes.tz[k]), std::bit_cast<std::uint32_t>(one.tz));
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(lanes.distance[k]), std::bit_cast<std::uint32_t>(one.distance));
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(lanes.falloff[k]), std::bit_cast<std::uint32_t>(one.falloff));
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(lanes.cosine[k]),
+                          std::bit_cast<std::uint32_t>(light_cosine(one, nx[k], ny[k], nz[k])));
+                // Against the closed forms, in double.
+                const glm::dvec3 to_light = light.kind == Light::Kind::Distant
+                                                ? -glm::dvec3(light.direction)
+                                                : glm::normalize(glm::dvec3(light.position) - glm::dvec3(p));
+                const double r = glm::length(glm::dvec3(light.position) - glm::dvec3(p));
+                EXPECT_LT(glm::length(glm::dvec3(one.tx, one.ty, one.tz) - to_light), 1e-6);
+                if (light.kind == Light::Kind::Point) {
+                    EXPECT_NEAR(one.distance, r, 1e-6 * r);
+                    EXPECT_NEAR(one.falloff, 1 / (4 * std::numbers::pi * r * r), 1e-6 / (4 * std::numbers::pi * r * r));
+                } else {
+                    EXPECT_TRUE(std::isinf(one.distance));
+                    EXPECT_EQ(one.falloff, 1);
+                }
+                EXPECT_NEAR(lanes.cosine[k], glm::dot(glm::dvec3(nx[k], ny[k], nz[k]), to_light), 1e-6);
+            }
+        }
 }
 
 TEST(Shading, LambertDistantLight) {
