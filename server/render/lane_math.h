@@ -1,6 +1,7 @@
 // The transcendental functions of shading, for a packet's sixteen lanes at once: log2 and exp2
 // written out as short series in loops GCC vectorises. glibc's scalar functions would be called
-// once per lane, and its vector powf (libmvec, with -ffast-math) took four times as long.
+// once per lane, and its vector powf (libmvec, with -ffast-math) is slower than these
+// (docs/decisions/0009-shading-in-vector-loops.md).
 #pragma once
 
 namespace bolyai {

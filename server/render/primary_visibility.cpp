@@ -34,26 +34,43 @@ glm::dvec3 PrimaryVisibility::eye_beyond(const glm::dvec3& eye, double from_fact
     return eye + (offset - glm::dot(axis, eye)) * (from_factor - to_factor) / (1 + from_factor) * axis;
 }
 
+// A triangle of the scene as the eye sees it, while a view is prepared: the packets its image
+// overlaps, its edge normals and det relative to the eye, and the least distance at which a ray
+// can meet it.
+struct PrimaryVisibility::Projected {
+    std::int32_t triangle, first_column, last_column, first_strip, last_strip;
+    glm::dvec3 n0, n1, n2;
+    double det, nearest;
+};
+
 void PrimaryVisibility::prepare(const Eye& eye, View& view, const Start* start) const {
-    const glm::dmat3 warp(eye.warp);
-    view.serves_ = serves() && glm::determinant(warp) > 0;
+    view.serves_ = serves() && glm::determinant(glm::dmat3(eye.warp)) > 0;
     view.seen_.clear(), view.first_column_.clear(), view.last_column_.clear();
     if (!view.serves_) return;
+    thread_local std::vector<Projected> seen;
+    // Per geometry: whether the eye is outside its convex solid (if it is one), on the outer side
+    // of one of its triangles' planes.
+    thread_local std::vector<char> outside;
+    project_triangles(eye, start, seen, outside);
+    if (start) outside_at_start(*start, outside);
+    std::erase_if(seen, [&](const Projected& triangle) {
+        return outside[geometry_[triangle.triangle]] && convex_winding_[triangle.triangle] * triangle.det > 0;
+    });
+    std::sort(seen.begin(), seen.end(), [](const Projected& a, const Projected& b) {
+        return a.nearest < b.nearest || (a.nearest == b.nearest && a.triangle < b.triangle);
+    });
+    list(seen, (eye.height + kPacketSide - 1) / kPacketSide, view);
+}
+
+void PrimaryVisibility::project_triangles(const Eye& eye, const Start* start, std::vector<Projected>& seen,
+                                          std::vector<char>& outside) const {
+    const glm::dmat3 warp(eye.warp);
     // A point's camera-space position: the direction that reaches it, unwarped and turned back
     // into the camera's frame, whose projection is the pixel its ray passes.
     const glm::dmat3 to_camera = glm::transpose(glm::dmat3(eye.to_world)) * glm::inverse(warp);
     const double width = eye.width, height = eye.height, aspect = width / height, tan_half_fov = eye.tan_half_fov;
     const int columns = (eye.width + kPacketSide - 1) / kPacketSide, strips = (eye.height + kPacketSide - 1) / kPacketSide;
-    struct Projected {
-        std::int32_t triangle, first_column, last_column, first_strip, last_strip;
-        glm::dvec3 n0, n1, n2;
-        double det, nearest;
-    };
-    thread_local std::vector<Projected> seen;
     seen.clear();
-    // Per geometry: whether the eye is outside its convex solid (if it is one), on the outer side
-    // of one of its triangles' planes.
-    thread_local std::vector<char> outside;
     outside.assign(std::size_t(geometry_.back()) + 1, 0);
     const glm::dvec3 origin(eye.origin);
     for (std::size_t i = 0; i < geometry_.size(); ++i) {
@@ -116,24 +133,24 @@ void PrimaryVisibility::prepare(const Eye& eye, View& view, const Start* start) 
         triangle.nearest = 0.9 * glm::length(closest_point_on_triangle(glm::dvec3(0), {a, b, c}));
         seen.push_back(triangle);
     }
-    if (start && start->area.empty()) {
-        for (std::size_t g = 0; g < outside.size(); ++g) outside[g] = int(g) != start->inside_geometry;
-    } else if (start) {
-        std::fill(outside.begin(), outside.end(), 0);
-        for (std::size_t i = 0; i < geometry_.size(); ++i) {
-            if (convex_winding_[i] == 0 || outside[geometry_[i]]) continue;
-            const glm::dvec3 a(corners_[3 * i]), b(corners_[3 * i + 1]), c(corners_[3 * i + 2]);
-            const glm::dvec3 outwards = double(convex_winding_[i]) * glm::cross(b - a, c - a);
-            if (std::all_of(start->area.begin(), start->area.end(), [&](const glm::dvec3& p) { return glm::dot(outwards, p - a) > 0; }))
-                outside[geometry_[i]] = 1;
-        }
+}
+
+void PrimaryVisibility::outside_at_start(const Start& start, std::vector<char>& outside) const {
+    if (start.area.empty()) {
+        for (std::size_t g = 0; g < outside.size(); ++g) outside[g] = int(g) != start.inside_geometry;
+        return;
     }
-    std::erase_if(seen, [&](const Projected& triangle) {
-        return outside[geometry_[triangle.triangle]] && convex_winding_[triangle.triangle] * triangle.det > 0;
-    });
-    std::sort(seen.begin(), seen.end(), [](const Projected& a, const Projected& b) {
-        return a.nearest < b.nearest || (a.nearest == b.nearest && a.triangle < b.triangle);
-    });
+    std::fill(outside.begin(), outside.end(), 0);
+    for (std::size_t i = 0; i < geometry_.size(); ++i) {
+        if (convex_winding_[i] == 0 || outside[geometry_[i]]) continue;
+        const glm::dvec3 a(corners_[3 * i]), b(corners_[3 * i + 1]), c(corners_[3 * i + 2]);
+        const glm::dvec3 outwards = double(convex_winding_[i]) * glm::cross(b - a, c - a);
+        if (std::all_of(start.area.begin(), start.area.end(), [&](const glm::dvec3& p) { return glm::dot(outwards, p - a) > 0; }))
+            outside[geometry_[i]] = 1;
+    }
+}
+
+void PrimaryVisibility::list(const std::vector<Projected>& seen, int strips, View& view) const {
     for (const Projected& triangle : seen) {
         const glm::dvec3 sign(triangle.det > 0 ? 1 : -1), n0 = sign * triangle.n0, n1 = sign * triangle.n1, n2 = sign * triangle.n2;
         auto slack = [](const glm::dvec3& n) { return float(kEdgeTolerance * glm::length(n)); };
@@ -160,17 +177,23 @@ bool PrimaryVisibility::shows(const View& view, unsigned geometry) const {
     return std::any_of(view.seen_.begin(), view.seen_.end(), [&](const View::Seen& seen) { return geometry_[seen.triangle] == geometry; });
 }
 
-bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* valid, const float* dx, const float* dy,
-                                  const float* dz, PacketHits& hits, const float* t_min) const {
+int PrimaryVisibility::overlapping(const View& view, int bx, int by, std::int32_t* candidates) const {
     const int strip = by / kPacketSide, column = bx / kPacketSide;
-    std::int32_t candidates[kMaxCandidates];
     int count = 0;
     for (int s = view.strip_start_[strip]; s < view.strip_start_[strip + 1]; ++s) {
         const std::int32_t seen = view.strip_triangles_[s];
         if (view.first_column_[seen] > column || view.last_column_[seen] < column) continue;
-        if (count == kMaxCandidates) return false;
+        if (count == kMaxCandidates) return -1;
         candidates[count++] = seen;
     }
+    return count;
+}
+
+bool PrimaryVisibility::intersect(const View& view, int bx, int by, const int* valid, const float* dx, const float* dy,
+                                  const float* dz, PacketHits& hits, const float* t_min) const {
+    std::int32_t candidates[kMaxCandidates];
+    const int count = overlapping(view, bx, by, candidates);
+    if (count < 0) return false;
     constexpr float kInfinity = std::numeric_limits<float>::infinity();
     // Lanes left out start met at -infinity: nothing is nearer, and they hold up no early end.
     alignas(64) float nearest_t[kLanes], nearest_u[kLanes], nearest_v[kLanes], nearest_facing[kLanes];

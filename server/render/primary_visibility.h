@@ -42,11 +42,9 @@ public:
     // Beyond this many triangles the per-frame work and the packets' lists would outgrow Embree's
     // traversal: such scenes keep Embree for their primary rays.
     static constexpr std::size_t kMaxTriangles = 1024;
-    // A packet whose image overlaps more triangles than this goes to Embree instead. Measured
-    // side by side before convex solids' far sides were left out (bolyai bench, scene 4, whose
-    // tunnel mouth has its walls' and warped region's boxes in one place): 1.13 of Embree's
-    // render time with 64, 1.04 with 16, 1.01 with 24. Along scenes 1 and 3-6's benchmark paths
-    // no packet reaches it now.
+    // A packet whose image overlaps more triangles than this goes to Embree instead: beyond
+    // about this many, testing them all costs more than Embree's traversal
+    // (docs/decisions/0004-primary-visibility-without-embree.md).
     static constexpr int kMaxCandidates = 24;
     // An edge's dot product is within a few float roundings of the exact one, relative to the
     // sizes of its normal and of the direction (8 units in the last place).
@@ -126,6 +124,18 @@ public:
                    PacketHits& hits, const float* t_min = nullptr) const;
 
 private:
+    struct Projected;
+    // The triangles the eye sees in front of it (beyond start, if given), and which convex solids
+    // it is outside of, per geometry.
+    void project_triangles(const Eye& eye, const Start* start, std::vector<Projected>& seen, std::vector<char>& outside) const;
+    // Which convex solids rays that start beyond start's plane start outside of.
+    void outside_at_start(const Start& start, std::vector<char>& outside) const;
+    // The view's lists of the triangles seen (nearest first) and of those in each strip of packets.
+    void list(const std::vector<Projected>& seen, int strips, View& view) const;
+    // The view's triangles whose image overlaps the packet at (bx, by), nearest first, into
+    // candidates: how many, or -1 for more than kMaxCandidates.
+    int overlapping(const View& view, int bx, int by, std::int32_t* candidates) const;
+
     // Per scene triangle: its corners, its Embree geometry and primitive, and its mesh's
     // convex_winding.
     std::vector<glm::vec3> corners_;
