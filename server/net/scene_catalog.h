@@ -15,10 +15,10 @@
 
 namespace bolyai {
 
-// A scene ready for rooms and their frames: its world and a renderer of it. Immutable once
-// built, so simulation and render threads share it.
+// A scene ready for rooms and their frames: its world and a renderer of it, sharing the world's
+// Embree scene. Immutable once built, so simulation and render threads share it.
 struct LoadedScene {
-    explicit LoadedScene(Scene loaded) : world(std::move(loaded)), renderer(world.scene) {}
+    explicit LoadedScene(Scene loaded) : world(std::move(loaded)), renderer(world.scene, world.rays) {}
     World world;
     Renderer renderer;
 };
