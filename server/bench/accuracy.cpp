@@ -1,47 +1,27 @@
 #include "bench/accuracy.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <map>
 #include <numeric>
 #include <optional>
 #include <random>
 
 #include <nlohmann/json.hpp>
 
+#include "bench/accuracy_sweep.h"
 #include "bench/bench.h"
-#include "bench/svg_plot.h"
-#include "encode/jpeg.h"
-#include "image/compare.h"
 #include "net/frame_worker.h"
-#include "render/reference.h"
-#include "render/renderer.h"
 #include "scene/load.h"
 
 namespace bolyai {
+namespace accuracy {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// One point of the sweep: the server's defaults with one knob turned.
-struct Setting {
-    enum class Kind {
-        Frame,       // Renderer::render, then the JPEG: what the server sends while the view moves
-        Scalar,      // the reference renderer at the interactive limits, in float or double
-        Refinement,  // the server's refinement, one sample per step, sent at powers of two and the
-                     // last, which goes at the final quality with full-resolution chroma
-    };
-    std::string knob, label;
-    double value = 0;
-    Kind kind = Kind::Frame;
-    RenderSettings render;  // width, height and shading are the view's
-    int jpeg_quality = 80;  // of every frame but the refinement's last
-    Precision precision = Precision::Float;
-    int samples = 1;        // Refinement: the step whose image is measured
-};
 
 // The crossing limits tried; the scene's own is the default and left out.
 constexpr int kCrossingLimits[] = {2, 4, 8, 16, 32, 64, 256};
@@ -83,12 +63,6 @@ std::vector<Setting> sweep_settings(const AccuracyOptions& options, int scene_cr
     });
     return settings;
 }
-
-struct View {
-    std::string scene_path, name;
-    Camera camera;
-    Shading shading = Shading::Phong;
-};
 
 struct Shown {
     Image8 rendered;                 // before encoding
@@ -204,19 +178,7 @@ Expected<std::vector<View>> read_views(const AccuracyOptions& options) {
     return views;
 }
 
-double mse_of(double psnr_db) { return std::isinf(psnr_db) ? 0 : 255.0 * 255.0 / std::pow(10.0, psnr_db / 10); }
-double psnr_of(double mse) { return mse == 0 ? std::numeric_limits<double>::infinity() : 10 * std::log10(255.0 * 255.0 / mse); }
-
-// nlohmann writes infinity as null; a PSNR of identical images is better said as a large number.
-double finite_db(double psnr_db) { return std::min(psnr_db, 999.0); }
-
-std::string chroma_name(bool full_chroma) { return full_chroma ? "4:4:4" : "4:2:0"; }
-
-std::string db_text(double psnr_db) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.2f dB", finite_db(psnr_db));
-    return text;
-}
+}  // namespace
 
 // What the server sends last: refined to --refine-samples, at --final-jpeg-quality with 4:4:4 chroma.
 std::size_t converged_setting(const std::vector<Setting>& settings, const AccuracyOptions& options) {
@@ -225,291 +187,114 @@ std::size_t converged_setting(const std::vector<Setting>& settings, const Accura
     return 0;
 }
 
-}  // namespace
+namespace {
 
-std::vector<bool> pareto_front(std::span<const TradeOff> points) {
-    std::vector<bool> front(points.size(), true);
-    for (std::size_t i = 0; i < points.size(); ++i)
-        for (std::size_t j = 0; j < points.size() && front[i]; ++j) {
-            const TradeOff &p = points[i], &q = points[j];
-            bool as_good = q.time_ms <= p.time_ms && q.psnr_db >= p.psnr_db;
-            bool better = q.time_ms < p.time_ms || q.psnr_db > p.psnr_db;
-            if (j != i && as_good && better) front[i] = false;
+std::vector<SceneViews> grouped_by_scene(std::vector<View> views) {
+    std::vector<SceneViews> scenes;
+    for (View& view : views) {
+        auto same = [&](const SceneViews& scene) { return scene.path == view.scene_path; };
+        auto scene = std::find_if(scenes.begin(), scenes.end(), same);
+        if (scene == scenes.end()) scene = scenes.insert(scenes.end(), {view.scene_path, {}});
+        scene->views.push_back(std::move(view));
+    }
+    return scenes;
+}
+
+// Round-robin: every setting once per view per repetition, so the shared machine's noise falls on
+// all settings alike. Each round runs them in its own shuffled order: a setting that always ran
+// first (after the costliest one) measured some 10% slow.
+Expected<Sweep> run_sweep(const std::vector<Setting>& settings, const Renderer& renderer, const SceneViews& scene,
+                          const std::vector<Image8>& references, const AccuracyOptions& options, JpegEncoder& encoder) {
+    Sweep sweep;
+    const std::size_t n = sweep.settings = settings.size(), v = sweep.views = scene.views.size();
+    sweep.times.resize(n * v), sweep.errors.resize(n * v), sweep.render_errors.resize(n * v);
+    sweep.jpeg_hashes.resize(n * v), sweep.jpeg_kb.resize(n * v), sweep.converged_images.resize(v);
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937 shuffler(2026);
+    for (int rep = 0; rep < options.repetitions; ++rep)
+        for (std::size_t k = 0; k < v; ++k) {
+            std::shuffle(order.begin(), order.end(), shuffler);
+            for (std::size_t s : order) {
+                auto start = Clock::now();
+                Shown shown = run_setting(settings[s], renderer, scene.views[k], options, encoder);
+                sweep.times[sweep.at(s, k)].push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+                if (rep > 0) continue;  // renders are deterministic: the error is measured once
+                auto decoded = decode_image(shown.jpeg);
+                auto difference = decoded ? compare_images(decoded.value(), references[k]) : Expected<ImageDifference>(Error{decoded.error()});
+                auto render_difference = compare_images(shown.rendered, references[k]);
+                if (!difference || !render_difference)
+                    return Error{scene.path + " " + settings[s].label + ": " + (!difference ? difference : render_difference).error()};
+                sweep.errors[sweep.at(s, k)] = difference.value();
+                sweep.render_errors[sweep.at(s, k)] = render_difference.value();
+                sweep.jpeg_hashes[sweep.at(s, k)] = fnv1a({reinterpret_cast<const char*>(shown.jpeg.data()), shown.jpeg.size()});
+                sweep.jpeg_kb[sweep.at(s, k)] = double(shown.jpeg.size()) / 1024;
+                if (s == converged_setting(settings, options)) sweep.converged_images[k] = std::move(shown.rendered);
+            }
         }
-    return front;
+    return sweep;
 }
 
-std::vector<std::size_t> faster_and_as_accurate(const TradeOff& point, std::span<const TradeOff> points, double slack) {
-    std::vector<std::size_t> found;
-    for (std::size_t j = 0; j < points.size(); ++j)
-        if (points[j].time_ms * (1 + slack) <= point.time_ms && points[j].psnr_db >= point.psnr_db) found.push_back(j);
-    return found;
+// Sweeps one scene: prints its table, writes its plot, and returns its part of the report.
+Expected<nlohmann::json> sweep_scene(const SceneViews& scene_views, const AccuracyOptions& options, JpegEncoder& encoder,
+                                     Worst& worst) {
+    auto scene = load_scene(scene_views.path);
+    if (!scene) return Error{scene.error()};
+    Renderer renderer(scene.value());
+    const std::vector<Setting> settings = sweep_settings(options, scene->max_portal_depth);
+    SceneViews views = scene_views;
+    std::vector<Image8> references;
+    for (View& view : views.views) {
+        view.camera.fov_deg = scene->fov_deg;
+        auto reference = reference_image(renderer, view, options);
+        if (!reference) return Error{reference.error()};
+        references.push_back(std::move(reference.value()));
+    }
+    auto sweep = run_sweep(settings, renderer, views, references, options, encoder);
+    if (!sweep) return Error{sweep.error()};
+    const std::string id = std::filesystem::path(views.path).stem().string();
+    const Verdicts verdicts = judge(sweep.value());
+    const Converged converged = judge_converged(sweep.value(), views, references, settings, options, encoder);
+    if (converged.min < worst.psnr_db) worst = {converged.min, id + "-" + views.views[converged.worst_view].name};
+
+    const nlohmann::json settings_json = report_settings(id, settings, views, sweep.value(), verdicts);
+    const std::string converged_as = settings[converged.setting].label + ", sent as JPEG " +
+                                     std::to_string(options.final_jpeg_quality) + " " + chroma_name(true);
+    std::printf("  default %s\n  converged (%s): %s; worst %s (unencoded worst %s)\n\n", default_verdict(settings, verdicts).c_str(),
+                converged_as.c_str(), converged_views_text(views, sweep.value(), converged).c_str(),
+                bound_verdict(converged.min).c_str(), db_text(converged.render_min).c_str());
+    std::fflush(stdout);
+    write_scene_plot(id, settings, views, sweep.value(), verdicts, converged, options);
+    return scene_report(id, scene->max_portal_depth, settings, views, settings_json, verdicts, converged, options);
 }
+
+}  // namespace
+}  // namespace accuracy
 
 int run_accuracy_bench(const AccuracyOptions& options) {
+    using namespace accuracy;
     auto views = read_views(options);
     if (!views) {
         std::fprintf(stderr, "%s\n", views.error().c_str());
         return 1;
     }
-    // Views grouped by scene, in the order the file lists them.
-    std::vector<std::string> scene_order;
-    std::map<std::string, std::vector<View>> by_scene;
-    for (View& view : views.value()) {
-        if (!by_scene.contains(view.scene_path)) scene_order.push_back(view.scene_path);
-        by_scene[view.scene_path].push_back(std::move(view));
-    }
-    constexpr double kFrontSlack = 0.05;  // the issue's "on the front or within 5% of it"
-    constexpr double kConvergedMinPsnr = 40;
+    const std::size_t view_count = views->size();
     JpegEncoder encoder;
-    nlohmann::json scenes_json = nlohmann::json::array();
-    double converged_worst = std::numeric_limits<double>::infinity();
-    std::string converged_worst_view;
+    nlohmann::json scenes = nlohmann::json::array();
+    Worst worst;
     std::filesystem::create_directories(options.plots);
-
-    for (const std::string& scene_path : scene_order) {
-        auto scene = load_scene(scene_path);
-        if (!scene) {
-            std::fprintf(stderr, "%s\n", scene.error().c_str());
+    for (const SceneViews& scene : grouped_by_scene(std::move(views.value()))) {
+        auto report = sweep_scene(scene, options, encoder, worst);
+        if (!report) {
+            std::fprintf(stderr, "%s\n", report.error().c_str());
             return 1;
         }
-        Renderer renderer(scene.value());
-        const std::vector<Setting> settings = sweep_settings(options, scene->max_portal_depth);
-        std::vector<View>& scene_views = by_scene[scene_path];
-        std::vector<Image8> references;
-        for (View& view : scene_views) {
-            view.camera.fov_deg = scene->fov_deg;
-            auto reference = reference_image(renderer, view, options);
-            if (!reference) {
-                std::fprintf(stderr, "%s\n", reference.error().c_str());
-                return 1;
-            }
-            references.push_back(std::move(reference.value()));
-        }
-        // Round-robin: every setting once per view per repetition, so the shared machine's noise
-        // falls on all settings alike; the median per view is kept. Each round runs them in its
-        // own shuffled order: a setting that always ran first (after the costliest one) measured
-        // some 10% slow.
-        const std::size_t n = settings.size(), v = scene_views.size();
-        std::vector<std::size_t> order(n);
-        std::iota(order.begin(), order.end(), 0);
-        std::mt19937 shuffler(2026);
-        std::vector<std::vector<double>> times(n * v);
-        std::vector<ImageDifference> errors(n * v), render_errors(n * v);
-        std::vector<std::uint64_t> jpeg_hashes(n * v);
-        std::vector<double> jpeg_kb(n * v);
-        std::vector<Image8> converged_images(v);
-        for (int rep = 0; rep < options.repetitions; ++rep)
-            for (std::size_t k = 0; k < v; ++k) {
-                std::shuffle(order.begin(), order.end(), shuffler);
-                for (std::size_t s : order) {
-                    auto start = Clock::now();
-                    Shown shown = run_setting(settings[s], renderer, scene_views[k], options, encoder);
-                    times[s * v + k].push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-                    if (rep > 0) continue;  // renders are deterministic: the error is measured once
-                    auto decoded = decode_image(shown.jpeg);
-                    auto difference = decoded ? compare_images(decoded.value(), references[k]) : Expected<ImageDifference>(Error{decoded.error()});
-                    auto render_difference = compare_images(shown.rendered, references[k]);
-                    if (!difference || !render_difference) {
-                        std::fprintf(stderr, "%s %s: %s\n", scene_path.c_str(), settings[s].label.c_str(),
-                                     (!difference ? difference : render_difference).error().c_str());
-                        return 1;
-                    }
-                    errors[s * v + k] = difference.value();
-                    render_errors[s * v + k] = render_difference.value();
-                    jpeg_hashes[s * v + k] = fnv1a({reinterpret_cast<const char*>(shown.jpeg.data()), shown.jpeg.size()});
-                    jpeg_kb[s * v + k] = double(shown.jpeg.size()) / 1024;
-                    if (s == converged_setting(settings, options)) converged_images[k] = std::move(shown.rendered);
-                }
-            }
-
-        const std::string id = std::filesystem::path(scene_path).stem().string();
-        std::vector<TradeOff> points(n);
-        std::vector<double> bad(n), render_psnr(n);
-        for (std::size_t s = 0; s < n; ++s) {
-            double time = 0, mse = 0, render_mse = 0;
-            for (std::size_t k = 0; k < v; ++k) {
-                time += median(times[s * v + k]);
-                mse += mse_of(errors[s * v + k].psnr_db);
-                render_mse += mse_of(render_errors[s * v + k].psnr_db);
-                bad[s] += errors[s * v + k].bad_pixel_fraction;
-            }
-            // Over the views: the mean time, the PSNR of the mean squared error, the mean bad fraction.
-            points[s] = {time / double(v), psnr_of(mse / double(v))};
-            render_psnr[s] = psnr_of(render_mse / double(v));
-            bad[s] /= double(v);
-        }
-        // A setting that sends the very bytes the default sends (a crossing limit no path reaches)
-        // is the default itself: its time differs only by noise, so it is left out of the front.
-        std::vector<bool> twin(n, false);
-        std::vector<TradeOff> distinct;
-        std::vector<std::size_t> distinct_index;
-        for (std::size_t s = 0; s < n; ++s) {
-            twin[s] = s > 0;
-            for (std::size_t k = 0; k < v; ++k) twin[s] = twin[s] && jpeg_hashes[s * v + k] == jpeg_hashes[k];
-            if (twin[s]) continue;
-            distinct.push_back(points[s]);
-            distinct_index.push_back(s);
-        }
-        std::vector<bool> front(n, false);
-        std::vector<bool> distinct_front = pareto_front(distinct);
-        for (std::size_t d = 0; d < distinct.size(); ++d) front[distinct_index[d]] = distinct_front[d];
-        std::vector<std::size_t> beaters;
-        for (std::size_t d : faster_and_as_accurate(points[0], distinct, kFrontSlack)) beaters.push_back(distinct_index[d]);
-        // The converged image, per view, as sent; and sent in other ways, for what the bound needs.
-        const std::size_t converged = converged_setting(settings, options);
-        double converged_min = std::numeric_limits<double>::infinity(), converged_max = -converged_min;
-        double converged_render_min = converged_min;
-        std::size_t worst_view = 0;
-        nlohmann::json converged_by_view = nlohmann::json::object();
-        for (std::size_t k = 0; k < v; ++k) {
-            const double psnr = errors[converged * v + k].psnr_db;
-            converged_by_view[scene_views[k].name] = finite_db(psnr);
-            if (psnr < converged_min) converged_min = psnr, worst_view = k;
-            converged_max = std::max(converged_max, psnr);
-            converged_render_min = std::min(converged_render_min, render_errors[converged * v + k].psnr_db);
-        }
-        const bool converged_ok = converged_min >= kConvergedMinPsnr;
-        if (converged_min < converged_worst) converged_worst = converged_min, converged_worst_view = id + "-" + scene_views[worst_view].name;
-        nlohmann::json converged_by_encoding = nlohmann::json::object();
-        const std::pair<int, bool> encodings[] = {{options.jpeg_quality, false}, {100, false}, {90, true}, {95, true},
-                                                  {98, true}, {options.final_jpeg_quality, true}};
-        for (auto [quality, full_chroma] : encodings) {
-            double worst = std::numeric_limits<double>::infinity();
-            for (std::size_t k = 0; k < v; ++k) {
-                std::vector<std::uint8_t> jpeg;
-                encoder.encode(converged_images[k], quality, jpeg, full_chroma);
-                auto decoded = decode_image(jpeg);
-                auto difference = decoded ? compare_images(decoded.value(), references[k]) : Expected<ImageDifference>(Error{decoded.error()});
-                if (difference) worst = std::min(worst, difference->psnr_db);
-            }
-            converged_by_encoding[chroma_name(full_chroma) + " q" + std::to_string(quality)] = finite_db(worst);
-        }
-
-        std::printf("%s (%zu views)\n  %-16s %10s %9s %8s %12s %7s %s\n", id.c_str(), v, "setting", "time", "PSNR", "bad",
-                    "unencoded", "kB", "front");
-        nlohmann::json settings_json = nlohmann::json::array();
-        ScatterPlot plot;
-        plot.title = id + ": time per image against error (" + std::to_string(options.width) + "x" +
-                     std::to_string(options.height) + ", " + std::to_string(v) + " views)";
-        plot.x_label = "time per image, ms (log scale; refinement: until that image)";
-        plot.y_label = "PSNR against the reference, dB (of the mean squared error over the views)";
-        for (std::size_t s = 0; s < n; ++s) {
-            std::vector<double> kb(jpeg_kb.begin() + std::ptrdiff_t(s * v), jpeg_kb.begin() + std::ptrdiff_t(s * v + v));
-            std::printf("  %-16s %8.2fms %7.2fdB %8.5f %10.2fdB %7.1f %s\n", settings[s].label.c_str(), points[s].time_ms,
-                        points[s].psnr_db, bad[s], render_psnr[s], median(kb), front[s] ? "*" : twin[s] ? "= default" : "");
-            nlohmann::json per_view = nlohmann::json::array();
-            for (std::size_t k = 0; k < v; ++k)
-                per_view.push_back({{"view", scene_views[k].name},
-                                    {"time_ms_median", median(times[s * v + k])},
-                                    {"psnr_db", finite_db(errors[s * v + k].psnr_db)},
-                                    {"bad_fraction", errors[s * v + k].bad_pixel_fraction},
-                                    {"unencoded_psnr_db", finite_db(render_errors[s * v + k].psnr_db)}});
-            settings_json.push_back({{"knob", settings[s].knob},
-                                     {"value", settings[s].value},
-                                     {"label", settings[s].label},
-                                     {"time_ms", points[s].time_ms},
-                                     {"psnr_db", finite_db(points[s].psnr_db)},
-                                     {"bad_fraction", bad[s]},
-                                     {"unencoded_psnr_db", finite_db(render_psnr[s])},
-                                     {"jpeg_kb_median", median(kb)},
-                                     {"on_front", bool(front[s])},
-                                     {"same_image_as_default", bool(twin[s])},
-                                     {"views", per_view}});
-            if (!twin[s]) plot.points.push_back({points[s].time_ms, points[s].psnr_db, settings[s].label, front[s], s == 0});
-        }
-        nlohmann::json beaten_by = nlohmann::json::array();
-        std::string verdict = front[0] ? "on the front" : beaters.empty() ? "within 5% of the front" : "OFF the front, beaten by";
-        for (std::size_t b : beaters) {
-            beaten_by.push_back(settings[b].label);
-            verdict += (b == beaters.front() ? " " : ", ") + settings[b].label;
-        }
-        const std::string converged_as = settings[converged].label + ", sent as JPEG " +
-                                         std::to_string(options.final_jpeg_quality) + " " + chroma_name(true);
-        std::string converged_views;
-        for (std::size_t k = 0; k < v; ++k)
-            converged_views += (k ? ", " : "") + scene_views[k].name + " " + db_text(errors[converged * v + k].psnr_db);
-        const std::string bound_verdict = db_text(converged_min) + (converged_ok ? " >= " : " BELOW ") +
-                                          db_text(kConvergedMinPsnr);
-        std::printf("  default %s\n  converged (%s): %s; worst %s (unencoded worst %s)\n\n", verdict.c_str(),
-                    converged_as.c_str(), converged_views.c_str(), bound_verdict.c_str(), db_text(converged_render_min).c_str());
-        std::fflush(stdout);
-
-        plot.levels.push_back({kConvergedMinPsnr, db_text(kConvergedMinPsnr) + ": bound on each view's converged image"});
-        plot.notes.push_back(std::string("default: ") + (beaters.empty() ? verdict : "OFF the front, beaten by"));
-        for (std::size_t b : beaters) plot.notes.push_back("  " + settings[b].label);
-        plot.notes.push_back("converged: " + settings[converged].label + ",");
-        plot.notes.push_back("sent as JPEG " + std::to_string(options.final_jpeg_quality) + " " + chroma_name(true) + ", per view:");
-        for (std::size_t k = 0; k < v; ++k)
-            plot.notes.push_back("  " + scene_views[k].name + " " + db_text(errors[converged * v + k].psnr_db));
-        plot.notes.push_back("worst " + bound_verdict);
-        std::ofstream(options.plots / (id + ".svg")) << svg_scatter(plot);
-
-        scenes_json.push_back({{"scene", id},
-                               {"views", [&] {
-                                    nlohmann::json names = nlohmann::json::array();
-                                    for (const View& view : scene_views) names.push_back(view.name);
-                                    return names;
-                                }()},
-                               {"default_crossing_limit", scene->max_portal_depth},
-                               {"settings", settings_json},
-                               {"default_on_front", bool(front[0])},
-                               {"default_within_5_percent", beaters.empty()},
-                               {"default_beaten_by", beaten_by},
-                               {"converged",
-                                {{"setting", settings[converged].label},
-                                 {"jpeg_quality", options.final_jpeg_quality},
-                                 {"chroma", chroma_name(true)},
-                                 {"psnr_db_by_view", converged_by_view},
-                                 {"min_psnr_db", finite_db(converged_min)},
-                                 {"max_psnr_db", finite_db(converged_max)},
-                                 {"unencoded_min_psnr_db", finite_db(converged_render_min)},
-                                 {"min_psnr_db_by_encoding", converged_by_encoding},
-                                 {"at_least_bound", converged_ok}}}});
+        scenes.push_back(std::move(report.value()));
     }
-    nlohmann::json report = {
-        {"date", utc_timestamp()},
-        {"machine", machine_description()},
-        {"command", "make bench-accuracy"},
-        {"size", {options.width, options.height}},
-        {"reference",
-         {{"samples_per_pixel", options.reference_samples},
-          {"max_portal_depth", ReferenceSettings{}.max_portal_depth},
-          {"transport", "double"},
-          {"textures", "finest level, bilinear, box-filtered by the jittered samples"}}},
-        {"defaults",
-         {{"resolution_scale", 1},
-          {"samples_per_pixel", 1},
-          {"crossing_limit", "the scene's max_portal_depth (default_crossing_limit of each scene)"},
-          {"transport", "float, packets"},
-          {"jpeg_quality", options.jpeg_quality},
-          {"jpeg_chroma", chroma_name(false)},
-          {"refine_samples", options.refine_samples},
-          {"final_jpeg_quality", options.final_jpeg_quality},
-          {"final_chroma", chroma_name(true)}}},
-        {"repetitions", options.repetitions},
-        {"time", "per image: render (and resolve) plus JPEG encoding, median of the interleaved repetitions per view, "
-                 "mean over the views; refinement: every step up to that image"},
-        {"error", "decoded JPEG against the reference PNG: PSNR of the mean squared error over the views, mean bad-pixel "
-                  "fraction (largest channel off by more than 8/255); unencoded: the rendered image before JPEG. "
-                  "Frames are encoded as the server sends them: at jpeg_quality with 4:2:0 chroma, the refinement's "
-                  "last at final_jpeg_quality with 4:4:4"},
-        {"front_rule", "on the front: no setting is as fast and as accurate and better in one; within 5%: no setting "
-                       "takes at most 1/1.05 of the time with at least the PSNR. Settings that send the default's very "
-                       "bytes in every view (same_image_as_default) are the default and take no part"},
-        {"converged_rule", "each scene's converged.psnr_db_by_view: the refinement's last frame as sent, per view; every "
-                           "one must be at least converged_bound_db. min_psnr_db_by_encoding: the same image sent in "
-                           "other ways, worst view"},
-        {"converged_bound_db", kConvergedMinPsnr},
-        {"converged_min_psnr_db", finite_db(converged_worst)},
-        {"converged_worst_view", converged_worst_view},
-        {"all_converged_at_least_40_db", converged_worst >= kConvergedMinPsnr},
-        {"scenes", scenes_json}};
     if (!options.out.parent_path().empty()) std::filesystem::create_directories(options.out.parent_path());
-    std::ofstream(options.out) << report.dump(2) << "\n";
-    std::printf("converged image, worst of the %zu views: %s (%s)\nwrote %s and %s/*.svg\n", views->size(),
-                (db_text(converged_worst) + (converged_worst >= kConvergedMinPsnr ? " >= " : " BELOW ") + db_text(kConvergedMinPsnr)).c_str(),
-                converged_worst_view.c_str(), options.out.c_str(), options.plots.c_str());
+    std::ofstream(options.out) << full_report(scenes, worst, options).dump(2) << "\n";
+    std::printf("converged image, worst of the %zu views: %s (%s)\nwrote %s and %s/*.svg\n", view_count,
+                bound_verdict(worst.psnr_db).c_str(), worst.view.c_str(), options.out.c_str(), options.plots.c_str());
     return 0;
 }
 

@@ -294,6 +294,114 @@ std::string utc_timestamp() {
     return date;
 }
 
+namespace {
+
+// One path at one size, frame by frame: each variant's time, and the JPEG's size.
+struct PathTimes {
+    std::vector<double> render_ms, render_cpu_ms, encode_ms, general_ms, exact_ms, among_viewers_ms, bare_ms, bare_cpu_ms,
+        kilobytes;
+};
+
+Expected<PathTimes> time_path(const CameraPath& path, const LoadedScene& scene, const std::string& size,
+                              const BenchOptions& options, JpegEncoder& encoder, std::vector<std::uint8_t>& jpeg) {
+    int width = 0, height = 0;
+    char x;
+    std::istringstream(size) >> width >> x >> height;
+    RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    RenderSettings general = settings, exact = settings;
+    general.specialised_kernel = false;
+    exact.cached_shadows = false;
+    PathTimes times;
+    for (int frame = 0; frame < options.frames; ++frame) {
+        Camera camera = camera_on(path, scene.world.scene, frame, options.frames);
+        // Side by side, frame by frame: the machine's noise hits every variant alike.
+        Image8 image, among_viewers_image;
+        Timing render = timed([&] { image = scene.renderer.render(camera, settings); });
+        Timing encode = timed([&] {
+            jpeg.clear();
+            encoder.encode(image, options.jpeg_quality, jpeg);
+        });
+        Timing general_render = timed([&] { scene.renderer.render(camera, general); });
+        Timing exact_render = timed([&] { scene.renderer.render(camera, exact); });
+        const std::vector<Avatar> viewers = viewers_ahead(camera, scene.world.scene);
+        Timing among_viewers = timed([&] { among_viewers_image = scene.renderer.render(camera, settings, viewers); });
+        Timing bare = timed([&] { trace_bare_rays(scene, camera, width, height); });
+        if (!options.frames_out.empty()) {
+            const std::string name = std::string(path.scene) + "-" + size + "-" + std::to_string(frame);
+            for (const auto& [file, written_image] : {std::pair{name + ".png", &image}, {name + "-viewers.png", &among_viewers_image}})
+                if (auto written = write_image(options.frames_out / file, *written_image); !written) return Error{written.error()};
+        }
+        times.render_ms.push_back(render.wall_ms);
+        times.render_cpu_ms.push_back(render.cpu_ms);
+        times.encode_ms.push_back(encode.wall_ms);
+        times.general_ms.push_back(general_render.wall_ms);
+        times.exact_ms.push_back(exact_render.wall_ms);
+        times.among_viewers_ms.push_back(among_viewers.wall_ms);
+        times.bare_ms.push_back(bare.wall_ms);
+        times.bare_cpu_ms.push_back(bare.cpu_ms);
+        times.kilobytes.push_back(double(jpeg.size()) / 1024.0);
+    }
+    return times;
+}
+
+// The path's row of the table on stdout, and its medians as JSON.
+nlohmann::json path_result(const CameraPath& path, const std::string& size, const PathTimes& times,
+                           const Renderer::KernelFeatures& features, const BenchOptions& options) {
+    double render = median(times.render_ms), encode = median(times.encode_ms), bare = median(times.bare_ms);
+    double fps = 1000 / (render + encode);
+    double cpu_ratio = median(times.render_cpu_ms) / median(times.bare_cpu_ms);
+    // The thesis' own renderer took 200-290 ms a frame at 800x600 on this machine (issue #5).
+    double seed_speedup = kSeedFrameMs / (render + encode);
+    std::printf("%-22s %-8s %5.1fms %5.1fms %6.1f %5.1fms %5.1fms %5.1fms %5.1fms %6.2f %7.2f %5.0fx %6.1f\n", path.scene,
+                size.c_str(), render, encode, fps, median(times.general_ms), median(times.exact_ms),
+                median(times.among_viewers_ms), bare, render / bare, cpu_ratio, seed_speedup, median(times.kilobytes));
+    std::fflush(stdout);
+    return {{"scene", path.scene},
+            {"size", size},
+            {"frames", options.frames},
+            {"kernel", {{"textures", features.textures}, {"specular", features.specular}, {"elements", features.elements}}},
+            {"render_ms_median", render},
+            {"render_cpu_ms_median", median(times.render_cpu_ms)},
+            {"encode_ms_median", encode},
+            {"fps", fps},
+            {"general_kernel_ms_median", median(times.general_ms)},
+            {"exact_shadows_ms_median", median(times.exact_ms)},
+            {"among_viewers_ms_median", median(times.among_viewers_ms)},
+            {"bare_rays_ms_median", bare},
+            {"bare_rays_cpu_ms_median", median(times.bare_cpu_ms)},
+            {"ray_budget_ratio", render / bare},
+            {"ray_budget_cpu_ratio", cpu_ratio},
+            {"seed_speedup", seed_speedup},
+            {"jpeg_kb_median", median(times.kilobytes)}};
+}
+
+// Every path at every size, as a JSON array of their results.
+Expected<nlohmann::json> time_paths(const BenchOptions& options) {
+    auto catalog = SceneCatalog::scan(options.scenes);
+    if (!catalog) return Error{catalog.error()};
+    nlohmann::json results = nlohmann::json::array();
+    JpegEncoder encoder;
+    std::vector<std::uint8_t> jpeg;
+    std::printf("%-22s %-8s %7s %7s %6s %7s %7s %7s %7s %6s %7s %6s %6s\n", "scene", "size", "render", "encode", "fps",
+                "general", "exact", "viewers", "bare", "budget", "cpu", "seed", "kB");
+    for (const CameraPath& path : kPaths) {
+        if (!options.only.empty() && options.only != path.scene) continue;
+        auto loaded = catalog->load(path.scene);
+        if (!loaded) return Error{loaded.error()};
+        const LoadedScene& scene = *loaded.value();
+        for (const std::string& size : options.sizes) {
+            auto times = time_path(path, scene, size, options, encoder, jpeg);
+            if (!times) return Error{times.error()};
+            results.push_back(path_result(path, size, times.value(), scene.renderer.scene_features(), options));
+        }
+    }
+    return results;
+}
+
+}  // namespace
+
 int run_bench(const BenchOptions& options) {
     if (!options.from.empty()) {
         std::ifstream file(options.from);
@@ -313,96 +421,10 @@ int run_bench(const BenchOptions& options) {
             return 1;
         }
     }
-    auto catalog = SceneCatalog::scan(options.scenes);
-    if (!catalog) {
-        std::fprintf(stderr, "%s\n", catalog.error().c_str());
+    auto results = time_paths(options);
+    if (!results) {
+        std::fprintf(stderr, "%s\n", results.error().c_str());
         return 1;
-    }
-    nlohmann::json results = nlohmann::json::array();
-    JpegEncoder encoder;
-    std::vector<std::uint8_t> jpeg;
-    std::printf("%-22s %-8s %7s %7s %6s %7s %7s %7s %7s %6s %7s %6s %6s\n", "scene", "size", "render", "encode", "fps",
-                "general", "exact", "viewers", "bare", "budget", "cpu", "seed", "kB");
-    for (const CameraPath& path : kPaths) {
-        if (!options.only.empty() && options.only != path.scene) continue;
-        auto loaded = catalog->load(path.scene);
-        if (!loaded) {
-            std::fprintf(stderr, "%s\n", loaded.error().c_str());
-            return 1;
-        }
-        const LoadedScene& scene = *loaded.value();
-        const Renderer::KernelFeatures features = scene.renderer.scene_features();
-        for (const std::string& size : options.sizes) {
-            int width = 0, height = 0;
-            char x;
-            std::istringstream(size) >> width >> x >> height;
-            RenderSettings settings;
-            settings.width = width;
-            settings.height = height;
-            RenderSettings general = settings, exact = settings;
-            general.specialised_kernel = false;
-            exact.cached_shadows = false;
-            std::vector<double> render_ms, render_cpu_ms, encode_ms, general_ms, exact_ms, among_viewers_ms, bare_ms, bare_cpu_ms,
-                kilobytes;
-            for (int frame = 0; frame < options.frames; ++frame) {
-                Camera camera = camera_on(path, scene.world.scene, frame, options.frames);
-                // Side by side, frame by frame: the machine's noise hits every variant alike.
-                Image8 image, among_viewers_image;
-                Timing render = timed([&] { image = scene.renderer.render(camera, settings); });
-                Timing encode = timed([&] {
-                    jpeg.clear();
-                    encoder.encode(image, options.jpeg_quality, jpeg);
-                });
-                Timing general_render = timed([&] { scene.renderer.render(camera, general); });
-                Timing exact_render = timed([&] { scene.renderer.render(camera, exact); });
-                const std::vector<Avatar> viewers = viewers_ahead(camera, scene.world.scene);
-                Timing among_viewers = timed([&] { among_viewers_image = scene.renderer.render(camera, settings, viewers); });
-                Timing bare = timed([&] { trace_bare_rays(scene, camera, width, height); });
-                if (!options.frames_out.empty()) {
-                    const std::string name = std::string(path.scene) + "-" + size + "-" + std::to_string(frame);
-                    for (const auto& [file, written_image] : {std::pair{name + ".png", &image}, {name + "-viewers.png", &among_viewers_image}})
-                        if (auto written = write_image(options.frames_out / file, *written_image); !written) {
-                            std::fprintf(stderr, "%s\n", written.error().c_str());
-                            return 1;
-                        }
-                }
-                render_ms.push_back(render.wall_ms);
-                render_cpu_ms.push_back(render.cpu_ms);
-                encode_ms.push_back(encode.wall_ms);
-                general_ms.push_back(general_render.wall_ms);
-                exact_ms.push_back(exact_render.wall_ms);
-                among_viewers_ms.push_back(among_viewers.wall_ms);
-                bare_ms.push_back(bare.wall_ms);
-                bare_cpu_ms.push_back(bare.cpu_ms);
-                kilobytes.push_back(double(jpeg.size()) / 1024.0);
-            }
-            double render = median(render_ms), encode = median(encode_ms), bare = median(bare_ms);
-            double fps = 1000 / (render + encode);
-            double cpu_ratio = median(render_cpu_ms) / median(bare_cpu_ms);
-            // The thesis' own renderer took 200-290 ms a frame at 800x600 on this machine (issue #5).
-            double seed_speedup = kSeedFrameMs / (render + encode);
-            std::printf("%-22s %-8s %5.1fms %5.1fms %6.1f %5.1fms %5.1fms %5.1fms %5.1fms %6.2f %7.2f %5.0fx %6.1f\n", path.scene,
-                        size.c_str(), render, encode, fps, median(general_ms), median(exact_ms), median(among_viewers_ms), bare,
-                        render / bare, cpu_ratio, seed_speedup, median(kilobytes));
-            std::fflush(stdout);
-            results.push_back({{"scene", path.scene},
-                               {"size", size},
-                               {"frames", options.frames},
-                               {"kernel", {{"textures", features.textures}, {"specular", features.specular}, {"elements", features.elements}}},
-                               {"render_ms_median", render},
-                               {"render_cpu_ms_median", median(render_cpu_ms)},
-                               {"encode_ms_median", encode},
-                               {"fps", fps},
-                               {"general_kernel_ms_median", median(general_ms)},
-                               {"exact_shadows_ms_median", median(exact_ms)},
-                               {"among_viewers_ms_median", median(among_viewers_ms)},
-                               {"bare_rays_ms_median", bare},
-                               {"bare_rays_cpu_ms_median", median(bare_cpu_ms)},
-                               {"ray_budget_ratio", render / bare},
-                               {"ray_budget_cpu_ratio", cpu_ratio},
-                               {"seed_speedup", seed_speedup},
-                               {"jpeg_kb_median", median(kilobytes)}});
-        }
     }
     nlohmann::json streaming;
     if (options.streaming && options.only.empty()) {
@@ -416,7 +438,7 @@ int run_bench(const BenchOptions& options) {
                              {"machine", machine_description()},
                              {"command", "make bench"},
                              {"jpeg_quality", options.jpeg_quality},
-                             {"results", results},
+                             {"results", results.value()},
                              {"streaming", streaming}};
     std::filesystem::create_directories(options.out.parent_path());
     std::ofstream(options.out) << report.dump(2) << "\n";
