@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "render/lane_math.h"
+#include "render/shading_normals.h"
 
 namespace bolyai {
 namespace {
@@ -48,6 +49,7 @@ ShadingInputs::ShadingInputs(const Scene& scene, const RayScene& rays, const Tex
         look.positions = object.mesh.positions.data();
         look.triangles = object.mesh.triangles.data();
         look.normals = surface.normals.data();
+        if (!object.mesh.normals.empty()) look.vertex_normals = object.mesh.normals.data();
         if (material.texture >= 0 && !object.mesh.uvs.empty()) {
             look.texture = material.texture;
             look.uvs = object.mesh.uvs.data();
@@ -79,7 +81,8 @@ void ShadingInputs::add_solid_hit(ShadingPoints& points, int lane, unsigned geom
     const bool back = glm::dot(normal, direction) > 0;
     if (back) normal = -normal;  // surfaces are two-sided
     points.px[k] = position.x, points.py[k] = position.y, points.pz[k] = position.z;
-    points.nx[k] = normal.x, points.ny[k] = normal.y, points.nz[k] = normal.z;
+    const glm::vec3 shading = look.vertex_normals ? interpolated_normal(look.vertex_normals, tri, u, v, normal) : normal;
+    points.nx[k] = shading.x, points.ny[k] = shading.y, points.nz[k] = shading.z;
     points.vx[k] = -direction.x, points.vy[k] = -direction.y, points.vz[k] = -direction.z;
     points.ka[k] = material.ka, points.kd[k] = material.kd, points.ks[k] = material.ks, points.ns[k] = material.ns;
     points.cache_cell[k] = cached_shadows ? light_cache_.locate(geometry, primitive, u, v, back) : LightVisibilityCache::Cell{};
@@ -126,6 +129,7 @@ void ShadingInputs::add_triangle_hits(ShadingPoints& points, unsigned geometry, 
         points.albedo_r[k] = material.albedo.x, points.albedo_g[k] = material.albedo.y, points.albedo_b[k] = material.albedo.z;
         points.texture[k] = -1, points.footprint_texels[k] = 0;
     }
+    if (look.vertex_normals) interpolate_normals(look.vertex_normals, tri, u, v, points.nx, points.ny, points.nz);
     LightVisibilityCache::Visibility sides[2];
     if (cached_shadows && light_cache_.uniform(geometry, primitive, sides)) {
         points.shadows_known = true;

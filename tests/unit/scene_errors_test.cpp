@@ -45,6 +45,15 @@ TEST_F(SceneErrors, ValidSceneLoads) {
     EXPECT_EQ(scene->objects.size(), 1u);
 }
 
+// "hint" (what to try, for the page's start card) is text and changes nothing that renders.
+TEST_F(SceneErrors, HintIsText) {
+    auto path = write("scene.json", R"({"format": "bolyai-scene/1", "name": "t", "hint": "Walk round the cube.",
+        "materials": {"grey": {}}, "objects": )" + std::string(kFloor) + "}");
+    auto scene = load_scene(path);
+    ASSERT_TRUE(scene.ok()) << scene.error();
+    EXPECT_CONTAINS(load_error(R"(, "hint": 3)"), "at /hint: expected a string, got");
+}
+
 TEST_F(SceneErrors, MissingSceneFile) {
     auto scene = load_scene(dir_ / "nowhere.json");
     ASSERT_FALSE(scene.ok());
@@ -101,10 +110,11 @@ TEST_F(SceneErrors, UnknownMaterial) {
     EXPECT_CONTAINS(error, "at /objects/0/material: no material named 'gold' in /materials");
 }
 
-TEST_F(SceneErrors, DegenerateTriangleInObjNamesTheLine) {
-    write("sliver.obj", "# a sliver\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\n");
+// Degenerate triangles are dropped with a warning (obj_test.cpp); a mesh of nothing else is an error.
+TEST_F(SceneErrors, ObjOfDegenerateTrianglesOnly) {
+    write("sliver.obj", "# a sliver\nv 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
     std::string error = load_error("", R"([{"mesh": {"obj": "sliver.obj"}, "material": "grey"}])");
-    EXPECT_CONTAINS(error, "sliver.obj:7: degenerate triangle (zero area)");
+    EXPECT_CONTAINS(error, "sliver.obj: every face has zero area");
 }
 
 TEST_F(SceneErrors, NonFiniteTextureCoordinateInObjNamesTheLine) {
@@ -137,7 +147,7 @@ TEST_F(SceneErrors, TextureWiderThanTheLimit) {
 
 TEST_F(SceneErrors, ObjIndexOutOfRange) {
     write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-    EXPECT_CONTAINS(load_error("", R"([{"mesh": {"obj": "bad.obj"}, "material": "grey"}])"), "bad.obj:4: vertex index out of range");
+    EXPECT_CONTAINS(load_error("", R"([{"mesh": {"obj": "bad.obj"}, "material": "grey"}])"), "bad.obj:4: vertex 9 does not exist (the file has 3)");
 }
 
 TEST_F(SceneErrors, ZeroAxis) {
