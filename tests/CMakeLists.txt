@@ -20,7 +20,7 @@ target_include_directories(bolyai_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DI
 target_compile_options(bolyai_test_support PRIVATE -Wall -Wextra)
 target_compile_definitions(bolyai_test_support PUBLIC
   BOLYAI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BOLYAI_BINARY="$<TARGET_FILE:bolyai>")
-target_link_libraries(bolyai_test_support PUBLIC bolyai_core)
+target_link_libraries(bolyai_test_support PUBLIC bolyai_core PkgConfig::TURBOJPEG)
 
 file(GLOB BOLYAI_INTEGRATION_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp")
 add_executable(bolyai_integration_tests ${BOLYAI_INTEGRATION_TESTS})
@@ -28,3 +28,21 @@ target_compile_options(bolyai_integration_tests PRIVATE -Wall -Wextra)
 target_link_libraries(bolyai_integration_tests PRIVATE bolyai_test_support GTest::gtest GTest::gtest_main)
 add_dependencies(bolyai_integration_tests bolyai)
 gtest_discover_tests(bolyai_integration_tests WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The layers (server/CMakeLists.txt) as the build sees them: a file in space/ that includes a
+# header of render/ does not compile, and one that includes a header of scene/, which space builds
+# on, does. Each is compiled as part of the build's own tree, the way space/ itself is.
+foreach(probe space_includes_render space_includes_scene render_includes_net)
+  add_library(layer_${probe} OBJECT EXCLUDE_FROM_ALL "${CMAKE_CURRENT_SOURCE_DIR}/layers/${probe}.cpp")
+endforeach()
+target_link_libraries(layer_space_includes_render PRIVATE bolyai_space)
+target_link_libraries(layer_space_includes_scene PRIVATE bolyai_space)
+target_link_libraries(layer_render_includes_net PRIVATE bolyai_render)
+add_test(NAME Layers.SpaceCannotIncludeRender COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}" --target layer_space_includes_render)
+set_tests_properties(Layers.SpaceCannotIncludeRender PROPERTIES PASS_REGULAR_EXPRESSION "render/renderer.h: No such file")
+add_test(NAME Layers.RenderCannotIncludeNet COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}" --target layer_render_includes_net)
+set_tests_properties(Layers.RenderCannotIncludeNet PROPERTIES PASS_REGULAR_EXPRESSION "net/protocol.h: No such file")
+add_test(NAME Layers.SpaceMayIncludeScene COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}" --target layer_space_includes_scene)
+# One build at a time in the build tree.
+set_tests_properties(Layers.SpaceCannotIncludeRender Layers.RenderCannotIncludeNet Layers.SpaceMayIncludeScene
+  PROPERTIES RESOURCE_LOCK build_tree)

@@ -5,7 +5,7 @@
 
 #include <stb_image_resize.h>
 
-#include "render/colour.h"
+#include "image/colour.h"
 #include "render/packet.h"
 #include "util/thread_pool.h"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "image/procedural.h"
-#include "render/colour.h"
+#include "image/colour.h"
 
 namespace bolyai {
 

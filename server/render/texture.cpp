@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "render/colour.h"
+#include "image/colour.h"
 
 namespace bolyai {
 namespace {

@@ -8,7 +8,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <tiny_gltf.h>
 
-#include "render/colour.h"
+#include "image/colour.h"
 #include "scene/mesh.h"
 
 namespace bolyai {

@@ -11,7 +11,7 @@
 #include "bench/accuracy.h"
 #include "encode/jpeg.h"
 #include "image/compare.h"
-#include "render/colour.h"
+#include "image/colour.h"
 #include "render/reference.h"
 #include "scene/load.h"
 #include "scene/mesh.h"

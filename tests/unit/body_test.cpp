@@ -12,6 +12,7 @@
 #include "space/laws.h"
 #include "space/ray_path.h"
 #include "angles.h"
+#include "body_world.h"
 #include "stress.h"
 
 namespace bolyai {
@@ -21,20 +22,9 @@ const std::filesystem::path kSource = BOLYAI_SOURCE_DIR;
 const glm::dvec3 kForward(0, 0, -1), kBackward(0, 0, 1);
 
 // A scene with its Embree scene and body space, loaded once per test.
-struct World {
-    Scene scene;
-    std::unique_ptr<RayScene> rays;
-    std::unique_ptr<BodySpace> space;
-
-    explicit World(Scene s) : scene(std::move(s)) {
-        rays = std::make_unique<RayScene>(scene);
-        space = std::make_unique<BodySpace>(scene, *rays);
-    }
-    static World thesis(const std::string& name) {
-        auto scene = load_scene(kSource / "scenes/thesis" / name);
-        EXPECT_TRUE(scene.ok()) << scene.error();
-        return World(std::move(scene.value()));
-    }
+struct World : BodyWorld {
+    using BodyWorld::BodyWorld;
+    static World thesis(const std::string& name) { return World(thesis_scene(name)); }
 };
 
 TEST(Body, ThesisPortalMovesTheBodyByExitMinusCentre) {

@@ -18,6 +18,7 @@
 #include "space/ray_packet.h"
 #include "space/ray_path.h"
 #include "angles.h"
+#include "body_world.h"
 
 namespace bolyai {
 namespace {
@@ -25,15 +26,8 @@ namespace {
 const std::filesystem::path kSource = BOLYAI_SOURCE_DIR;
 const double kTickRates[] = {10, 30, 60, 144, 1000};
 
-struct World {
-    Scene scene;
-    std::unique_ptr<RayScene> rays;
-    std::unique_ptr<BodySpace> space;
-
-    explicit World(Scene s) : scene(std::move(s)) {
-        rays = std::make_unique<RayScene>(scene);
-        space = std::make_unique<BodySpace>(scene, *rays);
-    }
+struct World : BodyWorld {
+    using BodyWorld::BodyWorld;
     PathEnd trace(const glm::vec3& origin, const glm::vec3& direction) const {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
@@ -42,11 +36,6 @@ struct World {
     }
 };
 
-Scene thesis(const char* name) {
-    auto loaded = load_scene(kSource / "scenes/thesis" / name);
-    EXPECT_TRUE(loaded.ok()) << loaded.error();
-    return std::move(loaded.value());
-}
 
 // The scene as given, and with each of its lists of elements reversed.
 std::vector<Scene> in_every_order(const Scene& scene) {
@@ -93,7 +82,7 @@ TEST(StackedRegions, Scene8WalkedInFromEitherEndTurnsByBothAndWalkedOutByNone) {
     // 105 units from the tunnel's open end (z = 0) or its far end (z = -600) to the regions' face.
     const End ends[] = {{"open end", {750, 0, 100}, 0, -5}, {"far end", {750, 0, -700}, 180, -595}};
     const double speed = 200, inside = 100, to_face = 105;
-    for (const Scene& order : in_every_order(thesis("8-rotating-tunnel-2.json"))) {
+    for (const Scene& order : in_every_order(thesis_scene("8-rotating-tunnel-2.json"))) {
         World world(order);
         for (const End& end : ends) {
             BodyState start = world.space->at(end.start, end.yaw_deg, 0);

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "render/colour.h"
+#include "image/colour.h"
 #include "render/lane_math.h"
 #include "render/renderer.h"
 #include "render/shading.h"

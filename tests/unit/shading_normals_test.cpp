@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "render/colour.h"
+#include "image/colour.h"
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "uv_sphere.h"

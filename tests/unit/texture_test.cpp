@@ -4,7 +4,7 @@
 #include <limits>
 #include <vector>
 
-#include "render/colour.h"
+#include "image/colour.h"
 #include "render/sky.h"
 #include "render/texture.h"
 

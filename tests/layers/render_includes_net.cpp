@@ -1,0 +1,2 @@
+// Must not compile: render/ sits below net/ (server/CMakeLists.txt, Layers.RenderCannotIncludeNet).
+#include "net/protocol.h"
