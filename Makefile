@@ -73,6 +73,14 @@ render: build
 # with the bare Embree ray budget measured in the same run.
 bench: build
 	$(BUILD)/bolyai bench --scenes scenes --out bench/results.json
+	$(BUILD)/bolyai bench-scale --scenes scenes --out bench/scale.json
+
+# How set-up, frame time and memory grow: generated scenes of 10^2 to 10^6 triangles (a terrain and
+# UV spheres with a portal and three shadowed lights), the bunny and Spot, and the crossing limit
+# from 1 to 64; writes bench/scale.json, bench/scale.md and bench/scale/ (plots, first frames).
+.PHONY: bench-scale
+bench-scale: build
+	$(BUILD)/bolyai bench-scale --scenes scenes --out bench/scale.json
 
 # Run time against error: every quality knob swept from the server's defaults, for the fixed views
 # of tests/references/views.json, against reference renders cached in $(BUILD)/accuracy-references

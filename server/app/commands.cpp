@@ -12,6 +12,7 @@
 #include "bench/accuracy.h"
 #include "bench/bench.h"
 #include "bench/load.h"
+#include "bench/scale_bench.h"
 #include "image/compare.h"
 #include "render/reference.h"
 #include "render/renderer.h"
@@ -58,6 +59,14 @@ bool parse_size(const std::string& text, int& width, int& height) {
     return (in >> width >> x >> height) && x == 'x' && in.eof() && width > 0 && height > 0 && width <= 16384 &&
            height <= 16384;
 }
+
+// WIDTHxHEIGHT options, refused by CLI11 with the option's name as its other checks are.
+const CLI::Validator kImageSize(
+    [](std::string& text) {
+        int width = 0, height = 0;
+        return parse_size(text, width, height) ? std::string() : "expected WIDTHxHEIGHT (each 1..16384), got '" + text + "'";
+    },
+    "WIDTHxHEIGHT");
 
 bool parse_pose(const std::string& text, Camera& camera, double* yaw_out = nullptr, double* pitch_out = nullptr) {
     std::istringstream in(text);
@@ -314,7 +323,7 @@ void add_load(CLI::App& app) {
     cmd->add_option("--web", options->web, "The built client")->capture_default_str();
     cmd->add_option("--out", options->out, "Results (JSON)")->capture_default_str();
     cmd->add_option("--scene", options->scene, "Scene every room shows")->capture_default_str();
-    cmd->add_option("--size", *size, "WIDTHxHEIGHT of every viewer")->capture_default_str();
+    cmd->add_option("--size", *size, "WIDTHxHEIGHT of every viewer")->check(kImageSize)->capture_default_str();
     cmd->add_option("--min-fps", options->min_fps, "Frame rate every viewer must get")->check(CLI::Range(1.0, 240.0))->capture_default_str();
     cmd->add_option("--max-viewers", options->max_viewers, "Last step")->check(CLI::Range(1, 64))->capture_default_str();
     cmd->add_option("--warmup", options->warmup_seconds, "Seconds before each measurement")->check(CLI::Range(0.0, 60.0))->capture_default_str();
@@ -324,11 +333,7 @@ void add_load(CLI::App& app) {
         ->delimiter(',')
         ->check(CLI::Range(1, 100));
     cmd->callback([options, size] {
-        if (!parse_size(*size, options->width, options->height)) {
-            std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", size->c_str());
-            g_exit_code = 2;
-            return;
-        }
+        parse_size(*size, options->width, options->height);  // checked by kImageSize
         g_exit_code = run_load(*options);
     });
 }
@@ -353,6 +358,25 @@ void add_bench(CLI::App& app) {
     cmd->callback([options] { g_exit_code = run_bench(*options); });
 }
 
+void add_bench_scale(CLI::App& app) {
+    auto options = std::make_shared<ScaleBenchOptions>();
+    auto size = std::make_shared<std::string>("800x600");
+    auto* cmd = app.add_subcommand("bench-scale", "Set-up, frame time and memory against triangle count and portal depth");
+    cmd->add_option("--out", options->out, "Results (JSON; tables beside it as .md, plots and pictures in a folder of its stem)")
+        ->capture_default_str();
+    cmd->add_option("--scenes", options->scenes, "Folder of scene files (the tunnel and Spot's scene)")->capture_default_str();
+    cmd->add_option("--models", options->models, "Folder holding stanford-bunny.obj (left out if missing)")->capture_default_str();
+    cmd->add_option("--triangles", options->triangle_counts, "Triangle counts of the generated scenes, repeatable")
+        ->check(CLI::Range(10L, 100000000L))
+        ->capture_default_str();
+    cmd->add_option("--size", *size, "WIDTHxHEIGHT")->check(kImageSize)->capture_default_str();
+    cmd->add_option("--frames", options->frames, "Frames per walk")->check(CLI::Range(1, 10000))->capture_default_str();
+    cmd->callback([options, size] {
+        parse_size(*size, options->width, options->height);  // checked by kImageSize
+        g_exit_code = run_scale_bench(*options);
+    });
+}
+
 void add_bench_accuracy(CLI::App& app) {
     auto options = std::make_shared<AccuracyOptions>();
     auto size = std::make_shared<std::string>("400x300");
@@ -361,7 +385,7 @@ void add_bench_accuracy(CLI::App& app) {
     cmd->add_option("--out", options->out, "Report (JSON)")->capture_default_str();
     cmd->add_option("--plots", options->plots, "Folder for one SVG plot per scene")->capture_default_str();
     cmd->add_option("--cache", options->cache, "Folder of cached references")->capture_default_str();
-    cmd->add_option("--size", *size, "WIDTHxHEIGHT of references and sweep")->capture_default_str();
+    cmd->add_option("--size", *size, "WIDTHxHEIGHT of references and sweep")->check(kImageSize)->capture_default_str();
     cmd->add_option("--reference-spp", options->reference_samples, "Samples per pixel of the references")
         ->check(CLI::Range(1, 65536))
         ->capture_default_str();
@@ -369,11 +393,7 @@ void add_bench_accuracy(CLI::App& app) {
     cmd->add_option("--scene", options->only, "One scene (file stem) only");
     cmd->add_flag("--fresh", options->fresh, "Render the references again even if cached");
     cmd->callback([options, size] {
-        if (!parse_size(*size, options->width, options->height)) {
-            std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", size->c_str());
-            g_exit_code = 2;
-            return;
-        }
+        parse_size(*size, options->width, options->height);  // checked by kImageSize
         g_exit_code = run_accuracy_bench(*options);
     });
 }
@@ -389,6 +409,7 @@ void add_commands(CLI::App& app) {
     add_serve(app, g_exit_code);
     add_load(app);
     add_bench(app);
+    add_bench_scale(app);
     add_bench_accuracy(app);
 }
 

@@ -1,10 +1,8 @@
 #include "bench/bench.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <time.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -12,19 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/ray_budget.h"
 #include "bench/stream_bench.h"
 #include "bench/svg_plot.h"
 #include "encode/jpeg.h"
 #include "image/image.h"
-#include "space/ray_offset.h"
-#include "space/ray_packet.h"
 #include "stream/scene_catalog.h"
-#include "util/thread_pool.h"
 
 namespace bolyai {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // Each scene's path: the camera moves in a straight line from..to, looking through its element.
 struct CameraPath {
@@ -50,26 +44,6 @@ const CameraPath kPaths[] = {
 // The thesis' renderer, 200-290 ms per 800x600 frame on this machine: the middle of that range.
 constexpr double kSeedFrameMs = 245;
 
-// Wall time, and the process's CPU time across all threads: on a shared machine the second
-// shows the work done whatever else the cores were busy with.
-struct Timing {
-    double wall_ms, cpu_ms;
-};
-
-double process_cpu_ms() {
-    timespec now;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
-    return double(now.tv_sec) * 1e3 + double(now.tv_nsec) * 1e-6;
-}
-
-template <class Work>
-Timing timed(Work&& work) {
-    auto start = Clock::now();
-    double cpu_start = process_cpu_ms();
-    work();
-    return {std::chrono::duration<double, std::milli>(Clock::now() - start).count(), process_cpu_ms() - cpu_start};
-}
-
 Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int frames) {
     Camera camera;
     double t = frames > 1 ? double(frame) / (frames - 1) : 0;
@@ -89,55 +63,6 @@ std::vector<Avatar> viewers_ahead(const Camera& camera, const Scene& scene) {
     for (const glm::dvec3& offset : in_camera_space)
         avatars.push_back({glm::vec3(camera.position + camera.orientation * offset), float(r)});
     return avatars;
-}
-
-// The bare loop: the same primary rays (4x4 packets, coherent) and one shadow ray per light per
-// hit (16 at a time), no shading, no textures, nothing written. What rendering costs at the least.
-void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width, int height) {
-    const Scene& scene = loaded.world.scene;
-    const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
-    const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
-    const glm::vec3 origin(camera.position);
-    const int blocks_x = (width + 3) / 4, blocks_y = (height + 3) / 4;
-    constexpr int kBlocksPerTask = 16;  // several 4x4 blocks per grab of the shared counter
-    const std::size_t tasks = (std::size_t(blocks_x) * blocks_y + kBlocksPerTask - 1) / kBlocksPerTask;
-    ThreadPool::shared().parallel_for(tasks, [&](std::size_t task, unsigned) {
-        RTCIntersectContext coherent, incoherent;
-        rtcInitIntersectContext(&coherent);
-        rtcInitIntersectContext(&incoherent);
-        coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        for (std::size_t b = task * kBlocksPerTask; b < std::min((task + 1) * kBlocksPerTask, std::size_t(blocks_x) * blocks_y); ++b) {
-            int bx = int(b % blocks_x) * 4, by = int(b / blocks_x) * 4;
-            alignas(64) int valid[16];
-            PacketHits hits;
-            alignas(64) float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16];
-            for (int i = 0; i < 16; ++i) {
-                int x = bx + i % 4, y = by + i / 4;
-                valid[i] = x < width && y < height ? -1 : 0;
-                glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, width, height, tan_half_fov));
-                ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
-            }
-            intersect_packet(valid, loaded.world.rays.handle(), coherent, {ox, oy, oz, dx, dy, dz}, kLightMask, hits);
-            RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
-            for (const Light& light : scene.lights) {
-                alignas(64) int shadow_valid[16];
-                empty_packet_rays(shadows);
-                for (int i = 0; i < 16; ++i) {
-                    const bool hit = valid[i] && hits.geometry[i] != RTC_INVALID_GEOMETRY_ID;
-                    shadow_valid[i] = hit ? -1 : 0;
-                    if (!hit) continue;
-                    glm::vec3 p = origin + hits.t[i] * glm::vec3(dx[i], dy[i], dz[i]);
-                    glm::vec3 n = loaded.world.rays.surface(hits.geometry[i]).normals[hits.primitive[i]];
-                    glm::vec3 to_light = light.kind == Light::Kind::Distant ? -light.direction : glm::normalize(light.position - p);
-                    float distance = light.kind == Light::Kind::Distant ? std::numeric_limits<float>::infinity()
-                                                                        : glm::length(light.position - p);
-                    set_packet_ray(shadows, i, offset_ray_origin(p, glm::dot(n, to_light) > 0 ? n : -n), to_light, distance,
-                                   kSolidMask);
-                }
-                occluded_packet(shadow_valid, loaded.world.rays.handle(), incoherent, shadows);
-            }
-        }
-    });
 }
 
 }  // namespace
@@ -327,7 +252,7 @@ Expected<PathTimes> time_path(const CameraPath& path, const LoadedScene& scene, 
         Timing exact_render = timed([&] { scene.renderer.render(camera, exact); });
         const std::vector<Avatar> viewers = viewers_ahead(camera, scene.world.scene);
         Timing among_viewers = timed([&] { among_viewers_image = scene.renderer.render(camera, settings, viewers); });
-        Timing bare = timed([&] { trace_bare_rays(scene, camera, width, height); });
+        Timing bare = timed([&] { trace_bare_rays(scene.world, camera, width, height); });
         if (!options.frames_out.empty()) {
             const std::string name = std::string(path.scene) + "-" + size + "-" + std::to_string(frame);
             for (const auto& [file, written_image] : {std::pair{name + ".png", &image}, {name + "-viewers.png", &among_viewers_image}})

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bench/http_client.h"
+#include "bench/process_memory.h"
 
 namespace bolyai {
 
@@ -97,12 +98,7 @@ public:
         fields >> user >> system;
         return double(user + system) / double(sysconf(_SC_CLK_TCK));
     }
-    long resident_kib() const {
-        std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
-        for (std::string line; std::getline(status, line);)
-            if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-        return -1;
-    }
+    long resident_kib() const { return process_status_kib(std::to_string(pid_), "VmRSS"); }
 
 private:
     int port_;

@@ -19,7 +19,7 @@ test('a loading cover while a scene loads, and "Retry now" while the link is dow
   await withRestartingServer('09-loading-and-retry', async ({ url, browser, stopServer, restartServer }) => {
     const page = await openViewer(browser, url, '?room=e2e-loading&scene=1-3d-portal');
     await waitForFrames(page, 1);
-    const start = await waitForStillPicture(page);
+    await waitForStillPicture(page);
     assert.equal(await page.isHidden('#loading'), true);
 
     // Select a scene never loaded before (seconds): the cover is up at once, opaque, naming it,
@@ -35,7 +35,7 @@ test('a loading cover while a scene loads, and "Retry now" while the link is dow
     const covered = await waitForState(
       page,
       (frames) => window.__bolyai.framesDrawn > frames || !window.__bolyai.loading.visible,
-      start.framesDrawn,
+      loading.framesDrawn, // counted once the cover was up: refinement frames of scene 1 may come until then
       30_000,
     );
     assert.equal(covered.showingScene, '6-shrinking-tunnel', 'the cover went once a frame of the new scene was drawn');
