@@ -12,6 +12,9 @@ namespace bolyai {
 namespace {
 
 constexpr unsigned kPacketLanes = 16;
+// Corners sampled by one task of the thread pool: enough to fill packets across small triangles
+// and to amortise the task, few enough that the tasks of a small scene spread over the threads.
+constexpr std::size_t kCornersPerRun = 256;
 
 // The point of a triangle at barycentric (u, v), as Embree reports hits.
 glm::vec3 point_at(const TriangleMesh& mesh, const glm::uvec3& triangle, float u, float v) {
@@ -67,62 +70,78 @@ std::vector<LightVisibilityCache::Corners> LightVisibilityCache::lay_out_grids(c
         const Surface& surface = rays.surface(g);
         if (surface.kind != SurfaceKind::Object) continue;
         const auto& p = surface.mesh->positions;
+        std::size_t run_corners = 0;
         for (unsigned t = 0; t < surface.mesh->triangles.size(); ++t) {
             const auto& tri = surface.mesh->triangles[t];
             auto cells = [&](const glm::vec3& edge) {
                 return unsigned(std::clamp(std::ceil(glm::length(edge) / cell_size_), 1.0f, 65535.0f));
             };
             Grid grid{corners, cells(p[tri.y] - p[tri.x]), cells(p[tri.z] - p[tri.x])};
-            corners += std::size_t(grid.cells_u + 1) * (grid.cells_v + 1);
+            const std::size_t count = std::size_t(grid.cells_u + 1) * (grid.cells_v + 1);
+            corners += count;
             grids_[g].push_back(grid);
-            jobs.push_back({g, t});
+            if (jobs.empty() || jobs.back().geometry != g || run_corners >= kCornersPerRun) {
+                jobs.push_back({g, t, t + 1});
+                run_corners = 0;
+            } else {
+                jobs.back().end_primitive = t + 1;
+            }
+            run_corners += count;
         }
     }
     for (auto& side : corners_) side.assign(corners, 0);
     return jobs;
 }
 
-void LightVisibilityCache::see_lights(const Scene& scene, const RayScene& rays, const Corners& job) {
-    const Surface& surface = rays.surface(job.geometry);
-    const auto& triangle = surface.mesh->triangles[job.primitive];
-    const Grid& grid = grids_[job.geometry][job.primitive];
-    const glm::vec3 front = surface.normals[job.primitive];
-    const unsigned columns = grid.cells_u + 1, count = columns * (grid.cells_v + 1);
+void LightVisibilityCache::see_lights(const Scene& scene, const RayScene& rays, const Corners& run) {
+    const Surface& surface = rays.surface(run.geometry);
+    const std::vector<Grid>& grids = grids_[run.geometry];
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
-    // Sixteen corners at a time, one packet of shadow rays per light and side.
-    for (unsigned first = 0; first < count; first += kPacketLanes) {
-        glm::vec3 positions[kPacketLanes];
-        const unsigned lanes = std::min(kPacketLanes, count - first);
-        for (unsigned k = 0; k < lanes; ++k) {
-            unsigned corner = first + k;
-            const glm::vec2 at = corner_sample(float(corner % columns) / float(grid.cells_u),
-                                               float(corner / columns) / float(grid.cells_v));
-            positions[k] = point_at(*surface.mesh, triangle, at.x, at.y);
-        }
-        for (unsigned side = 0; side < 2; ++side) {
-            const glm::vec3 normal = side == 0 ? front : -front;
+    // The run's corners sixteen at a time, across its triangles: one packet of shadow rays per
+    // light and side, each lane offset along its own triangle's normal.
+    struct Lane {
+        glm::vec3 position, front;
+        std::size_t corner;  // in corners_
+    };
+    Lane lanes[kPacketLanes];
+    unsigned filled = 0;
+    const auto trace = [&] {
+        for (unsigned side = 0; side < 2; ++side)
             for (std::size_t l = 0; l < scene.lights.size(); ++l) {
                 alignas(64) int valid[kPacketLanes] = {};
                 bool any = false;
                 empty_packet_rays(shadows);
-                for (unsigned k = 0; k < lanes; ++k) {
-                    const LightArrival arrival = light_arrival(scene.lights[l], positions[k]);
+                for (unsigned k = 0; k < filled; ++k) {
+                    const glm::vec3 normal = side == 0 ? lanes[k].front : -lanes[k].front;
+                    const LightArrival arrival = light_arrival(scene.lights[l], lanes[k].position);
                     if (light_cosine(arrival, normal.x, normal.y, normal.z) <= 0) continue;
                     valid[k] = -1;
                     any = true;
-                    set_packet_ray(shadows, int(k), offset_ray_origin(positions[k], normal), {arrival.tx, arrival.ty, arrival.tz},
-                                   arrival.distance, kSolidMask);
+                    set_packet_ray(shadows, int(k), offset_ray_origin(lanes[k].position, normal),
+                                   {arrival.tx, arrival.ty, arrival.tz}, arrival.distance, kSolidMask);
                 }
                 if (!any) continue;
                 occluded_packet(valid, rays.handle(), context, shadows);
-                for (unsigned k = 0; k < lanes; ++k)
+                for (unsigned k = 0; k < filled; ++k)
                     if (valid[k] && shadows.tfar[k] >= 0)  // -inf when occluded
-                        corners_[side][grid.first + first + k] |= std::uint8_t(1u << l);
+                        corners_[side][lanes[k].corner] |= std::uint8_t(1u << l);
             }
+        filled = 0;
+    };
+    for (unsigned t = run.first_primitive; t < run.end_primitive; ++t) {
+        const Grid& grid = grids[t];
+        const auto& triangle = surface.mesh->triangles[t];
+        const unsigned columns = grid.cells_u + 1, count = columns * (grid.cells_v + 1);
+        for (unsigned corner = 0; corner < count; ++corner) {
+            const glm::vec2 at = corner_sample(float(corner % columns) / float(grid.cells_u),
+                                               float(corner / columns) / float(grid.cells_v));
+            lanes[filled++] = {point_at(*surface.mesh, triangle, at.x, at.y), surface.normals[t], grid.first + corner};
+            if (filled == kPacketLanes) trace();
         }
     }
+    if (filled > 0) trace();
 }
 
 bool LightVisibilityCache::Grid::triangle_cells_agree(const std::uint8_t* corner) const {

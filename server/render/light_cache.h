@@ -104,14 +104,17 @@ private:
         }
     };
 
-    // A triangle whose grid's corners are to be sampled.
+    // A run of one geometry's triangles whose grids' corners are to be sampled together: small
+    // triangles have a few corners each, and sixteen of them fill a packet of shadow rays where
+    // one triangle's would leave most of its lanes empty.
     struct Corners {
-        unsigned geometry, primitive;
+        unsigned geometry, first_primitive, end_primitive;
     };
-    // Sizes the cells, lays out every object triangle's grid (corners all unseen) and returns them.
+    // Sizes the cells, lays out every object triangle's grid (corners all unseen) and returns the
+    // runs of triangles to sample.
     std::vector<Corners> lay_out_grids(const RayScene& rays);
-    // Sets the bits of the lights each of the triangle's grid corners sees, on each side.
-    void see_lights(const Scene& scene, const RayScene& rays, const Corners& triangle);
+    // Sets the bits of the lights each grid corner of the run's triangles sees, on each side.
+    void see_lights(const Scene& scene, const RayScene& rays, const Corners& run);
 
     std::vector<std::vector<Grid>> grids_;  // per Embree geometry, per triangle; empty: not an object
     // Per side (front, back), per corner: bit l set when light l is seen from that side. The
