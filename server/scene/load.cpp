@@ -118,10 +118,11 @@ private:
     // and floats far from their origin are coarse (1e6 units out, a float's step is 1/16). It
     // is the start rounded to whole multiples of kAnchorGrid, a power of two, so that subtracting
     // it from the file's numbers is exact and a scene that starts within half of it from the
-    // origin keeps the file's coordinates exactly; 1024 units is the size of the scenes here, so
-    // what is left relative to the anchor is no larger than such a scene's own coordinates.
+    // origin keeps the file's coordinates exactly; 2048 units is the size of the scenes here (the
+    // thesis' tunnels start 650 and 750 units out), so what is left relative to the anchor is no
+    // larger than such a scene's own coordinates.
     void choose_anchor() {
-        constexpr double kAnchorGrid = 1024;
+        constexpr double kAnchorGrid = 2048;
         scene_.anchor = glm::round(scene_.start.position / kAnchorGrid) * kAnchorGrid;
         scene_.start.position -= scene_.anchor;
         scene_.floor_y -= scene_.anchor.y;

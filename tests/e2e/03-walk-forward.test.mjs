@@ -16,7 +16,7 @@ import {
 
 test('holding W moves the viewer forward', { timeout: 180_000 }, async () => {
   await withServerAndBrowser('03-walk-forward', async ({ server, browser }) => {
-    const page = await openViewer(browser, server.url, '?room=e2e-walk&scene=1-3d-portal');
+    const page = await openViewer(browser, server.url, '?room=e2e-walk&scene=2-simple-portal');
     await waitForFrames(page, 1);
     await waitForState(page, () => window.__bolyai.stats !== null, undefined, 10_000);
     const start = await waitForStillPicture(page);

@@ -27,7 +27,7 @@ const lift = (cdp) => cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', t
 
 test('touch: drag to look, the stick to walk', { timeout: 240_000 }, async () => {
   await withServerAndBrowser('11-touch', async ({ server, browser }) => {
-    const page = await openViewer(browser, server.url, '?room=e2e-touch&scene=1-3d-portal', { contextOptions: { hasTouch: true } });
+    const page = await openViewer(browser, server.url, '?room=e2e-touch&scene=2-simple-portal', { contextOptions: { hasTouch: true } });
     const cdp = await page.context().newCDPSession(page);
     await waitForFrames(page, 1);
     await waitForState(page, () => window.__bolyai.stats !== null, undefined, 10_000);

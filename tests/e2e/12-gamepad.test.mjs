@@ -38,7 +38,7 @@ const setPad = (page, change) =>
 
 test('a gamepad walks, looks and runs commands', { timeout: 240_000 }, async () => {
   await withServerAndBrowser('12-gamepad', async ({ server, browser }) => {
-    const page = await openViewer(browser, server.url, '?room=e2e-pad&scene=1-3d-portal', { initScripts: [fakeGamepad] });
+    const page = await openViewer(browser, server.url, '?room=e2e-pad&scene=2-simple-portal', { initScripts: [fakeGamepad] });
     await waitForFrames(page, 1);
     await waitForState(page, () => window.__bolyai.stats !== null && window.__bolyai.gamepad, undefined, 10_000);
     const start = await waitForStillPicture(page);

@@ -93,7 +93,12 @@ TEST(Server, StreamsFramesRefinesAStillViewThenStops) {
 TEST(Server, HoldingWMovesTheBodyAndTheFramesSayWhichInputTheyShow) {
     TestServer server;
     WsClient client(server.port());
-    greet(client, "walk");
+    // Scene 2 has 400 units of open floor ahead of its start (yaw 0, looking down -z).
+    greet(client, "walk", 160, 120, "2-simple-portal");
+    // A new room shows the default scene until the one it asked for has loaded.
+    json room = json::object();
+    for (int i = 0; i < 30 && room.value("scene", "") != "2-simple-portal"; ++i) room = receive_json(client, "room", 2000);
+    ASSERT_EQ(room["scene"], "2-simple-portal");
     ASSERT_TRUE(next_frame(client));
     json before = receive_json(client, "stats", 3000);
     client.send_text(R"({"type": "input", "seq": 5, "events": [{"kind": "key", "key": "w", "down": true}]})");
@@ -112,12 +117,16 @@ TEST(Server, HoldingWMovesTheBodyAndTheFramesSayWhichInputTheyShow) {
 TEST(Server, TwoViewersSeeEachOthersAvatar) {
     TestServer server;
     WsClient a(server.port()), b(server.port());
-    greet(a, "pair");
-    greet(b, "pair");
-    // The two connections race: wait for the room state that lists both.
+    // The infinite tunnel goes on behind its start, so B has room to back away.
+    greet(a, "pair", 160, 120, "3-infinite-tunnel");
+    greet(b, "pair", 160, 120, "3-infinite-tunnel");
+    // The two connections race, and the scene loads: wait for the room state that lists both in it.
     json room = json::object();
-    for (int i = 0; i < 5 && room.value("viewers", json::array()).size() != 2; ++i) room = receive_json(b, "room");
+    for (int i = 0; i < 30 && (room.value("viewers", json::array()).size() != 2 || room.value("scene", "") != "3-infinite-tunnel");
+         ++i)
+        room = receive_json(b, "room", 2000);
     EXPECT_EQ(room["viewers"].size(), 2u);
+    ASSERT_EQ(room["scene"], "3-infinite-tunnel");
     // B backs away 200 units; A turns round to face it (1800 counts of 0.1 degree).
     b.send_text(R"({"type": "input", "seq": 1, "events": [{"kind": "key", "key": "s", "down": true}]})");
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));

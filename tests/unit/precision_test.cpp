@@ -179,12 +179,17 @@ TEST_P(ScenePrecision, ChangedScenesRenderLikeTheOriginals) {
                 worst_bad);
 }
 
-// The anchor is the start rounded to whole multiples of 1024: zero for the scenes here, and
+// The anchor is the start rounded to whole multiples of 2048: zero for the scenes here, and
 // scene positions plus the anchor are the file's numbers.
 TEST(ScenePrecisionAnchor, NearTheStartAndExact) {
     auto near = load_scene(kSource / "scenes/showcase/door-onto-ceiling.json");
     ASSERT_TRUE(near.ok()) << near.error();
     EXPECT_EQ(near->anchor, glm::dvec3(0));
+    for (const char* tunnel : {"scenes/thesis/4-compressed-tunnel.json", "scenes/thesis/8-rotating-tunnel-2.json"}) {
+        auto scene = load_scene(kSource / tunnel);
+        ASSERT_TRUE(scene.ok()) << scene.error();
+        EXPECT_EQ(scene->anchor, glm::dvec3(0)) << tunnel << " starts 650-750 units out: the file's coordinates";
+    }
     EXPECT_EQ(near->start.position, glm::dvec3(0, 0, 300));
 
     auto dir = std::filesystem::current_path() / "build/test-artifacts/precision";
@@ -194,7 +199,7 @@ TEST(ScenePrecisionAnchor, NearTheStartAndExact) {
     std::ofstream(path) << change_scene(json::parse(std::ifstream(kSource / "scenes/showcase/door-onto-ceiling.json")), far);
     auto moved = load_scene(path);
     ASSERT_TRUE(moved.ok()) << moved.error();
-    EXPECT_EQ(moved->anchor, glm::dvec3(1000448, -3000320, 2500608));  // the nearest multiples of 1024
+    EXPECT_EQ(moved->anchor, glm::dvec3(999424, -3000320, 2500608));  // the nearest multiples of 2048
     EXPECT_EQ(moved->start.position + moved->anchor, far.point({0, 0, 300}));
     EXPECT_EQ(moved->floor_y + moved->anchor.y, near->floor_y + far.t.y);
     // The door (a two-way portal) maps the same points, in scene coordinates, up to a few

@@ -58,9 +58,11 @@ json receive_json(WsClient& client, const std::string& type, int timeout_ms) {
     return {{"type", "timeout"}};
 }
 
-void greet(WsClient& client, const std::string& room, int width, int height) {
+void greet(WsClient& client, const std::string& room, int width, int height, const std::string& scene) {
     client.send_text(R"({"type": "hello", "protocol": 1, "client": "test"})");
-    client.send_text(json{{"type", "join"}, {"room", room}}.dump());
+    json join{{"type", "join"}, {"room", room}};
+    if (!scene.empty()) join["scene"] = scene;
+    client.send_text(join.dump());
     client.send_text(json{{"type", "view"}, {"width", width}, {"height", height}}.dump());
 }
 

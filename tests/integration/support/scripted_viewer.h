@@ -32,7 +32,8 @@ std::optional<Frame> next_frame(WsClient& client, int timeout_ms = 5000);
 // {"type": "timeout"} if none came); frames on the way are acknowledged.
 nlohmann::json receive_json(WsClient& client, const std::string& type, int timeout_ms = 5000);
 
-void greet(WsClient& client, const std::string& room, int width = 160, int height = 120);
+// Hello, join (a new room starting with `scene`, or the default scene) and view.
+void greet(WsClient& client, const std::string& room, int width = 160, int height = 120, const std::string& scene = "");
 
 // The answer to a WebSocket upgrade: "101" when it opened, else the HTTP status it was refused with.
 std::string upgrade_status(int port, const std::string& headers, const std::string& path = "/ws");
