@@ -15,7 +15,7 @@ import {
   withServerAndBrowser,
 } from './harness.mjs';
 
-const ROOM = '?room=e2e-two&scene=1-3d-portal';
+const ROOM = '?room=e2e-two&scene=2-simple-portal';
 
 test('two viewers in one room see each other', { timeout: 240_000 }, async () => {
   await withServerAndBrowser('05-two-viewers', async ({ server, browser }) => {
