@@ -7,11 +7,13 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <optional>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench/loopback_socket.h"
@@ -56,6 +58,12 @@ public:
     WsClient& operator=(const WsClient&) = delete;
 
     bool connected() const { return fd_ >= 0; }
+    // Reads no faster than this from now on, as a viewer on a slow link would (0: as fast as
+    // bytes come). With a small receive_buffer the server soon feels it.
+    void limit_reading(double bytes_per_second) {
+        read_rate_ = bytes_per_second;
+        next_read_ = std::chrono::steady_clock::now();
+    }
     // The server's answer to the upgrade request (status line and headers).
     const std::string& handshake() const { return handshake_; }
 
@@ -153,18 +161,29 @@ private:
             if (fd_ < 0) return false;
             pollfd p{fd_, POLLIN, 0};
             if (poll(&p, 1, timeout_ms) <= 0) return false;
-            ssize_t n = ::recv(fd_, bytes + got, length - got, 0);
+            // Throttled, in small reads, each once the rate allows it.
+            std::size_t most = read_rate_ > 0 ? std::min<std::size_t>(length - got, 4096) : length - got;
+            ssize_t n = ::recv(fd_, bytes + got, most, 0);
             if (n <= 0) {
                 close_socket();
                 return false;
             }
             got += std::size_t(n);
+            if (read_rate_ > 0) {
+                // No credit for time spent waiting: a link idle a while is no faster after it.
+                next_read_ = std::max(next_read_, std::chrono::steady_clock::now()) +
+                             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(double(n) / read_rate_));
+                std::this_thread::sleep_until(next_read_);
+            }
         }
         return true;
     }
 
     int fd_ = -1;
     std::string handshake_;
+    double read_rate_ = 0;
+    std::chrono::steady_clock::time_point next_read_;
     std::mt19937 random_{std::random_device{}()};
 };
 

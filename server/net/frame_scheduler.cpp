@@ -1,5 +1,8 @@
 #include "net/frame_scheduler.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace bolyai {
 
 FrameScheduler::FrameScheduler(FramePolicy policy, std::function<void(FrameResult)> finished)
@@ -26,13 +29,25 @@ FrameJob FrameScheduler::job_for(ViewerConnection& viewer, const LiveRoom& live,
     job.scene = live.scene;
     job.camera.position = body.eye;
     job.camera.orientation = body.view();
-    job.camera.fov_deg = room.world().scene.fov_deg;
-    job.settings.width = stream.width;
-    job.settings.height = stream.height;
+    job.camera.fov_deg = stream.fov_deg.value_or(room.world().scene.fov_deg);
+    job.policy = policy_;
+    if (stream.jpeg_quality) job.policy.jpeg_quality = *stream.jpeg_quality;
+    if (stream.auto_quality) {
+        const AdaptiveQuality::Level& level = stream.adaptive.level();
+        job.policy.jpeg_quality = level.jpeg_quality;
+        job.policy.final_jpeg_quality = stream.adaptive.final_jpeg_quality();
+    }
+    // A refinement adds to the image it refines, so only a fresh frame takes a new size.
+    if (fresh) {
+        const double scale = stream.auto_quality ? stream.adaptive.level().scale : 1.0;
+        stream.image_width = std::max(16, int(std::lround(stream.width * scale)));
+        stream.image_height = std::max(16, int(std::lround(stream.height * scale)));
+    }
+    job.settings.width = stream.image_width;
+    job.settings.height = stream.image_height;
     job.settings.shading = stream.phong ? Shading::Phong : Shading::Lambert;
     job.avatars = room.avatars_seen_by(viewer.id);
     job.step = step;
-    job.policy = policy_;
     // A fresh image is written over the viewer's own buffer (the frame worker lets go of it
     // before delivering), not into new pages faulted in one by one; anew only if still shared.
     if (fresh && (!stream.sums || stream.sums.use_count() > 1)) stream.sums = std::make_shared<std::vector<glm::vec3>>();
@@ -44,7 +59,7 @@ FrameJob FrameScheduler::job_for(ViewerConnection& viewer, const LiveRoom& live,
     return job;
 }
 
-void FrameScheduler::deliver(ViewerSocket& socket, FrameResult result) {
+void FrameScheduler::deliver(ViewerSocket& socket, FrameResult result, double now) {
     ViewStream& stream = socket.getUserData()->stream;
     stream.job_pending = false;
     stream.abandon_refinement = nullptr;
@@ -54,6 +69,7 @@ void FrameScheduler::deliver(ViewerSocket& socket, FrameResult result) {
     if (result.message.empty()) return;
     // Numbered when sent, so that steps not sent leave no gaps to wait for.
     protocol::set_frame_id(result.message, ++stream.last_frame_id);
+    if (stream.auto_quality) stream.adaptive.sent(stream.last_frame_id, result.message.size(), now, result.final);
     socket.send(std::string_view(reinterpret_cast<const char*>(result.message.data()), result.message.size()),
                 uWS::OpCode::BINARY);
     worker_.recycle(std::move(result.message));  // sent: the socket has its own copy

@@ -27,8 +27,9 @@ public:
 
     // Starts the viewer's next frame if one is due and may start.
     void schedule(ViewerSocket& socket, const LiveRoom& room);
-    // A frame of this viewer is done: sent if it was encoded; the viewer may have its next.
-    void deliver(ViewerSocket& socket, FrameResult result);
+    // A frame of this viewer is done: sent if it was encoded (at `now`, seconds, for auto
+    // quality's measure of the link); the viewer may have its next.
+    void deliver(ViewerSocket& socket, FrameResult result, double now);
     // The viewer is gone.
     void forget(int viewer) { worker_.forget(viewer); }
 

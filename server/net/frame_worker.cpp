@@ -119,6 +119,7 @@ FrameResult FrameWorker::encode(Rendered& frame) {
     int total = job.step.first_sample + job.step.samples;
     result.version = job.version;
     result.samples = total;
+    result.final = job.policy.is_final(total);
     if (!job.step.encode) return result;
     protocol::FrameHeader& header = job.header;
     header.width = std::uint16_t(job.settings.width);

@@ -45,6 +45,7 @@ struct FrameResult {
     std::vector<std::uint8_t> message;  // header + JPEG, ready to send but for the frame id; empty if not encoded
     double render_ms = 0, encode_ms = 0;
     bool abandoned = false;  // stopped part-way: nothing accumulated counts
+    bool final = false;      // refinement has converged: the still view's last frame
 };
 
 class FrameWorker {

@@ -55,6 +55,16 @@ public:
         if (!is_valid_name(value)) fail(std::string("expected '") + key + "' of 1-64 letters, digits, '_' or '-'");
         return value;
     }
+    // What people call themselves: 1 to kMaxViewerNameBytes of UTF-8, no control characters.
+    std::string viewer_name(const char* key) const {
+        std::string value = string(key);
+        bool printable = !value.empty() && value.size() <= kMaxViewerNameBytes;
+        for (unsigned char c : value) printable = printable && c >= 0x20 && c != 0x7f;
+        if (!printable)
+            fail(std::string("expected '") + key + "' of 1 to " + std::to_string(kMaxViewerNameBytes) +
+                 " bytes of UTF-8 without control characters");
+        return value;
+    }
     bool boolean(const char* key) const {
         const json* value = find(key);
         if (!value || !value->is_boolean()) fail(std::string("expected true or false in '") + key + "'");
@@ -112,8 +122,15 @@ ClientMessage parse_object(const json& message) {
         return Hello{int(f.integer("protocol", 0, 1 << 30))};
     }
     if (type == "join") {
-        f.only({"type", "room", "scene"});
-        return Join{f.name("room"), f.has("scene") ? f.name("scene") : std::string()};
+        f.only({"type", "room", "scene", "name", "locked"});
+        Join join{f.name("room"), f.has("scene") ? f.name("scene") : std::string(), "", false};
+        if (f.has("name")) join.name = f.viewer_name("name");
+        if (f.has("locked")) join.locked = f.boolean("locked");
+        return join;
+    }
+    if (type == "lock") {
+        f.only({"type", "locked"});
+        return Lock{f.boolean("locked")};
     }
     if (type == "view") {
         f.only({"type", "width", "height", "dpr"});
@@ -147,6 +164,18 @@ ClientMessage parse_object(const json& message) {
     if (type == "ack") {
         f.only({"type", "frame"});
         return Ack{std::uint32_t(f.integer("frame", 0, 0xffffffffLL))};
+    }
+    if (type == "settings") {
+        f.only({"type", "fov_deg", "jpeg_quality", "quality"});
+        StreamSettings settings;
+        if (f.has("fov_deg")) settings.fov_deg = f.number("fov_deg", kMinFovDeg, kMaxFovDeg);
+        if (f.has("jpeg_quality")) settings.jpeg_quality = int(f.integer("jpeg_quality", kMinJpegQuality, kMaxJpegQuality));
+        if (f.has("quality")) {
+            std::string quality = f.string("quality");
+            if (quality != "fixed" && quality != "auto") f.fail("expected 'quality' to be fixed or auto");
+            settings.auto_quality = quality == "auto";
+        }
+        return settings;
     }
     throw Invalid{"unknown type '" + type.substr(0, 40) + "'"};
 }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -21,6 +22,8 @@ constexpr std::size_t kMaxMessageBytes = 64 * 1024;
 constexpr int kMaxEventsPerInput = 64;
 constexpr double kMaxMouseCounts = 10000;
 constexpr int kMaxViewDimension = 16384;
+constexpr double kMinFovDeg = 30, kMaxFovDeg = 150;
+constexpr int kMinJpegQuality = 10, kMaxJpegQuality = 100;
 
 constexpr int kCloseTooLarge = 1009;  // the standard "message too big"
 // Close codes beyond the standard ones.
@@ -33,8 +36,15 @@ constexpr int kCloseNotJoined = 4004;  // no room joined within 10 s of opening
 struct Hello {
     int protocol;
 };
+constexpr std::size_t kMaxViewerNameBytes = 64;  // of UTF-8: 16 to 64 characters
 struct Join {
     std::string room, scene;  // scene may be empty
+    std::string name;         // shown to the room; may be empty
+    bool locked = false;      // a room this join creates: only its creator switches scenes
+};
+// The room's creator locks or unlocks it.
+struct Lock {
+    bool locked;
 };
 struct View {
     int width, height;
@@ -54,8 +64,14 @@ struct SelectScene {
 struct Ack {
     std::uint32_t frame;
 };
+// How this viewer's frames are made; each message replaces the last (a field left out: its default).
+struct StreamSettings {
+    std::optional<double> fov_deg;    // vertical; none: the scene's
+    std::optional<int> jpeg_quality;  // of frames but the final one; none: the server's
+    bool auto_quality = false;        // the server picks scale and quality to fit the link
+};
 
-using ClientMessage = std::variant<Hello, Join, View, Input, SetShading, Reset, SelectScene, Ack>;
+using ClientMessage = std::variant<Hello, Join, View, Input, SetShading, Reset, SelectScene, Ack, StreamSettings, Lock>;
 
 struct ParseError {
     std::string code;     // as in the protocol: not_json, bad_message, too_large

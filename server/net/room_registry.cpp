@@ -78,6 +78,7 @@ void RoomRegistry::start_load(const std::string& scene) {
 void RoomRegistry::show(Slot& slot, const std::string& scene, std::shared_ptr<const LoadedScene> loaded) {
     slot.live.room.switch_scene(world_of(loaded), scene);
     slot.live.scene = std::move(loaded);
+    slot.live.scene_chosen_by = slot.wanted_by;
 }
 
 std::vector<RoomRegistry::SceneNews> RoomRegistry::collect_loads() {

@@ -28,6 +28,9 @@ struct LiveRoom {
     static constexpr double kNewsInterval = 0.1;
     bool news_waiting = false;
     double last_news = -kNewsInterval;
+    int creator = 0;          // the viewer who made the room; 0 until the network thread says
+    bool locked = false;      // only the creator switches scenes (while it is in the room)
+    int scene_chosen_by = 0;  // the viewer whose choice the room shows; 0: nobody's (the default)
 };
 
 class RoomRegistry {

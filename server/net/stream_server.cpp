@@ -1,7 +1,12 @@
 #include "net/stream_server.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <utility>
 #include <vector>
+
+#include "render/colour.h"
 
 namespace bolyai {
 namespace {
@@ -102,8 +107,7 @@ void StreamServer::closed(ViewerSocket* socket) {
     scheduler_.forget(viewer.id);
     if (viewer.room.empty()) return;
     const std::string room = std::exchange(viewer.room, "");
-    rooms_.leave(viewer.id, room);
-    if (LiveRoom* live = rooms_.find(room)) tell_room(*live);
+    leave_room(viewer.id, room);
 }
 
 ViewerSocket* StreamServer::find(int viewer) const {
@@ -204,10 +208,19 @@ void StreamServer::advance(LiveRoom& live) {
     }
 }
 
+// The creator's lock goes with it: nobody else could lift it.
+void StreamServer::leave_room(int viewer, const std::string& room) {
+    rooms_.leave(viewer, room);
+    LiveRoom* live = rooms_.find(room);
+    if (!live) return;
+    if (live->creator == viewer) live->locked = false;
+    tell_room(*live);
+}
+
 void StreamServer::frame_done(FrameResult result) {
     ViewerSocket* socket = find(result.viewer);
     if (!socket) return;  // gone while its frame was rendered
-    scheduler_.deliver(*socket, std::move(result));
+    scheduler_.deliver(*socket, std::move(result), now());
     schedule(*socket);
 }
 
@@ -215,16 +228,39 @@ void StreamServer::schedule(ViewerSocket& socket) {
     if (LiveRoom* live = room_of(socket)) scheduler_.schedule(socket, *live);
 }
 
+namespace {
+
+// A viewer's colour as the page shows it: "#rrggbb", sRGB.
+std::string colour_text(int viewer) {
+    glm::vec3 linear = viewer_colour(viewer);
+    char text[8];
+    auto byte = [](float c) { return int(std::lround(255 * linear_to_srgb(std::clamp(c, 0.0f, 1.0f)))); };
+    std::snprintf(text, sizeof text, "#%02x%02x%02x", byte(linear.x), byte(linear.y), byte(linear.z));
+    return text;
+}
+
+}  // namespace
+
+std::string StreamServer::name_of(int viewer) const {
+    ViewerSocket* socket = find(viewer);
+    return socket ? socket->getUserData()->name : std::string();
+}
+
 json StreamServer::room_news(const LiveRoom& live) const {
     const Room& room = live.room;
     json viewers = json::array();
-    for (int id : room.viewer_ids()) viewers.push_back({{"id", id}, {"scale", room.body(id).scale}});
+    for (int id : room.viewer_ids())
+        viewers.push_back({{"id", id}, {"scale", room.body(id).scale}, {"name", name_of(id)}, {"colour", colour_text(id)}});
     const CatalogEntry* entry = catalog_.find(room.scene_id());
     return {{"type", "room"},
             {"room", room.name()},
             {"scene", room.scene_id()},
             {"scene_name", entry ? entry->name : room.scene_id()},
-            {"viewers", viewers}};
+            {"viewers", viewers},
+            {"creator", live.creator},
+            {"locked", live.locked},
+            {"chosen_by", live.scene_chosen_by},
+            {"chosen_by_name", name_of(live.scene_chosen_by)}};
 }
 
 void StreamServer::tell_room(LiveRoom& live) {
@@ -267,6 +303,10 @@ void StreamServer::send_stats() {
                        {"render_ms", stream.render_ms},
                        {"encode_ms", stream.encode_ms},
                        {"frames", stream.frames_this_second},
+                       {"render_scale", stream.width ? double(stream.image_width) / stream.width : 1.0},
+                       {"jpeg_quality", stream.auto_quality ? stream.adaptive.level().jpeg_quality
+                                                            : stream.jpeg_quality.value_or(scheduler_.policy().jpeg_quality)},
+                       {"link_bytes_per_second", stream.adaptive.link_bytes_per_second()},
                        {"viewers", live->room.size()}});
         stream.frames_this_second = 0;
     }

@@ -62,6 +62,8 @@ private:
     void frame_done(FrameResult result);
     void schedule(ViewerSocket& socket);
     nlohmann::json room_news(const LiveRoom& live) const;
+    std::string name_of(int viewer) const;  // empty if gone or unnamed
+    void leave_room(int viewer, const std::string& room);
     // News of the room to its members now, or once kNewsInterval has passed since the last.
     void tell_room(LiveRoom& live);
     void send_due_news(LiveRoom& live);
@@ -78,6 +80,8 @@ private:
     void handle(ViewerSocket& socket, const protocol::Reset& reset);
     void handle(ViewerSocket& socket, const protocol::SelectScene& select);
     void handle(ViewerSocket& socket, const protocol::Ack& ack);
+    void handle(ViewerSocket& socket, const protocol::StreamSettings& settings);
+    void handle(ViewerSocket& socket, const protocol::Lock& lock);
     void move_to_room(ViewerSocket& socket, const std::string& room);
     // The uWebSockets topic a room's members subscribe to.
     static std::string topic_of(const std::string& room);

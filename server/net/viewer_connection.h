@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,13 +15,20 @@
 #include <glm/glm.hpp>
 
 #include "net/message_rate.h"
+#include "stream/adaptive_quality.h"
 
 namespace bolyai {
 
 // The viewer's stream of frames. A view's version counts its changes; a frame shows one version.
 struct ViewStream {
     int width = 0, height = 0;  // 0 until the viewer sends its view
+    // Of the image being refined: in auto quality, the view's size times the scale of its fresh frame.
+    int image_width = 0, image_height = 0;
     bool phong = true;
+    std::optional<double> fov_deg;    // the viewer's own (`settings`); none: the scene's
+    std::optional<int> jpeg_quality;  // none: the server's
+    bool auto_quality = false;
+    AdaptiveQuality adaptive;
     std::uint64_t version = 1, shown_version = 0;  // shown: of the last image rendered
     int samples = 0;                                // accumulated in that image
     bool job_pending = false;
@@ -51,6 +59,7 @@ struct ViewerConnection {
     Clock::time_point opened = Clock::now();
     bool greeted = false;
     std::string room;  // empty until joined
+    std::string name;  // as the viewer asked to be shown (`join`); may be empty
     ViewStream stream;
     MessageRate rate;
     int bad_messages = 0;

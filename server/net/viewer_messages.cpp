@@ -53,9 +53,11 @@ void StreamServer::handle(ViewerSocket& socket, const protocol::Join& join) {
     if (!join.scene.empty() && !catalog_.find(join.scene))
         return reject(socket, "unknown_scene", "no scene '" + join.scene + "' in the catalog");
     const std::string previous = viewer.room;
+    viewer.name = join.name;
     switch (rooms_.join(viewer.id, previous, join.room, join.scene, now())) {
         case RoomRegistry::Join::AlreadyThere:
-            if (LiveRoom* live = room_of(socket)) send(socket, room_news(*live));  // what it asked to see
+            // What it asked to see, and to the others its name, which may be new.
+            if (LiveRoom* live = room_of(socket)) tell_room(*live);
             return;
         case RoomRegistry::Join::TooManyRooms:
             send(socket, protocol::error_message("server_full", "the server has its maximum of rooms"));
@@ -67,7 +69,14 @@ void StreamServer::handle(ViewerSocket& socket, const protocol::Join& join) {
         case RoomRegistry::Join::Joined: break;
     }
     move_to_room(socket, join.room);
-    if (LiveRoom* left = previous.empty() ? nullptr : rooms_.find(previous)) tell_room(*left);
+    if (LiveRoom* joined = room_of(socket); joined && joined->creator == 0) {
+        joined->creator = viewer.id;
+        joined->locked = join.locked;
+    }
+    if (LiveRoom* left = previous.empty() ? nullptr : rooms_.find(previous)) {
+        if (left->creator == viewer.id) left->locked = false;  // as when it closes (leave_room)
+        tell_room(*left);
+    }
     if (LiveRoom* joined = room_of(socket)) tell_room(*joined);
 }
 
@@ -115,14 +124,36 @@ void StreamServer::handle(ViewerSocket& socket, const protocol::SelectScene& sel
     ViewerConnection& viewer = *socket.getUserData();
     if (viewer.room.empty()) return reject(socket, "not_ready", "join a room first");
     if (!catalog_.find(select.scene)) return reject(socket, "unknown_scene", "no scene '" + select.scene + "' in the catalog");
+    if (LiveRoom* live = room_of(socket); live && live->locked && live->creator != viewer.id)
+        return send(socket, protocol::error_message("room_locked", "room '" + viewer.room + "' is locked: only its creator switches scenes"));
     // Loaded already, the room switches now; else once the load is done, unless chosen otherwise meanwhile.
     if (rooms_.select_scene(viewer.room, select.scene, viewer.id))
         if (LiveRoom* live = room_of(socket)) tell_room(*live);
 }
 
+void StreamServer::handle(ViewerSocket& socket, const protocol::Lock& lock) {
+    LiveRoom* live = room_of(socket);
+    if (!live) return reject(socket, "not_ready", "join a room first");
+    if (live->creator != socket.getUserData()->id)
+        return send(socket, protocol::error_message("not_creator", "only the viewer who made the room locks or unlocks it"));
+    live->locked = lock.locked;
+    tell_room(*live);
+}
+
+void StreamServer::handle(ViewerSocket& socket, const protocol::StreamSettings& settings) {
+    ViewStream& stream = socket.getUserData()->stream;
+    stream.fov_deg = settings.fov_deg;
+    stream.jpeg_quality = settings.jpeg_quality;
+    // Each turn to auto measures the link afresh: what was measured before may be long gone.
+    if (settings.auto_quality && !stream.auto_quality) stream.adaptive = AdaptiveQuality();
+    stream.auto_quality = settings.auto_quality;
+    stream.changed();
+}
+
 void StreamServer::handle(ViewerSocket& socket, const protocol::Ack& ack) {
     ViewStream& stream = socket.getUserData()->stream;
     if (ack.frame <= stream.last_frame_id) stream.last_acked_id = std::max(stream.last_acked_id, ack.frame);
+    if (stream.auto_quality) stream.adaptive.acked(ack.frame, now());
     schedule(socket);  // a frame in flight fewer
 }
 

@@ -9,7 +9,8 @@ bool same_state(const BodyState& a, const BodyState& b) {
     return a.eye == b.eye && a.frame == b.frame && a.pitch_deg == b.pitch_deg && a.scale == b.scale;
 }
 
-// Well-separated hues by the golden angle, so any number of viewers look distinct.
+}  // namespace
+
 glm::vec3 viewer_colour(int viewer) {
     double hue = std::fmod(viewer * 0.618033988749895, 1.0) * 6;
     int sector = int(hue);
@@ -17,8 +18,6 @@ glm::vec3 viewer_colour(int viewer) {
     const glm::vec3 colours[6] = {{1, f, 0}, {q, 1, 0}, {0, 1, f}, {0, q, 1}, {f, 0, 1}, {1, 0, q}};
     return 0.15f + 0.7f * colours[sector % 6];
 }
-
-}  // namespace
 
 Room::Room(std::string name, std::shared_ptr<const World> world) : name_(std::move(name)), world_(std::move(world)) {}
 
@@ -98,7 +97,11 @@ std::vector<Avatar> Room::avatars_seen_by(int viewer) const {
     for (const auto& [id, member] : viewers_) {
         if (id == viewer) continue;
         const BodyState& body = member.simulation->body();
-        avatars.push_back({glm::vec3(body.eye), float(world_->scene.body_radius * body.scale), viewer_colour(id)});
+        const double radius = world_->scene.body_radius * body.scale;
+        avatars.push_back({glm::vec3(body.eye), float(radius), viewer_colour(id)});
+        // A pale nose where it looks, half out of the body, so that others see which way it faces.
+        const glm::dvec3 facing = body.view() * glm::dvec3(0, 0, -1);
+        avatars.push_back({glm::vec3(body.eye + facing * radius), float(0.45 * radius), glm::vec3(0.9f)});
     }
     return avatars;
 }

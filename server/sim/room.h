@@ -14,6 +14,10 @@
 
 namespace bolyai {
 
+// A viewer's colour (linear), for its avatar and its name in the room's list: hues apart by the
+// golden angle, so that any number of viewers look distinct.
+glm::vec3 viewer_colour(int viewer);
+
 class Room {
 public:
     Room(std::string name, std::shared_ptr<const World> world);
@@ -45,7 +49,7 @@ public:
     // Whether any body in the room changed, joined or left in the last tick (avatars may need
     // redrawing).
     bool any_changed_last_tick() const { return any_changed_; }
-    // The other viewers' bodies as spheres, each in its own colour.
+    // The other viewers' bodies as spheres, each in its own colour, with a pale nose where it looks.
     std::vector<Avatar> avatars_seen_by(int viewer) const;
 
 private:

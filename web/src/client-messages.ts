@@ -17,7 +17,10 @@ import {
   type FieldRules,
 } from './json-checks';
 import {
+  FOV_DEG_LIMITS,
+  JPEG_QUALITY_LIMITS,
   MAX_CLIENT_NAME_LENGTH,
+  MAX_VIEWER_NAME_BYTES,
   MAX_DPR,
   MAX_INPUT_EVENTS,
   MAX_MESSAGE_BYTES,
@@ -30,10 +33,13 @@ import {
   NAME_PATTERN,
   PROTOCOL_VERSION,
   ProtocolError,
+  QUALITY_MODES,
   SHADINGS,
   type ClientMessage,
   type InputEvent,
+  type JoinMessage,
   type Mode,
+  type SettingsMessage,
   type Shading,
 } from './protocol-types';
 
@@ -48,6 +54,10 @@ const isName = (value: unknown): boolean => isString(value) && NAME_PATTERN.test
 const isUint32 = (value: unknown): boolean => isIntegerIn(value, 0, MAX_UINT32);
 const isViewSize = (value: unknown): boolean => isIntegerIn(value, 1, MAX_VIEW_SIZE);
 const isMouseDelta = (value: unknown): boolean => isNumberIn(value, -MAX_MOUSE_DELTA, MAX_MOUSE_DELTA);
+const CONTROL_CHARACTER = /[\u0000-\u001f\u007f]/;
+/** What the server takes as a viewer's name (`join`). */
+export const isViewerName = (value: unknown): value is string =>
+  isString(value) && value.length > 0 && new TextEncoder().encode(value).length <= MAX_VIEWER_NAME_BYTES && !CONTROL_CHARACTER.test(value);
 const typeIs = (type: string) => required(`"${type}"`, (value) => value === type);
 
 const NAME = '1-64 characters of A-Za-z0-9_-';
@@ -99,6 +109,12 @@ const MESSAGE_RULES: Readonly<Record<ClientMessage['type'], FieldRules>> = {
     type: typeIs('join'),
     room: required(NAME, isName),
     scene: optional(`a scene id (${NAME})`, isName),
+    name: optional(`1 to ${MAX_VIEWER_NAME_BYTES} bytes of UTF-8 without control characters`, isViewerName),
+    locked: optional('a boolean', isBoolean),
+  },
+  lock: {
+    type: typeIs('lock'),
+    locked: required('a boolean', isBoolean),
   },
   view: {
     type: typeIs('view'),
@@ -125,6 +141,16 @@ const MESSAGE_RULES: Readonly<Record<ClientMessage['type'], FieldRules>> = {
   ack: {
     type: typeIs('ack'),
     frame: required(`an integer from 0 to ${MAX_UINT32}`, isUint32),
+  },
+  settings: {
+    type: typeIs('settings'),
+    fov_deg: optional(`a number from ${FOV_DEG_LIMITS.min} to ${FOV_DEG_LIMITS.max}`, (value) =>
+      isNumberIn(value, FOV_DEG_LIMITS.min, FOV_DEG_LIMITS.max),
+    ),
+    jpeg_quality: optional(`an integer from ${JPEG_QUALITY_LIMITS.min} to ${JPEG_QUALITY_LIMITS.max}`, (value) =>
+      isIntegerIn(value, JPEG_QUALITY_LIMITS.min, JPEG_QUALITY_LIMITS.max),
+    ),
+    quality: optional('"fixed" or "auto"', (value) => isOneOf(value, QUALITY_MODES)),
   },
 };
 
@@ -173,8 +199,16 @@ export function encodeHello(client?: string): string {
   );
 }
 
-export function encodeJoin(room: string, scene?: string): string {
-  return encodeClientMessage(scene === undefined ? { type: 'join', room } : { type: 'join', room, scene });
+export function encodeJoin(room: string, scene?: string, name?: string, locked?: boolean): string {
+  const message: JoinMessage = { type: 'join', room };
+  if (scene !== undefined) message.scene = scene;
+  if (name !== undefined) message.name = name;
+  if (locked !== undefined) message.locked = locked;
+  return encodeClientMessage(message);
+}
+
+export function encodeLock(locked: boolean): string {
+  return encodeClientMessage({ type: 'lock', locked });
 }
 
 export function encodeView(width: number, height: number, dpr?: number): string {
@@ -199,6 +233,15 @@ export function encodeSelectScene(scene: string): string {
 
 export function encodeAck(frame: number): string {
   return encodeClientMessage({ type: 'ack', frame });
+}
+
+/** The stream settings; fields left undefined are left out (the server's defaults). */
+export function encodeSettings(settings: Omit<SettingsMessage, 'type'>): string {
+  const message: SettingsMessage = { type: 'settings' };
+  if (settings.fov_deg !== undefined) message.fov_deg = settings.fov_deg;
+  if (settings.jpeg_quality !== undefined) message.jpeg_quality = settings.jpeg_quality;
+  if (settings.quality !== undefined) message.quality = settings.quality;
+  return encodeClientMessage(message);
 }
 
 /** The mode switch travels as an input event (it is applied in sequence with the keys). */

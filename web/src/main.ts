@@ -21,9 +21,10 @@ import { decodeFrame, ProtocolError, type FrameHeader } from './protocol';
 import { SceneMenu } from './scene-menu';
 import { ViewerSession } from './session';
 import { SettingsPanel } from './settings-panel';
-import { browserStorage, SettingsStore } from './settings';
+import { browserStorage, SettingsStore, streamSettingsOf } from './settings';
 import { StartCard } from './start-card';
 import { TouchControls } from './touch-controls';
+import { RoomList, switchNotice } from './room-list';
 import { pageUrl, readUrlOptions } from './url-options';
 import { debounce, measureView, scaleView } from './view-size';
 
@@ -106,7 +107,11 @@ const session: ViewerSession = new ViewerSession((text) => connection.send(text)
     connection.stop();
     refresh();
   },
+  sceneSwitched(room) {
+    notices.flash(switchNotice(room, session.welcome?.viewer ?? null), 6000);
+  },
 });
+session.createLocked = options.lock;
 
 const decoder = new LatestOnlyDecoder<ReceivedFrame, ImageBitmap>({
   decode: (frame) => decodeJpeg(frame.jpeg),
@@ -166,6 +171,7 @@ const help = new HelpOverlay(element('help-dialog', HTMLDialogElement), element(
 const settingsPanel = new SettingsPanel(
   element('settings-dialog', HTMLDialogElement),
   {
+    name: element('setting-name', HTMLInputElement),
     sensitivity: element('setting-sensitivity', HTMLInputElement),
     sensitivityValue: element('setting-sensitivity-value', HTMLOutputElement),
     invertY: element('setting-invert-y', HTMLInputElement),
@@ -186,6 +192,10 @@ const settingsPanel = new SettingsPanel(
 );
 
 const menu = new SceneMenu(element('scene-menu', HTMLSelectElement), (sceneId) => session.selectScene(sceneId), backToView);
+
+const roomList = new RoomList(element('room-list', HTMLElement), element('room-viewers', HTMLUListElement), element('room-lock', HTMLInputElement), (locked) =>
+  session.setLocked(locked),
+);
 
 const statsButton = element('stats-button', HTMLButtonElement);
 const fullscreenButton = element('fullscreen-button', HTMLButtonElement);
@@ -349,6 +359,7 @@ function refresh(): void {
   loadingScreen.show(loading);
   startCard.sceneIs(wanted);
   menu.setScenes(session.scenes, session.scene.wanted, session.ready);
+  roomList.show(session.ready ? session.room : null, session.welcome?.viewer ?? null);
   statsButton.setAttribute('aria-pressed', String(overlay.visible));
   fullscreenButton.textContent = document.fullscreenElement === null ? 'Full screen' : 'Leave full screen';
   if (session.scene.wanted !== null) {
@@ -416,6 +427,8 @@ function applyViewSize(): void {
 
 function applySettings(): void {
   session.setMaxFps(settings.value.maxFps);
+  session.setStreamSettings(streamSettingsOf(settings.value));
+  session.setName(settings.value.name);
   applyViewSize();
   refresh();
 }

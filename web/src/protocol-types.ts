@@ -15,6 +15,13 @@ export const MAX_MOUSE_DELTA = 10000;
 export const MAX_VIEW_SIZE = 16384;
 export const MIN_DPR = 0.5;
 export const MAX_DPR = 4;
+/** Of a viewer's name, in UTF-8 bytes. */
+export const MAX_VIEWER_NAME_BYTES = 64;
+/** A viewer's own field of view and JPEG quality (`settings`). */
+export const FOV_DEG_LIMITS = { min: 30, max: 150 } as const;
+export const JPEG_QUALITY_LIMITS = { min: 10, max: 100 } as const;
+export const QUALITY_MODES = ['fixed', 'auto'] as const;
+export type QualityMode = (typeof QUALITY_MODES)[number];
 export const MAX_UINT32 = 4294967295;
 export const MAX_CLIENT_NAME_LENGTH = 128;
 
@@ -53,6 +60,12 @@ export interface JoinMessage {
   type: 'join';
   room: string;
   scene?: string;
+  name?: string;
+  locked?: boolean;
+}
+export interface LockMessage {
+  type: 'lock';
+  locked: boolean;
 }
 export interface ViewMessage {
   type: 'view';
@@ -80,6 +93,13 @@ export interface AckMessage {
   type: 'ack';
   frame: number;
 }
+/** How this viewer's frames are made; each one replaces the last, a field left out is its default. */
+export interface SettingsMessage {
+  type: 'settings';
+  fov_deg?: number;
+  jpeg_quality?: number;
+  quality?: QualityMode;
+}
 export type ClientMessage =
   | HelloMessage
   | JoinMessage
@@ -88,7 +108,9 @@ export type ClientMessage =
   | ShadingMessage
   | ResetMessage
   | SelectSceneMessage
-  | AckMessage;
+  | AckMessage
+  | SettingsMessage
+  | LockMessage;
 
 // ---- server to client ----
 
@@ -102,7 +124,9 @@ export type ErrorCode =
   | 'room_full'
   | 'server_full'
   | 'not_ready'
-  | 'scene_failed';
+  | 'scene_failed'
+  | 'room_locked'
+  | 'not_creator';
 
 export const ERROR_CODES: readonly ErrorCode[] = [
   'version_mismatch',
@@ -115,6 +139,8 @@ export const ERROR_CODES: readonly ErrorCode[] = [
   'server_full',
   'not_ready',
   'scene_failed',
+  'room_locked',
+  'not_creator',
 ];
 
 export interface WelcomeMessage {
@@ -143,6 +169,10 @@ export interface ScenesMessage {
 export interface RoomViewer {
   id: number;
   scale: number;
+  /** Empty when the viewer gave none. */
+  name: string;
+  /** Its avatar's colour, "#rrggbb". */
+  colour: string;
 }
 export interface RoomMessage {
   type: 'room';
@@ -150,6 +180,11 @@ export interface RoomMessage {
   scene: string;
   scene_name: string;
   viewers: RoomViewer[];
+  creator: number;
+  locked: boolean;
+  /** Whose choice the scene is (0: nobody's, the default) and its name (empty if none or gone). */
+  chosen_by: number;
+  chosen_by_name: string;
 }
 export interface StatsMessage {
   type: 'stats';
@@ -161,6 +196,12 @@ export interface StatsMessage {
   encode_ms: number;
   frames: number;
   viewers: number;
+  /** Of the stream's size the server renders at (below 1 in auto quality on a slow link). */
+  render_scale: number;
+  /** Of moving frames. */
+  jpeg_quality: number;
+  /** What this viewer's acks show its link carries (auto quality); 0 when not measured. */
+  link_bytes_per_second: number;
 }
 export interface ErrorMessage {
   type: 'error';

@@ -31,6 +31,8 @@ const SCENE_ENTRY_RULES: FieldRules = {
 const ROOM_VIEWER_RULES: FieldRules = {
   id: required(INTEGER, isInteger),
   scale: required(NUMBER, isFiniteNumber),
+  name: required('a string', isString),
+  colour: required('"#rrggbb"', (value) => isString(value) && /^#[0-9a-f]{6}$/.test(value)),
 };
 
 function arrayOf(rules: FieldRules, what: string): (value: unknown) => boolean {
@@ -61,7 +63,11 @@ const MESSAGE_RULES: Readonly<Record<ServerMessage['type'], FieldRules>> = {
     room: required('a string', isString),
     scene: required('a string', isString),
     scene_name: required('a string', isString),
-    viewers: required('an array of {id, scale}', arrayOf(ROOM_VIEWER_RULES, 'viewer')),
+    viewers: required('an array of {id, scale, name, colour}', arrayOf(ROOM_VIEWER_RULES, 'viewer')),
+    creator: required(INTEGER, isInteger),
+    locked: required('a boolean', (value) => typeof value === 'boolean'),
+    chosen_by: required(INTEGER, isInteger),
+    chosen_by_name: required('a string', isString),
   },
   stats: {
     type: typeIs('stats'),
@@ -73,6 +79,9 @@ const MESSAGE_RULES: Readonly<Record<ServerMessage['type'], FieldRules>> = {
     encode_ms: required(NUMBER, isFiniteNumber),
     frames: required(INTEGER, isInteger),
     viewers: required(INTEGER, isInteger),
+    render_scale: required(NUMBER, isFiniteNumber),
+    jpeg_quality: required(INTEGER, isInteger),
+    link_bytes_per_second: required(NUMBER, isFiniteNumber),
   },
   error: {
     type: typeIs('error'),

@@ -13,8 +13,10 @@ import {
   encodeHello,
   encodeInput,
   encodeJoin,
+  encodeLock,
   encodeReset,
   encodeSelectScene,
+  encodeSettings,
   encodeShading,
   encodeView,
   PROTOCOL_VERSION,
@@ -25,6 +27,7 @@ import {
   type RoomMessage,
   type SceneEntry,
   type ServerMessage,
+  type SettingsMessage,
   type Shading,
   type StatsMessage,
   type WelcomeMessage,
@@ -48,6 +51,9 @@ export const INPUT_MESSAGE_BUDGET_PER_SECOND = 150;
 const DEFAULT_SHADING: Shading = 'phong';
 const DEFAULT_MODE: Mode = 'walk';
 
+/** The `settings` message's fields, left out for the server's defaults. */
+export type StreamSettings = Omit<SettingsMessage, 'type'>;
+
 export interface SessionListener {
   /** Anything shown changed (room, scenes, stats, connection state). */
   changed(): void;
@@ -55,6 +61,8 @@ export interface SessionListener {
   serverError(error: ErrorMessage): void;
   /** The page cannot talk to this server at all; show it and stop reconnecting. */
   fatal(notice: string): void;
+  /** The room switched scenes by someone's choice (this viewer's too): tell the user who. */
+  sceneSwitched?(room: RoomMessage): void;
 }
 
 export class ViewerSession {
@@ -77,6 +85,11 @@ export class ViewerSession {
   private lastSeq = 0;
   private viewSize: ViewSize | null = null;
   private sentView: ViewSize | null = null;
+  /** Field of view and quality (`settings`), as JSON: compared to skip sending what is known. */
+  private streamSettings = '{}';
+  private name = '';
+  /** A room this page creates is locked: only this viewer switches its scenes (`?lock=1`). */
+  createLocked = false;
 
   constructor(
     private readonly send: (text: string) => boolean,
@@ -137,11 +150,14 @@ export class ViewerSession {
       case 'scenes':
         this.scenes = message.scenes;
         break;
-      case 'room':
+      case 'room': {
+        const previous = this.room;
         this.room = message;
+        if (previous !== null && previous.scene !== message.scene && message.chosen_by !== 0) this.listener.sceneSwitched?.(message);
         if (!this.inRoom) this.enteredRoom();
         this.perform(this.scene.roomReported(message, this.welcome?.viewer ?? null, this.sentView !== null));
         break;
+      }
       case 'stats': {
         this.stats = message;
         const now = this.clock();
@@ -159,7 +175,7 @@ export class ViewerSession {
   private join(scene: string | null): void {
     this.joinedWithScene = scene;
     this.scene.joined(scene);
-    this.transmit(scene === null ? encodeJoin(this.roomName) : encodeJoin(this.roomName, scene));
+    this.transmit(encodeJoin(this.roomName, scene ?? undefined, this.name || undefined, this.createLocked || undefined));
   }
 
   private enteredRoom(): void {
@@ -168,6 +184,7 @@ export class ViewerSession {
     // to the connection; mode and keys to the body, restored once the room shows our scene.
     const shading = this.shading.chosen;
     if (shading !== null) this.transmit(encodeShading(shading));
+    if (this.streamSettings !== '{}') this.transmit(encodeSettings(JSON.parse(this.streamSettings) as StreamSettings));
   }
 
   /** The room shows the wanted scene: ask for frames of it (scene-tracker.ts says how). */
@@ -194,7 +211,8 @@ export class ViewerSession {
       this.listener.fatal(OUT_OF_DATE_NOTICE);
       return;
     }
-    const sceneRefused = error.code === 'unknown_scene' || error.code === 'scene_failed';
+    // A locked room refuses the switch as a failed load would: the page keeps the room's scene.
+    const sceneRefused = error.code === 'unknown_scene' || error.code === 'scene_failed' || error.code === 'room_locked';
     if (sceneRefused && this.welcome !== null) {
       if (!this.inRoom && this.joinedWithScene !== null) {
         // A join naming a scene this server cannot start still deserves a room: join again
@@ -224,6 +242,26 @@ export class ViewerSession {
     if (last !== null && last.width === size.width && last.height === size.height && last.dpr === size.dpr) return;
     this.sentView = size;
     this.transmit(encodeView(size.width, size.height, size.dpr));
+  }
+
+  /** The viewer's field of view and quality; sent when they change, and again on each new connection. */
+  setStreamSettings(settings: StreamSettings): void {
+    const text = JSON.stringify(settings);
+    if (text === this.streamSettings) return;
+    this.streamSettings = text;
+    if (this.inRoom) this.transmit(encodeSettings(settings));
+  }
+
+  /** How the others see this viewer; a new name goes to the room at once (a `join` of the room it is in). */
+  setName(name: string): void {
+    if (name === this.name) return;
+    this.name = name;
+    if (this.inRoom && name !== '') this.transmit(encodeJoin(this.roomName, undefined, name));
+  }
+
+  /** Locks or unlocks the room (the server refuses it from anyone but the room's creator). */
+  setLocked(locked: boolean): void {
+    if (this.inRoom) this.transmit(encodeLock(locked));
   }
 
   // ---- input ----

@@ -20,6 +20,7 @@ export interface SettingsControls {
   invertY: HTMLInputElement;
   maxFps: HTMLSelectElement;
   resolutionScale: HTMLSelectElement;
+  name: HTMLInputElement;
   fov: HTMLInputElement;
   fovValue: HTMLOutputElement;
   quality: HTMLSelectElement;
@@ -66,6 +67,7 @@ export class SettingsPanel {
     controls.jpegQuality.addEventListener('change', () =>
       update({ jpegQuality: controls.jpegQuality.value === SERVER_DEFAULT ? null : Number(controls.jpegQuality.value) }),
     );
+    controls.name.addEventListener('change', () => update({ name: controls.name.value.trim() }));
     controls.defaults.addEventListener('click', () => update({ ...DEFAULT_SETTINGS }));
     controls.close.addEventListener('click', () => dialog.close());
     dialog.addEventListener('close', closed);
@@ -86,6 +88,7 @@ export class SettingsPanel {
   private show(): void {
     const settings = this.store.value;
     const { controls } = this;
+    controls.name.value = settings.name;
     controls.sensitivity.value = String(settings.sensitivity);
     controls.sensitivityValue.value = `${settings.sensitivity.toFixed(1)}×`;
     controls.invertY.checked = settings.invertY;
@@ -95,5 +98,7 @@ export class SettingsPanel {
     controls.fovValue.value = settings.fovDeg === null ? "the scene's" : `${settings.fovDeg}°`;
     controls.quality.value = settings.quality;
     controls.jpegQuality.value = settings.jpegQuality === null ? SERVER_DEFAULT : String(settings.jpegQuality);
+    // In auto the server picks the JPEG quality.
+    controls.jpegQuality.disabled = !SERVER_SUPPORTS.jpegQuality || settings.quality === 'auto';
   }
 }

@@ -1,9 +1,15 @@
 // The viewer's settings, kept per browser (localStorage). Each field is checked on the way in, so
 // a hand-edited or older stored value falls back to its default instead of breaking the page.
 
-export type QualityMode = 'fixed' | 'auto';
+import { isViewerName } from './client-messages';
+import type { QualityMode } from './protocol-types';
+import type { StreamSettings } from './session';
+
+export type { QualityMode };
 
 export interface Settings {
+  /** Shown to the others in the room; empty for none. */
+  name: string;
   /** Multiplies every look motion (mouse, arrow keys, touch, gamepad). */
   sensitivity: number;
   /** Moving the mouse (stick, finger) up looks down. */
@@ -12,16 +18,17 @@ export interface Settings {
   maxFps: number;
   /** The fraction of the window's device pixels the server renders (sent as `view`). */
   resolutionScale: number;
-  // The three below are shown but disabled: the protocol has no message for them yet (coming
-  // with the server's adaptive quality and per-viewer field of view, issue 26).
+  // The three below go to the server (`settings`, see streamSettingsOf).
   /** Vertical field of view in degrees; null for the scene's own. */
   fovDeg: number | null;
-  /** JPEG quality 1-100; null for the server's. */
+  /** JPEG quality of moving frames; null for the server's. */
   jpegQuality: number | null;
+  /** auto: the server fits resolution and JPEG quality to the link (jpegQuality then unused). */
   quality: QualityMode;
 }
 
 export const DEFAULT_SETTINGS: Readonly<Settings> = {
+  name: '',
   sensitivity: 1,
   invertY: false,
   maxFps: 0,
@@ -37,12 +44,21 @@ export const MAX_FPS_CHOICES: readonly number[] = [0, 15, 30, 60];
 export const RESOLUTION_SCALES: readonly number[] = [1, 0.75, 0.5, 0.25];
 export const JPEG_QUALITY_CHOICES: readonly number[] = [50, 70, 80, 90];
 
-/** Which settings the server can be told about today; the others are shown disabled. */
+/** Which settings the server can be told about; any others are shown disabled. */
 export const SERVER_SUPPORTS: Readonly<Record<'fov' | 'jpegQuality' | 'quality', boolean>> = {
-  fov: false,
-  jpegQuality: false,
-  quality: false,
+  fov: true,
+  jpegQuality: true,
+  quality: true,
 };
+
+/** What the server is told of the settings (`settings` message); defaults are left out. */
+export function streamSettingsOf(settings: Readonly<Settings>): StreamSettings {
+  const stream: StreamSettings = {};
+  if (settings.fovDeg !== null) stream.fov_deg = settings.fovDeg;
+  if (settings.quality === 'auto') stream.quality = 'auto';
+  else if (settings.jpegQuality !== null) stream.jpeg_quality = settings.jpegQuality;
+  return stream;
+}
 
 export const SETTINGS_STORAGE_KEY = 'bolyai.settings.v1';
 
@@ -58,6 +74,7 @@ export function parseSettings(stored: unknown): Settings {
     return valid(value) ? value : fallback;
   };
   return {
+    name: pick('name', (v): v is string => v === '' || isViewerName(v), DEFAULT_SETTINGS.name),
     sensitivity: pick('sensitivity', (v): v is number => within(v, SENSITIVITY_RANGE.min, SENSITIVITY_RANGE.max), DEFAULT_SETTINGS.sensitivity),
     invertY: pick('invertY', (v): v is boolean => typeof v === 'boolean', DEFAULT_SETTINGS.invertY),
     maxFps: pick('maxFps', (v): v is number => oneOf(v, MAX_FPS_CHOICES), DEFAULT_SETTINGS.maxFps),

@@ -1,5 +1,5 @@
 // The page's query string: ?room=NAME (default "lobby") and optionally ?scene=ID, the scene a new
-// room starts with. Names the server would reject are replaced, with a warning to show.
+// room starts with, and ?lock=1, which locks a room the page creates. Names the server would reject are replaced, with a warning to show.
 
 import { NAME_PATTERN } from './protocol-types';
 
@@ -8,6 +8,8 @@ export const DEFAULT_ROOM = 'lobby';
 export interface UrlOptions {
   room: string;
   scene: string | null;
+  /** ?lock=1: a room this page creates is locked (only its creator switches scenes). */
+  lock: boolean;
   warnings: string[];
 }
 
@@ -24,7 +26,7 @@ export function readUrlOptions(search: string): UrlOptions {
     warnings.push(`Scene id "${scene}" is not valid; using the room's scene`);
     scene = null;
   }
-  return { room, scene, warnings };
+  return { room, scene, lock: params.get('lock') === '1', warnings };
 }
 
 /**

@@ -29,7 +29,11 @@ const room = (scene: string): ServerMessage => ({
   room: 'lobby',
   scene,
   scene_name: scene,
-  viewers: [{ id: 7, scale: 1 }],
+  viewers: [{ id: 7, scale: 1, name: '', colour: '#d9a441' }],
+  creator: 7,
+  locked: false,
+  chosen_by: 0,
+  chosen_by_name: '',
 });
 const header = (frame_id: number, last_input_seq: number): FrameHeader => ({
   flags: 0,
@@ -188,6 +192,33 @@ describe('viewer session', () => {
     expect(events).toEqual(['error:unknown_scene']);
   });
 
+  it('sends field of view and quality when they change, and again on each new connection', () => {
+    const { session, sent, connect } = harness();
+    session.setStreamSettings({ fov_deg: 70, quality: 'auto' });
+    connect();
+    expect(sent.filter((message) => message.type === 'settings')).toEqual([{ type: 'settings', fov_deg: 70, quality: 'auto' }]);
+    session.setStreamSettings({ fov_deg: 70, quality: 'auto' });
+    session.setStreamSettings({});
+    expect(sent.filter((message) => message.type === 'settings')).toHaveLength(2);
+    expect(sent.at(-1)).toEqual({ type: 'settings' });
+    session.socketClosed();
+    sent.length = 0;
+    connect();
+    expect(sent.some((message) => message.type === 'settings')).toBe(false); // the defaults: nothing to restore
+  });
+
+  it('joins with its name, sends a new one at once, and locks the room it creates when asked to', () => {
+    const { session, sent, connect } = harness();
+    session.setName('Ana');
+    session.createLocked = true;
+    connect();
+    expect(sent.find((message) => message.type === 'join')).toEqual({ type: 'join', room: 'lobby', name: 'Ana', locked: true });
+    session.setName('Anna');
+    expect(sent.at(-1)).toEqual({ type: 'join', room: 'lobby', name: 'Anna' });
+    session.setLocked(false);
+    expect(sent.at(-1)).toEqual({ type: 'lock', locked: false });
+  });
+
   it('gives up for good on a protocol mismatch', () => {
     const { session, events } = harness();
     session.socketOpened();
@@ -216,6 +247,9 @@ describe('viewer session', () => {
       encode_ms: 1,
       frames: 1,
       viewers: 1,
+      render_scale: 1,
+      jpeg_quality: 80,
+      link_bytes_per_second: 0,
     });
     session.received(stats('phong'));
     expect(session.shading.value).toBe('phong');
@@ -326,10 +360,11 @@ describe('small pieces', () => {
   });
 
   it('reads room and scene from the URL, refusing names the server would reject', () => {
-    expect(readUrlOptions('')).toEqual({ room: 'lobby', scene: null, warnings: [] });
-    expect(readUrlOptions('?room=e2e-two&scene=3-infinite-tunnel')).toEqual({
+    expect(readUrlOptions('')).toEqual({ room: 'lobby', scene: null, lock: false, warnings: [] });
+    expect(readUrlOptions('?room=e2e-two&scene=3-infinite-tunnel&lock=1')).toEqual({
       room: 'e2e-two',
       scene: '3-infinite-tunnel',
+      lock: true,
       warnings: [],
     });
     const bad = readUrlOptions('?room=../etc&scene=a/b');

@@ -9,9 +9,10 @@ import { GamepadPoller, PAD_BUTTON_COMMANDS, readPad, type PadState } from '../s
 import { describeLoading, type LoadingFacts } from '../src/loading-screen';
 import { applyLookSettings, DEGREES_PER_COUNT, KEY_TURN_DEGREES_PER_SECOND, TurnKeys } from '../src/look';
 import { MoveKeys, stickKeys } from '../src/move-keys';
-import { validateClientText, type ClientMessage, type FrameHeader, type ServerMessage } from '../src/protocol';
+import { validateClientText, type ClientMessage, type FrameHeader, type RoomMessage, type ServerMessage } from '../src/protocol';
+import { switchNotice, viewerLabel } from '../src/room-list';
 import { ViewerSession } from '../src/session';
-import { DEFAULT_SETTINGS, parseSettings, SETTINGS_STORAGE_KEY, SettingsStore } from '../src/settings';
+import { DEFAULT_SETTINGS, parseSettings, SETTINGS_STORAGE_KEY, SettingsStore, streamSettingsOf } from '../src/settings';
 import { stickPosition } from '../src/touch-controls';
 import { pageUrl } from '../src/url-options';
 import { scaleView } from '../src/view-size';
@@ -32,7 +33,11 @@ const room = (scene: string, viewers: number[] = [ME]): ServerMessage => ({
   room: 'lobby',
   scene,
   scene_name: scene,
-  viewers: viewers.map((id) => ({ id, scale: 1 })),
+  viewers: viewers.map((id) => ({ id, scale: 1, name: '', colour: '#d9a441' })),
+  creator: viewers[0] ?? 0,
+  locked: false,
+  chosen_by: 0,
+  chosen_by_name: '',
 });
 const frame = (frame_id: number, last_input_seq: number): FrameHeader => ({
   flags: 0,
@@ -176,7 +181,7 @@ describe('scene switches: the first frame drawn is of the scene asked for', () =
     session.received(room('1-3d-portal')); // the server restarted: a new room, the default scene first
     timers.run(5000);
     // The new server reports its default for the body it will reset: not what the user chose.
-    session.received({ type: 'stats', position: [0, 0, 0], scale: 1, mode: 'walk', shading: 'phong', render_ms: 1, encode_ms: 1, frames: 1, viewers: 1 });
+    session.received({ type: 'stats', position: [0, 0, 0], scale: 1, mode: 'walk', shading: 'phong', render_ms: 1, encode_ms: 1, frames: 1, viewers: 1, render_scale: 1, jpeg_quality: 80, link_bytes_per_second: 0 });
     session.flushInput();
     expect(ofType('input')).toEqual([]); // the mode would be lost in the switch
     session.received(room('3-infinite-tunnel'));
@@ -298,6 +303,20 @@ describe('settings', () => {
     const unsaved = new SettingsStore(refusing);
     unsaved.update({ invertY: true });
     expect(unsaved.value.invertY).toBe(true);
+  });
+
+  it('keeps a name the server would take, else none', () => {
+    expect(parseSettings({ name: 'Zsófia' }).name).toBe('Zsófia');
+    expect(parseSettings({ name: 'a\nb' }).name).toBe('');
+    expect(parseSettings({ name: 'x'.repeat(65) }).name).toBe('');
+    expect(parseSettings({ name: 7 }).name).toBe('');
+  });
+
+  it('tells the server field of view and quality, leaving defaults out', () => {
+    expect(streamSettingsOf(DEFAULT_SETTINGS)).toEqual({});
+    expect(streamSettingsOf({ ...DEFAULT_SETTINGS, fovDeg: 70, jpegQuality: 50 })).toEqual({ fov_deg: 70, jpeg_quality: 50 });
+    // In auto the server picks the JPEG quality.
+    expect(streamSettingsOf({ ...DEFAULT_SETTINGS, quality: 'auto', jpegQuality: 50 })).toEqual({ quality: 'auto' });
   });
 
   it('scales the view asked for by the resolution setting, within the protocol’s dpr', () => {
@@ -442,5 +461,45 @@ describe('address bar', () => {
       'http://h/?scene=3-infinite-tunnel&debug=1&room=x',
     );
     expect(pageUrl('http://h/?room=x&scene=y', 'x', null)).toBe('http://h/?room=x');
+  });
+});
+
+describe('shared rooms', () => {
+  const switched = (chosen_by: number, chosen_by_name: string): RoomMessage => ({
+    type: 'room',
+    room: 'lobby',
+    scene: '7-rotating-tunnel',
+    scene_name: 'Rotating tunnel',
+    viewers: [],
+    creator: 1,
+    locked: false,
+    chosen_by,
+    chosen_by_name,
+  });
+
+  it('says who switched the scene', () => {
+    expect(switchNotice(switched(4, 'Béla'), 2)).toBe('Béla switched the room to Rotating tunnel');
+    expect(switchNotice(switched(4, ''), 2)).toBe('Viewer 4 switched the room to Rotating tunnel');
+    expect(switchNotice(switched(2, 'Ana'), 2)).toBe('You switched the room to Rotating tunnel');
+  });
+
+  it('names viewers, this one marked', () => {
+    expect(viewerLabel({ id: 3, name: 'Ana' }, 3)).toBe('Ana (you)');
+    expect(viewerLabel({ id: 5, name: '' }, 3)).toBe('Viewer 5');
+  });
+
+  it('tells the page of a switch someone chose, not of the room it joined', () => {
+    const seen: string[] = [];
+    const session = new ViewerSession(() => true, 'lobby', null, {
+      changed: () => undefined,
+      serverError: () => undefined,
+      fatal: () => undefined,
+      sceneSwitched: (room) => seen.push(`${room.chosen_by}:${room.scene}`),
+    });
+    session.socketOpened();
+    session.received({ ...switched(0, ''), scene: '1-3d-portal' });
+    session.received(switched(4, 'Béla'));
+    session.received({ ...switched(4, 'Béla'), viewers: [] }); // the same scene again: no news
+    expect(seen).toEqual(['4:7-rotating-tunnel']);
   });
 });

@@ -17,8 +17,10 @@ import {
   encodeHello,
   encodeInput,
   encodeJoin,
+  encodeLock,
   encodeReset,
   encodeSelectScene,
+  encodeSettings,
   encodeShading,
   encodeView,
   validateClientText,
@@ -74,7 +76,9 @@ function encodeWithTypedEncoder(message: ClientMessage): string {
     case 'hello':
       return encodeHello(message.client);
     case 'join':
-      return encodeJoin(message.room, message.scene);
+      return encodeJoin(message.room, message.scene, message.name, message.locked);
+    case 'lock':
+      return encodeLock(message.locked);
     case 'view':
       return encodeView(message.width, message.height, message.dpr);
     case 'input':
@@ -87,6 +91,8 @@ function encodeWithTypedEncoder(message: ClientMessage): string {
       return encodeSelectScene(message.scene);
     case 'ack':
       return encodeAck(message.frame);
+    case 'settings':
+      return encodeSettings(message);
   }
 }
 
@@ -122,8 +128,13 @@ describe('client message rules beyond the vectors', () => {
       expect(validateClientText(JSON.stringify({ ...message, extra: 1 })).ok).toBe(false);
       for (const field of Object.keys(message)) {
         const { [field]: _removed, ...rest } = message as unknown as Record<string, unknown>;
-        const optionalFields: Partial<Record<ClientMessage['type'], string>> = { hello: 'client', join: 'scene', view: 'dpr' };
-        const expected = optionalFields[message.type] === field;
+        const optionalFields: Partial<Record<ClientMessage['type'], string[]>> = {
+          hello: ['client'],
+          join: ['scene', 'name', 'locked'],
+          view: ['dpr'],
+          settings: ['fov_deg', 'jpeg_quality', 'quality'],
+        };
+        const expected = optionalFields[message.type]?.includes(field) ?? false;
         expect(validateClientText(JSON.stringify(rest)).ok, `${message.type} without ${field}`).toBe(expected);
       }
     }
