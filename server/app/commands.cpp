@@ -348,6 +348,7 @@ void add_bench(CLI::App& app) {
         ->check(CLI::Range(10.0, 3600.0))
         ->capture_default_str();
     cmd->add_flag("!--no-streaming", options->streaming, "Skip the server benchmarks");
+    cmd->add_flag("!--no-rendering", options->rendering, "Skip the scenes' camera paths (the server benchmarks alone)");
     cmd->add_option("--frames-out", options->frames_out,
                     "Folder to write every frame rendered along the paths to (PNG), to look at or compare");
     cmd->callback([options] { g_exit_code = run_bench(*options); });

@@ -324,7 +324,7 @@ int run_bench(const BenchOptions& options) {
     std::printf("%-22s %-8s %7s %7s %6s %7s %7s %7s %7s %6s %7s %6s %6s\n", "scene", "size", "render", "encode", "fps",
                 "general", "exact", "viewers", "bare", "budget", "cpu", "seed", "kB");
     for (const CameraPath& path : kPaths) {
-        if (!options.only.empty() && options.only != path.scene) continue;
+        if (!options.rendering || (!options.only.empty() && options.only != path.scene)) continue;
         auto loaded = catalog->load(path.scene);
         if (!loaded) {
             std::fprintf(stderr, "%s\n", loaded.error().c_str());

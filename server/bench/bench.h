@@ -16,6 +16,7 @@ struct BenchOptions {
     int jpeg_quality = 80;
     std::string only;       // a scene id to run alone, or empty
     bool streaming = true;  // also the server benchmarks (latency, several viewers, idle, memory)
+    bool rendering = true;  // the scenes' camera paths (--no-rendering: the server benchmarks alone)
     std::filesystem::path web = "web/dist";
     double soak_seconds = 120;
     std::filesystem::path from;  // an earlier run's JSON: only write its tables and plots again

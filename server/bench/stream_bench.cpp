@@ -11,6 +11,7 @@
 #include "bench/percentile.h"
 #include "bench/server_process.h"
 #include "bench/viewer.h"
+#include "bench/ws_client.h"
 #include "net/protocol.h"
 
 namespace bolyai {
@@ -131,6 +132,66 @@ json idle(const ServerProcess& server, int viewers, double settle_limit_seconds,
     return {{"viewers", viewers}, {"frames_while_still", frames}, {"server_cpu_percent", cpu}};
 }
 
+// Auto quality over a link the viewer throttles by reading slowly: one 800x600 viewer turning
+// (every frame fresh, as while walking), first unthrottled, then at 2 Mbit/s, then unthrottled
+// again: frames per second, bytes per second and the quality the server chose in each phase,
+// and how long quality took to come down and to come back.
+json measure_throttled_link(const ServerProcess& server) {
+    constexpr double kCap = 2e6 / 8;
+    WsClient client(server.port(), "/ws?room=bench-auto", "", nullptr, 32 * 1024);
+    client.send_text(R"({"type": "hello", "protocol": 1, "client": "bolyai-bench"})");
+    client.send_text(R"({"type": "join", "room": "bench-auto"})");
+    client.send_text(R"({"type": "view", "width": 800, "height": 600})");
+    client.send_text(R"({"type": "settings", "quality": "auto"})");
+    std::uint32_t seq = 0;
+    json stats;
+    // Runs for `seconds` (or until `done(stats)`); frames, bytes and time of what came.
+    auto phase = [&](double seconds, auto done) {
+        int frames = 0;
+        double bytes = 0;
+        auto start = Clock::now();
+        while (seconds_since(start) < seconds) {
+            client.send_text(json{{"type", "input"}, {"seq", ++seq}, {"events", {{{"kind", "mouse"}, {"dx", 3}, {"dy", 0}}}}}.dump());
+            auto message = client.receive(1000);
+            if (!message) continue;
+            if (message->opcode == 2) {
+                auto header = protocol::decode_frame_header(message->data);
+                if (!std::holds_alternative<protocol::FrameHeader>(header)) continue;
+                ++frames;
+                bytes += double(message->data.size());
+                client.send_text(json{{"type", "ack"}, {"frame", std::get<protocol::FrameHeader>(header).frame_id}}.dump());
+            } else if (message->opcode == 1) {
+                json parsed = json::parse(message->data, nullptr, false);
+                if (parsed.value("type", "") == "stats") {
+                    stats = parsed;
+                    if (done(stats)) break;
+                }
+            }
+        }
+        double elapsed = seconds_since(start);
+        return json{{"seconds", elapsed},
+                    {"fps", frames / elapsed},
+                    {"bytes_per_second", bytes / elapsed},
+                    {"frame_bytes_mean", frames ? bytes / frames : 0.0},
+                    {"render_scale", stats.value("render_scale", 0.0)},
+                    {"jpeg_quality", stats.value("jpeg_quality", 0)},
+                    {"link_bytes_per_second", stats.value("link_bytes_per_second", 0.0)}};
+    };
+    auto never = [](const json&) { return false; };
+    auto lowered = [](const json& s) { return s.value("render_scale", 1.0) < 1; };
+    auto defaults = [](const json& s) { return s.value("render_scale", 0.0) == 1.0 && s.value("jpeg_quality", 0) == 80; };
+    json result;
+    result["cap_bytes_per_second"] = kCap;
+    result["unthrottled"] = phase(4, never);
+    client.limit_reading(kCap);
+    result["seconds_to_lower"] = phase(20, lowered)["seconds"];
+    result["throttled"] = phase(6, never);
+    client.limit_reading(0);
+    result["seconds_to_recover"] = phase(20, defaults)["seconds"];
+    result["recovered"] = phase(4, never);
+    return result;
+}
+
 // How often this machine takes the CPU away from a running thread: one thread computes in
 // chunks of about half a millisecond, with the server idle, and every chunk that took over 10 ms
 // was a stall. On a shared virtual machine the host does this, and any latency sample a stall
@@ -177,6 +238,16 @@ nlohmann::json run_stream_bench(const StreamBenchOptions& options) {
     result["latency_one_viewer_800x600"] = measure_latency(server, options.latency_samples);
     std::printf("  p50 %.1f ms, p99 %.1f ms\n", result["latency_one_viewer_800x600"]["p50_ms"].get<double>(),
                 result["latency_one_viewer_800x600"]["p99_ms"].get<double>());
+    std::printf("streaming: auto quality over a 2 Mbit/s link ...\n");
+    std::fflush(stdout);
+    json& link = result["auto_quality_800x600"] = measure_throttled_link(server);
+    for (const char* phase : {"unthrottled", "throttled", "recovered"})
+        std::printf("  %-11s %5.1f fps, %7.0f B/s, %6.0f B a frame, scale %.2f, quality %d\n", phase,
+                    link[phase]["fps"].get<double>(), link[phase]["bytes_per_second"].get<double>(),
+                    link[phase]["frame_bytes_mean"].get<double>(), link[phase]["render_scale"].get<double>(),
+                    link[phase]["jpeg_quality"].get<int>());
+    std::printf("  lowered after %.1f s, back to the defaults %.1f s after the link was\n",
+                link["seconds_to_lower"].get<double>(), link["seconds_to_recover"].get<double>());
     std::printf("streaming: four viewers walking ...\n");
     std::fflush(stdout);
     result["four_viewers_800x600"] = walk(server, 4, options.walk_seconds, "bench-four", false);

@@ -128,6 +128,19 @@ ClientMessage parse_object(const json& message) {
         if (f.has("locked")) join.locked = f.boolean("locked");
         return join;
     }
+    if (type == "place") {
+        f.only({"type", "position", "yaw_deg", "pitch_deg"});
+        if (!f.has("position") || !f.at("position").is_array() || f.at("position").size() != 3)
+            f.fail("expected 'position', an array of 3 numbers");
+        Place place{{}, f.number("yaw_deg", -360, 360), f.number("pitch_deg", -89.9, 89.9)};
+        for (int i = 0; i < 3; ++i) {
+            const json& x = f.at("position")[i];
+            if (!x.is_number() || !std::isfinite(x.get<double>()) || std::abs(x.get<double>()) > kMaxPlaceCoordinate)
+                f.fail("expected 'position' of numbers within +-" + std::to_string(int(kMaxPlaceCoordinate)));
+            place.position[i] = x.get<double>();
+        }
+        return place;
+    }
     if (type == "lock") {
         f.only({"type", "locked"});
         return Lock{f.boolean("locked")};

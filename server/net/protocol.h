@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <glm/glm.hpp>
+
 #include "sim/input.h"
 
 namespace bolyai::protocol {
@@ -42,6 +44,12 @@ struct Join {
     std::string name;         // shown to the room; may be empty
     bool locked = false;      // a room this join creates: only its creator switches scenes
 };
+// This viewer's body to a pose (the file's coordinates), as a shared link gives it.
+struct Place {
+    glm::dvec3 position;
+    double yaw_deg, pitch_deg;
+};
+constexpr double kMaxPlaceCoordinate = 1e7;
 // The room's creator locks or unlocks it.
 struct Lock {
     bool locked;
@@ -71,7 +79,7 @@ struct StreamSettings {
     bool auto_quality = false;        // the server picks scale and quality to fit the link
 };
 
-using ClientMessage = std::variant<Hello, Join, View, Input, SetShading, Reset, SelectScene, Ack, StreamSettings, Lock>;
+using ClientMessage = std::variant<Hello, Join, View, Input, SetShading, Reset, SelectScene, Ack, StreamSettings, Lock, Place>;
 
 struct ParseError {
     std::string code;     // as in the protocol: not_json, bad_message, too_large

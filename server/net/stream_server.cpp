@@ -294,9 +294,14 @@ void StreamServer::send_stats() {
         if (!live) continue;
         const BodyState& body = live->room.body(id);
         const glm::dvec3 position = body.eye + live->room.world().scene.anchor;  // in the file's coordinates
+        // The way the body faces, as the yaw of a pose (a `place`, a shared link) gives it.
+        const glm::dvec3 forward = body.frame * glm::dvec3(0, 0, -1);
+        const double yaw_deg = glm::degrees(std::atan2(-forward.x, -forward.z));
         ViewStream& stream = viewer.stream;
         send(*socket, {{"type", "stats"},
                        {"position", {position.x, position.y, position.z}},
+                       {"yaw_deg", yaw_deg},
+                       {"pitch_deg", body.pitch_deg},
                        {"scale", body.scale},
                        {"mode", body.mode == MoveMode::Fly ? "fly" : "walk"},
                        {"shading", stream.phong ? "phong" : "lambert"},

@@ -82,6 +82,7 @@ private:
     void handle(ViewerSocket& socket, const protocol::Ack& ack);
     void handle(ViewerSocket& socket, const protocol::StreamSettings& settings);
     void handle(ViewerSocket& socket, const protocol::Lock& lock);
+    void handle(ViewerSocket& socket, const protocol::Place& place);
     void move_to_room(ViewerSocket& socket, const std::string& room);
     // The uWebSockets topic a room's members subscribe to.
     static std::string topic_of(const std::string& room);

@@ -131,6 +131,14 @@ void StreamServer::handle(ViewerSocket& socket, const protocol::SelectScene& sel
         if (LiveRoom* live = room_of(socket)) tell_room(*live);
 }
 
+void StreamServer::handle(ViewerSocket& socket, const protocol::Place& place) {
+    LiveRoom* live = room_of(socket);
+    if (!live) return reject(socket, "not_ready", "join a room first");
+    const glm::dvec3 eye = place.position - live->room.world().scene.anchor;
+    if (!live->room.place(socket.getUserData()->id, eye, place.yaw_deg, place.pitch_deg))
+        return reject(socket, "bad_message", "place: a body there would cut into a solid");
+}
+
 void StreamServer::handle(ViewerSocket& socket, const protocol::Lock& lock) {
     LiveRoom* live = room_of(socket);
     if (!live) return reject(socket, "not_ready", "join a room first");

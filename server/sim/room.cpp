@@ -58,6 +58,15 @@ void Room::reset(int viewer) {
     member.changed = true;
 }
 
+bool Room::place(int viewer, const glm::dvec3& eye, double yaw_deg, double pitch_deg) {
+    Member& member = viewers_.at(viewer);
+    BodyState body = world_->bodies.at(eye, yaw_deg, pitch_deg);
+    if (world_->bodies.overlaps_solid(body.eye, world_->bodies.radius(body))) return false;
+    member.simulation->place(body);
+    member.changed = true;
+    return true;
+}
+
 void Room::switch_scene(std::shared_ptr<const World> world, std::string id) {
     world_ = std::move(world);
     scene_id_ = std::move(id);

@@ -36,6 +36,11 @@ public:
 
     void queue_input(int viewer, std::uint32_t seq, std::vector<InputEvent> events);
     void reset(int viewer);
+    // Moves the viewer's body to `eye` (scene coordinates) facing yaw and pitch, as a shared link
+    // asks; false, and nothing moves, if the body would cut into a solid's surface there (one
+    // wholly inside a thick solid is not told apart: the scenes' solids are walls and boxes a
+    // link made by walking cannot be inside).
+    bool place(int viewer, const glm::dvec3& eye, double yaw_deg, double pitch_deg);
     // Every body starts again at the new scene's start pose.
     void switch_scene(std::shared_ptr<const World> world, std::string id);
 

@@ -42,6 +42,12 @@ void Simulation::apply(const InputEvent& event) {
     }
 }
 
+void Simulation::place(const BodyState& body) {
+    MoveMode mode = body_.mode;
+    body_ = body;
+    body_.mode = mode;
+}
+
 void Simulation::advance_to(double time) {
     double dt = time - time_;
     if (dt <= 0) return;

@@ -25,6 +25,7 @@ public:
     Simulation(const Scene& scene, const BodySpace& space, const BodyState& start, double start_time = 0);
 
     void apply(const InputEvent& event);  // at the current time
+    void place(const BodyState& body);    // moved there as it is, keeping its mode
     void advance_to(double time);         // moves with the keys held now
     bool moving() const;                  // a movement key is held
 

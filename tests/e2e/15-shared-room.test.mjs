@@ -28,6 +28,8 @@ test('a shared room: names, colours, the lock and who switched the scene', { tim
     assert.equal(await ana.isChecked('#room-lock'), true, '?lock=1 locked the room Ana made');
     assert.equal(await ana.isDisabled('#room-lock'), false);
     assert.equal(await bela.isDisabled('#room-lock'), true, 'only the creator locks');
+    await ana.click('#start-card-close');
+    await waitForState(ana, () => window.__bolyai.startCard === null, undefined, 5000);
     await documentationScreenshot(ana, 'page-room-list');
 
     // Béla's key 3 is refused while the room is locked.
@@ -47,7 +49,10 @@ test('a shared room: names, colours, the lock and who switched the scene', { tim
     );
     assert.equal(told.room.chosen_by_name, 'Ana');
 
-    // Unlocked (by keyboard), Béla may switch too.
+    // Unlocked (by keyboard), Béla may switch too. The new scene's card goes first: in a narrow
+    // window it has the bottom of the screen, the room list included, to itself.
+    await ana.keyboard.press('Escape');
+    await waitForState(ana, () => window.__bolyai.startCard === null, undefined, 5000);
     await ana.focus('#room-lock');
     await ana.keyboard.press('Space');
     await waitForState(bela, () => window.__bolyai.room.locked === false, undefined, 10_000);

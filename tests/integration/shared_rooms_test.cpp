@@ -128,3 +128,36 @@ TEST(SharedRooms, AvatarsShowWhichWayTheyFace) {
 
 }  // namespace
 }  // namespace bolyai::testing
+
+namespace bolyai::testing {
+namespace {
+
+// A shared link's pose: the body stands there facing that way, and stats say so; a pose where
+// the body would cut into a solid is refused and moves nothing.
+TEST(SharedRooms, APlaceMovesTheBodyToTheLinksPose) {
+    TestServer server;
+    WsClient client(server.port());
+    greet(client, "placed");
+    ASSERT_TRUE(next_frame(client));
+    client.send_text(R"({"type": "place", "position": [-150, 0, 40], "yaw_deg": 170, "pitch_deg": -5})");
+    json stats;
+    for (int i = 0; i < 5; ++i) {
+        stats = receive_json(client, "stats", 3000);
+        if (std::abs(stats["position"][2].get<double>() - 40) < 1e-9) break;
+    }
+    EXPECT_NEAR(stats["position"][0].get<double>(), -150, 1e-9) << stats.dump();
+    EXPECT_NEAR(stats["position"][2].get<double>(), 40, 1e-9) << stats.dump();
+    EXPECT_NEAR(stats["yaw_deg"].get<double>(), 170, 1e-9);
+    EXPECT_NEAR(stats["pitch_deg"].get<double>(), -5, 1e-9);
+
+    // 5 units from the brick cube's face (z = -100): the body (radius 20) would cut into it.
+    client.send_text(R"({"type": "place", "position": [-150, 0, -95], "yaw_deg": 0, "pitch_deg": 0})");
+    json error = receive_json(client, "error", 3000);
+    EXPECT_EQ(error["code"], "bad_message");
+    EXPECT_NE(error.value("message", "").find("solid"), std::string::npos) << error.dump();
+    json after = receive_json(client, "stats", 3000);
+    EXPECT_NEAR(after["position"][2].get<double>(), 40, 1e-9) << "a refused place moves nothing";
+}
+
+}  // namespace
+}  // namespace bolyai::testing

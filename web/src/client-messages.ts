@@ -20,6 +20,8 @@ import {
   FOV_DEG_LIMITS,
   JPEG_QUALITY_LIMITS,
   MAX_CLIENT_NAME_LENGTH,
+  MAX_PITCH_DEG,
+  MAX_PLACE_COORDINATE,
   MAX_VIEWER_NAME_BYTES,
   MAX_DPR,
   MAX_INPUT_EVENTS,
@@ -38,6 +40,7 @@ import {
   type ClientMessage,
   type InputEvent,
   type JoinMessage,
+  type Pose,
   type Mode,
   type SettingsMessage,
   type Shading,
@@ -58,6 +61,8 @@ const CONTROL_CHARACTER = /[\u0000-\u001f\u007f]/;
 /** What the server takes as a viewer's name (`join`). */
 export const isViewerName = (value: unknown): value is string =>
   isString(value) && value.length > 0 && new TextEncoder().encode(value).length <= MAX_VIEWER_NAME_BYTES && !CONTROL_CHARACTER.test(value);
+const isPlacePosition = (value: unknown): boolean =>
+  Array.isArray(value) && value.length === 3 && value.every((x) => isNumberIn(x, -MAX_PLACE_COORDINATE, MAX_PLACE_COORDINATE));
 const typeIs = (type: string) => required(`"${type}"`, (value) => value === type);
 
 const NAME = '1-64 characters of A-Za-z0-9_-';
@@ -111,6 +116,12 @@ const MESSAGE_RULES: Readonly<Record<ClientMessage['type'], FieldRules>> = {
     scene: optional(`a scene id (${NAME})`, isName),
     name: optional(`1 to ${MAX_VIEWER_NAME_BYTES} bytes of UTF-8 without control characters`, isViewerName),
     locked: optional('a boolean', isBoolean),
+  },
+  place: {
+    type: typeIs('place'),
+    position: required(`an array of 3 numbers within +-${MAX_PLACE_COORDINATE}`, isPlacePosition),
+    yaw_deg: required('a number from -360 to 360', (value) => isNumberIn(value, -360, 360)),
+    pitch_deg: required(`a number from -${MAX_PITCH_DEG} to ${MAX_PITCH_DEG}`, (value) => isNumberIn(value, -MAX_PITCH_DEG, MAX_PITCH_DEG)),
   },
   lock: {
     type: typeIs('lock'),
@@ -205,6 +216,10 @@ export function encodeJoin(room: string, scene?: string, name?: string, locked?:
   if (name !== undefined) message.name = name;
   if (locked !== undefined) message.locked = locked;
   return encodeClientMessage(message);
+}
+
+export function encodePlace(pose: Pose): string {
+  return encodeClientMessage({ type: 'place', position: pose.position, yaw_deg: pose.yawDeg, pitch_deg: pose.pitchDeg });
 }
 
 export function encodeLock(locked: boolean): string {

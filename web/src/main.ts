@@ -112,6 +112,7 @@ const session: ViewerSession = new ViewerSession((text) => connection.send(text)
   },
 });
 session.createLocked = options.lock;
+session.placeOnArrival(options.pose, options.scene);
 
 const decoder = new LatestOnlyDecoder<ReceivedFrame, ImageBitmap>({
   decode: (frame) => decodeJpeg(frame.jpeg),
@@ -223,7 +224,7 @@ function toggleFullscreen(): void {
 }
 
 async function copyLink(): Promise<void> {
-  const link = pageUrl(location.href, options.room, session.scene.wanted);
+  const link = pageUrl(location.href, options.room, session.scene.wanted, session.pose);
   try {
     await navigator.clipboard.writeText(link);
     notices.flash(`Link copied: ${link}`, 4000);

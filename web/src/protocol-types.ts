@@ -63,6 +63,20 @@ export interface JoinMessage {
   name?: string;
   locked?: boolean;
 }
+export interface PlaceMessage {
+  type: 'place';
+  position: [number, number, number];
+  yaw_deg: number;
+  pitch_deg: number;
+}
+export const MAX_PLACE_COORDINATE = 1e7;
+/** Where a body is and which way it faces: what a shared link carries. */
+export interface Pose {
+  position: [number, number, number];
+  yawDeg: number;
+  pitchDeg: number;
+}
+export const MAX_PITCH_DEG = 89.9;
 export interface LockMessage {
   type: 'lock';
   locked: boolean;
@@ -110,7 +124,8 @@ export type ClientMessage =
   | SelectSceneMessage
   | AckMessage
   | SettingsMessage
-  | LockMessage;
+  | LockMessage
+  | PlaceMessage;
 
 // ---- server to client ----
 
@@ -189,6 +204,9 @@ export interface RoomMessage {
 export interface StatsMessage {
   type: 'stats';
   position: [number, number, number];
+  /** Which way the body faces, as a `place` takes it (0: down -z). */
+  yaw_deg: number;
+  pitch_deg: number;
   scale: number;
   mode: Mode;
   shading: Shading;

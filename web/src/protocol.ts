@@ -10,6 +10,7 @@ export {
   encodeInput,
   encodeJoin,
   encodeLock,
+  encodePlace,
   encodeReset,
   encodeSelectScene,
   encodeSettings,

@@ -72,6 +72,8 @@ const MESSAGE_RULES: Readonly<Record<ServerMessage['type'], FieldRules>> = {
   stats: {
     type: typeIs('stats'),
     position: required('an array of 3 numbers', isPosition),
+    yaw_deg: required(NUMBER, isFiniteNumber),
+    pitch_deg: required(NUMBER, isFiniteNumber),
     scale: required(NUMBER, isFiniteNumber),
     mode: required('"walk" or "fly"', (value) => isOneOf(value, MODES)),
     shading: required('"lambert" or "phong"', (value) => isOneOf(value, SHADINGS)),

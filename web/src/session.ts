@@ -14,6 +14,7 @@ import {
   encodeInput,
   encodeJoin,
   encodeLock,
+  encodePlace,
   encodeReset,
   encodeSelectScene,
   encodeSettings,
@@ -21,6 +22,7 @@ import {
   encodeView,
   PROTOCOL_VERSION,
   type ErrorMessage,
+  type Pose,
   type FrameHeader,
   type Mode,
   type MoveKey,
@@ -61,7 +63,7 @@ export interface SessionListener {
   serverError(error: ErrorMessage): void;
   /** The page cannot talk to this server at all; show it and stop reconnecting. */
   fatal(notice: string): void;
-  /** The room switched scenes by someone's choice (this viewer's too): tell the user who. */
+  /** The room switched scenes by another viewer's choice: tell the user who. */
   sceneSwitched?(room: RoomMessage): void;
 }
 
@@ -90,6 +92,8 @@ export class ViewerSession {
   private name = '';
   /** A room this page creates is locked: only this viewer switches its scenes (`?lock=1`). */
   createLocked = false;
+  /** Where a shared link said to stand, and in which scene: asked for once, when the room first shows it. */
+  private startPose: { pose: Pose; scene: string } | null = null;
 
   constructor(
     private readonly send: (text: string) => boolean,
@@ -153,7 +157,11 @@ export class ViewerSession {
       case 'room': {
         const previous = this.room;
         this.room = message;
-        if (previous !== null && previous.scene !== message.scene && message.chosen_by !== 0) this.listener.sceneSwitched?.(message);
+        // The last stats tell of a body in the scene before: none until the next (Copy link's pose).
+        if (previous !== null && previous.scene !== message.scene) this.stats = null;
+        // Others' choices only: this viewer knows what it chose.
+        const chosenByOther = message.chosen_by !== 0 && message.chosen_by !== this.welcome?.viewer;
+        if (previous !== null && previous.scene !== message.scene && chosenByOther) this.listener.sceneSwitched?.(message);
         if (!this.inRoom) this.enteredRoom();
         this.perform(this.scene.roomReported(message, this.welcome?.viewer ?? null, this.sentView !== null));
         break;
@@ -191,6 +199,8 @@ export class ViewerSession {
   private perform(action: ReadyAction | null): void {
     if (action === null) return;
     if (action === 'fresh') {
+      if (this.startPose !== null && this.room?.scene === this.startPose.scene) this.transmit(encodePlace(this.startPose.pose));
+      this.startPose = null;
       this.sendViewIfChanged();
       const mode = this.mode.chosen;
       if (mode !== null) this.input.mode(mode);
@@ -257,6 +267,17 @@ export class ViewerSession {
     if (name === this.name) return;
     this.name = name;
     if (this.inRoom && name !== '') this.transmit(encodeJoin(this.roomName, undefined, name));
+  }
+
+  /** The pose a shared link gives in its scene, taken when the room first shows that scene (not if it shows another). */
+  placeOnArrival(pose: Pose | null, scene: string | null): void {
+    this.startPose = pose === null || scene === null ? null : { pose, scene };
+  }
+
+  /** Where this viewer stands and looks, from the last `stats`: what "Copy link" shares. */
+  get pose(): Pose | null {
+    const stats = this.stats;
+    return stats === null ? null : { position: stats.position, yawDeg: stats.yaw_deg, pitchDeg: stats.pitch_deg };
   }
 
   /** Locks or unlocks the room (the server refuses it from anyone but the room's creator). */

@@ -1,7 +1,7 @@
 // The page's query string: ?room=NAME (default "lobby") and optionally ?scene=ID, the scene a new
 // room starts with, and ?lock=1, which locks a room the page creates. Names the server would reject are replaced, with a warning to show.
 
-import { NAME_PATTERN } from './protocol-types';
+import { MAX_PITCH_DEG, MAX_PLACE_COORDINATE, NAME_PATTERN, type Pose } from './protocol-types';
 
 export const DEFAULT_ROOM = 'lobby';
 
@@ -10,6 +10,8 @@ export interface UrlOptions {
   scene: string | null;
   /** ?lock=1: a room this page creates is locked (only its creator switches scenes). */
   lock: boolean;
+  /** ?pose=x,y,z,yaw,pitch: where to stand once the scene shows (a shared link's). */
+  pose: Pose | null;
   warnings: string[];
 }
 
@@ -26,18 +28,38 @@ export function readUrlOptions(search: string): UrlOptions {
     warnings.push(`Scene id "${scene}" is not valid; using the room's scene`);
     scene = null;
   }
-  return { room, scene, lock: params.get('lock') === '1', warnings };
+  const poseText = params.get('pose');
+  const pose = poseText === null ? null : parsePose(poseText);
+  if (poseText !== null && pose === null) warnings.push(`Pose "${poseText}" is not x,y,z,yaw,pitch; starting at the scene's start`);
+  return { room, scene, lock: params.get('lock') === '1', pose, warnings };
+}
+
+export function parsePose(text: string): Pose | null {
+  const parts = text.split(',');
+  if (parts.length !== 5 || parts.some((part) => part.trim() === '')) return null;
+  const [x, y, z, yaw, pitch] = parts.map(Number) as [number, number, number, number, number];
+  const within = (value: number, limit: number): boolean => Number.isFinite(value) && Math.abs(value) <= limit;
+  if (![x, y, z].every((value) => within(value, MAX_PLACE_COORDINATE)) || !within(yaw, 360) || !within(pitch, MAX_PITCH_DEG)) return null;
+  return { position: [x, y, z], yawDeg: yaw, pitchDeg: pitch };
+}
+
+/** A pose as ?pose= carries it: a tenth of a unit and of a degree is close enough. */
+export function poseText(pose: Pose): string {
+  const tenth = (value: number): string => String(Math.round(value * 10) / 10);
+  return [...pose.position, pose.yawDeg, pose.pitchDeg].map(tenth).join(',');
 }
 
 /**
- * The page's address for a room and scene, keeping anything else in it: what the address bar
- * shows (history.replaceState) and what "Copy link" copies. A pose cannot go in yet: the server
- * starts every viewer at the scene's start (a `join` with a start pose would be needed).
+ * The page's address for a room and scene, keeping anything else in it but a pose: what the
+ * address bar shows (history.replaceState; a reload starts at the scene's start). "Copy link"
+ * adds the viewer's pose, which the page that opens it asks the server for (`place`).
  */
-export function pageUrl(current: string, room: string, scene: string | null): string {
+export function pageUrl(current: string, room: string, scene: string | null, pose: Pose | null = null): string {
   const url = new URL(current);
   url.searchParams.set('room', room);
   if (scene === null) url.searchParams.delete('scene');
   else url.searchParams.set('scene', scene);
+  if (pose === null) url.searchParams.delete('pose');
+  else url.searchParams.set('pose', poseText(pose));
   return url.toString();
 }

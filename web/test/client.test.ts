@@ -219,6 +219,28 @@ describe('viewer session', () => {
     expect(sent.at(-1)).toEqual({ type: 'lock', locked: false });
   });
 
+  it('forgets the stats of the scene before a switch (their pose is not this scene’s)', () => {
+    const { session, connect } = harness();
+    connect();
+    session.received({ type: 'stats', position: [1, 2, 3], yaw_deg: 4, pitch_deg: 5, scale: 1, mode: 'walk', shading: 'phong', render_ms: 1, encode_ms: 1, frames: 1, viewers: 1, render_scale: 1, jpeg_quality: 80, link_bytes_per_second: 0 });
+    expect(session.pose).toEqual({ position: [1, 2, 3], yawDeg: 4, pitchDeg: 5 });
+    session.received(room('3-infinite-tunnel'));
+    expect(session.pose).toBeNull();
+  });
+
+  it('stands where a shared link says, once, when the room shows the link’s scene', () => {
+    const { session, sent, connect } = harness('1-3d-portal');
+    session.placeOnArrival({ position: [-150, 0, 40.5], yawDeg: 170, pitchDeg: -5 }, '1-3d-portal');
+    session.setViewSize({ width: 800, height: 600, dpr: 1 });
+    connect();
+    const places = () => sent.filter((message) => message.type === 'place');
+    expect(places()).toEqual([{ type: 'place', position: [-150, 0, 40.5], yaw_deg: 170, pitch_deg: -5 }]);
+    expect(sent.findIndex((message) => message.type === 'place')).toBeLessThan(sent.findIndex((message) => message.type === 'view'));
+    session.socketClosed();
+    connect();
+    expect(places()).toHaveLength(1); // a reconnect starts where the server puts it
+  });
+
   it('gives up for good on a protocol mismatch', () => {
     const { session, events } = harness();
     session.socketOpened();
@@ -240,6 +262,8 @@ describe('viewer session', () => {
     const stats = (shading: 'lambert' | 'phong'): ServerMessage => ({
       type: 'stats',
       position: [0, 0, 0],
+      yaw_deg: 0,
+      pitch_deg: 0,
       scale: 1,
       mode: 'walk',
       shading,
@@ -360,11 +384,12 @@ describe('small pieces', () => {
   });
 
   it('reads room and scene from the URL, refusing names the server would reject', () => {
-    expect(readUrlOptions('')).toEqual({ room: 'lobby', scene: null, lock: false, warnings: [] });
+    expect(readUrlOptions('')).toEqual({ room: 'lobby', scene: null, lock: false, pose: null, warnings: [] });
     expect(readUrlOptions('?room=e2e-two&scene=3-infinite-tunnel&lock=1')).toEqual({
       room: 'e2e-two',
       scene: '3-infinite-tunnel',
       lock: true,
+      pose: null,
       warnings: [],
     });
     const bad = readUrlOptions('?room=../etc&scene=a/b');

@@ -14,7 +14,7 @@ import { switchNotice, viewerLabel } from '../src/room-list';
 import { ViewerSession } from '../src/session';
 import { DEFAULT_SETTINGS, parseSettings, SETTINGS_STORAGE_KEY, SettingsStore, streamSettingsOf } from '../src/settings';
 import { stickPosition } from '../src/touch-controls';
-import { pageUrl } from '../src/url-options';
+import { pageUrl, parsePose, readUrlOptions } from '../src/url-options';
 import { scaleView } from '../src/view-size';
 
 const ME = 7;
@@ -181,7 +181,7 @@ describe('scene switches: the first frame drawn is of the scene asked for', () =
     session.received(room('1-3d-portal')); // the server restarted: a new room, the default scene first
     timers.run(5000);
     // The new server reports its default for the body it will reset: not what the user chose.
-    session.received({ type: 'stats', position: [0, 0, 0], scale: 1, mode: 'walk', shading: 'phong', render_ms: 1, encode_ms: 1, frames: 1, viewers: 1, render_scale: 1, jpeg_quality: 80, link_bytes_per_second: 0 });
+    session.received({ type: 'stats', position: [0, 0, 0], yaw_deg: 0, pitch_deg: 0, scale: 1, mode: 'walk', shading: 'phong', render_ms: 1, encode_ms: 1, frames: 1, viewers: 1, render_scale: 1, jpeg_quality: 80, link_bytes_per_second: 0 });
     session.flushInput();
     expect(ofType('input')).toEqual([]); // the mode would be lost in the switch
     session.received(room('3-infinite-tunnel'));
@@ -501,5 +501,26 @@ describe('shared rooms', () => {
     session.received(switched(4, 'Béla'));
     session.received({ ...switched(4, 'Béla'), viewers: [] }); // the same scene again: no news
     expect(seen).toEqual(['4:7-rotating-tunnel']);
+  });
+});
+
+describe('a pose in the link', () => {
+  it('round-trips through Copy link and ?pose=', () => {
+    const pose = { position: [650.04, -0.01, 123.456] as [number, number, number], yawDeg: -29.96, pitchDeg: 4.44 };
+    const link = pageUrl('http://h/?room=a', 'a', '4-compressed-tunnel', pose);
+    const read = readUrlOptions(new URL(link).search);
+    expect(read.scene).toBe('4-compressed-tunnel');
+    expect(read.pose).toEqual({ position: [650, 0, 123.5], yawDeg: -30, pitchDeg: 4.4 });
+    expect(read.warnings).toEqual([]);
+    // The address bar drops it: a reload starts at the scene's start.
+    expect(new URL(pageUrl(link, 'a', '4-compressed-tunnel')).searchParams.has('pose')).toBe(false);
+  });
+
+  it('refuses what the server would', () => {
+    expect(parsePose('1,2,3,4')).toBeNull();
+    expect(parsePose('1,2,3,4,90')).toBeNull();
+    expect(parsePose('1,2,1e9,0,0')).toBeNull();
+    expect(parsePose('1,,3,0,0')).toBeNull();
+    expect(readUrlOptions('?pose=nonsense').warnings).toHaveLength(1);
   });
 });

@@ -18,6 +18,7 @@ import {
   encodeInput,
   encodeJoin,
   encodeLock,
+  encodePlace,
   encodeReset,
   encodeSelectScene,
   encodeSettings,
@@ -79,6 +80,8 @@ function encodeWithTypedEncoder(message: ClientMessage): string {
       return encodeJoin(message.room, message.scene, message.name, message.locked);
     case 'lock':
       return encodeLock(message.locked);
+    case 'place':
+      return encodePlace({ position: message.position, yawDeg: message.yaw_deg, pitchDeg: message.pitch_deg });
     case 'view':
       return encodeView(message.width, message.height, message.dpr);
     case 'input':
