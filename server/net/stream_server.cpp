@@ -1,12 +1,10 @@
 #include "net/stream_server.h"
 
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <utility>
 #include <vector>
 
-#include "render/colour.h"
+#include "stream/colour_text.h"
 
 namespace bolyai {
 namespace {
@@ -228,19 +226,6 @@ void StreamServer::schedule(ViewerSocket& socket) {
     if (LiveRoom* live = room_of(socket)) scheduler_.schedule(socket, *live);
 }
 
-namespace {
-
-// A viewer's colour as the page shows it: "#rrggbb", sRGB.
-std::string colour_text(int viewer) {
-    glm::vec3 linear = viewer_colour(viewer);
-    char text[8];
-    auto byte = [](float c) { return int(std::lround(255 * linear_to_srgb(std::clamp(c, 0.0f, 1.0f)))); };
-    std::snprintf(text, sizeof text, "#%02x%02x%02x", byte(linear.x), byte(linear.y), byte(linear.z));
-    return text;
-}
-
-}  // namespace
-
 std::string StreamServer::name_of(int viewer) const {
     ViewerSocket* socket = find(viewer);
     return socket ? socket->getUserData()->name : std::string();
@@ -250,7 +235,7 @@ json StreamServer::room_news(const LiveRoom& live) const {
     const Room& room = live.room;
     json viewers = json::array();
     for (int id : room.viewer_ids())
-        viewers.push_back({{"id", id}, {"scale", room.body(id).scale}, {"name", name_of(id)}, {"colour", colour_text(id)}});
+        viewers.push_back({{"id", id}, {"scale", room.body(id).scale}, {"name", name_of(id)}, {"colour", srgb_hex(viewer_colour(id))}});
     const CatalogEntry* entry = catalog_.find(room.scene_id());
     return {{"type", "room"},
             {"room", room.name()},
