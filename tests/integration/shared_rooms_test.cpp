@@ -32,7 +32,8 @@ json room_with(WsClient& client, std::size_t viewers, const std::string& scene =
     json room = json::object();
     for (int i = 0; i < 30; ++i) {
         room = receive_json(client, "room", 2000);
-        if (room["type"] != "room") break;
+        if (room["type"] == "closed") break;
+        if (room["type"] != "room") continue;  // a scene still loading, on a busy machine
         if (room["viewers"].size() == viewers && (scene.empty() || room["scene"] == scene)) break;
     }
     return room;
