@@ -14,6 +14,10 @@
 
 namespace bolyai {
 
+// A viewer's colour (linear), for its avatar and its name in the room's list: hues apart by the
+// golden angle, so that any number of viewers look distinct.
+glm::vec3 viewer_colour(int viewer);
+
 class Room {
 public:
     Room(std::string name, std::shared_ptr<const World> world);
@@ -32,6 +36,11 @@ public:
 
     void queue_input(int viewer, std::uint32_t seq, std::vector<InputEvent> events);
     void reset(int viewer);
+    // Moves the viewer's body to `eye` (scene coordinates) facing yaw and pitch, as a shared link
+    // asks; false, and nothing moves, if the body would cut into a solid's surface there (one
+    // wholly inside a thick solid is not told apart: the scenes' solids are walls and boxes a
+    // link made by walking cannot be inside).
+    bool place(int viewer, const glm::dvec3& eye, double yaw_deg, double pitch_deg);
     // Every body starts again at the new scene's start pose.
     void switch_scene(std::shared_ptr<const World> world, std::string id);
 
@@ -45,7 +54,7 @@ public:
     // Whether any body in the room changed, joined or left in the last tick (avatars may need
     // redrawing).
     bool any_changed_last_tick() const { return any_changed_; }
-    // The other viewers' bodies as spheres, each in its own colour.
+    // The other viewers' bodies as spheres, each in its own colour, with a pale nose where it looks.
     std::vector<Avatar> avatars_seen_by(int viewer) const;
 
 private:

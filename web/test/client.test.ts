@@ -29,7 +29,11 @@ const room = (scene: string): ServerMessage => ({
   room: 'lobby',
   scene,
   scene_name: scene,
-  viewers: [{ id: 7, scale: 1 }],
+  viewers: [{ id: 7, scale: 1, name: '', colour: '#d9a441' }],
+  creator: 7,
+  locked: false,
+  chosen_by: 0,
+  chosen_by_name: '',
 });
 const header = (frame_id: number, last_input_seq: number): FrameHeader => ({
   flags: 0,
@@ -188,6 +192,55 @@ describe('viewer session', () => {
     expect(events).toEqual(['error:unknown_scene']);
   });
 
+  it('sends field of view and quality when they change, and again on each new connection', () => {
+    const { session, sent, connect } = harness();
+    session.setStreamSettings({ fov_deg: 70, quality: 'auto' });
+    connect();
+    expect(sent.filter((message) => message.type === 'settings')).toEqual([{ type: 'settings', fov_deg: 70, quality: 'auto' }]);
+    session.setStreamSettings({ fov_deg: 70, quality: 'auto' });
+    session.setStreamSettings({});
+    expect(sent.filter((message) => message.type === 'settings')).toHaveLength(2);
+    expect(sent.at(-1)).toEqual({ type: 'settings' });
+    session.socketClosed();
+    sent.length = 0;
+    connect();
+    expect(sent.some((message) => message.type === 'settings')).toBe(false); // the defaults: nothing to restore
+  });
+
+  it('joins with its name, sends a new one at once, and locks the room it creates when asked to', () => {
+    const { session, sent, connect } = harness();
+    session.setName('Ana');
+    session.createLocked = true;
+    connect();
+    expect(sent.find((message) => message.type === 'join')).toEqual({ type: 'join', room: 'lobby', name: 'Ana', locked: true });
+    session.setName('Anna');
+    expect(sent.at(-1)).toEqual({ type: 'join', room: 'lobby', name: 'Anna' });
+    session.setLocked(false);
+    expect(sent.at(-1)).toEqual({ type: 'lock', locked: false });
+  });
+
+  it('forgets the stats of the scene before a switch (their pose is not this scene’s)', () => {
+    const { session, connect } = harness();
+    connect();
+    session.received({ type: 'stats', position: [1, 2, 3], yaw_deg: 4, pitch_deg: 5, scale: 1, mode: 'walk', shading: 'phong', render_ms: 1, encode_ms: 1, frames: 1, viewers: 1, render_scale: 1, jpeg_quality: 80, link_bytes_per_second: 0 });
+    expect(session.pose).toEqual({ position: [1, 2, 3], yawDeg: 4, pitchDeg: 5 });
+    session.received(room('3-infinite-tunnel'));
+    expect(session.pose).toBeNull();
+  });
+
+  it('stands where a shared link says, once, when the room shows the link’s scene', () => {
+    const { session, sent, connect } = harness('1-3d-portal');
+    session.placeOnArrival({ position: [-150, 0, 40.5], yawDeg: 170, pitchDeg: -5 }, '1-3d-portal');
+    session.setViewSize({ width: 800, height: 600, dpr: 1 });
+    connect();
+    const places = () => sent.filter((message) => message.type === 'place');
+    expect(places()).toEqual([{ type: 'place', position: [-150, 0, 40.5], yaw_deg: 170, pitch_deg: -5 }]);
+    expect(sent.findIndex((message) => message.type === 'place')).toBeLessThan(sent.findIndex((message) => message.type === 'view'));
+    session.socketClosed();
+    connect();
+    expect(places()).toHaveLength(1); // a reconnect starts where the server puts it
+  });
+
   it('gives up for good on a protocol mismatch', () => {
     const { session, events } = harness();
     session.socketOpened();
@@ -209,6 +262,8 @@ describe('viewer session', () => {
     const stats = (shading: 'lambert' | 'phong'): ServerMessage => ({
       type: 'stats',
       position: [0, 0, 0],
+      yaw_deg: 0,
+      pitch_deg: 0,
       scale: 1,
       mode: 'walk',
       shading,
@@ -216,6 +271,9 @@ describe('viewer session', () => {
       encode_ms: 1,
       frames: 1,
       viewers: 1,
+      render_scale: 1,
+      jpeg_quality: 80,
+      link_bytes_per_second: 0,
     });
     session.received(stats('phong'));
     expect(session.shading.value).toBe('phong');
@@ -326,10 +384,12 @@ describe('small pieces', () => {
   });
 
   it('reads room and scene from the URL, refusing names the server would reject', () => {
-    expect(readUrlOptions('')).toEqual({ room: 'lobby', scene: null, warnings: [] });
-    expect(readUrlOptions('?room=e2e-two&scene=3-infinite-tunnel')).toEqual({
+    expect(readUrlOptions('')).toEqual({ room: 'lobby', scene: null, lock: false, pose: null, warnings: [] });
+    expect(readUrlOptions('?room=e2e-two&scene=3-infinite-tunnel&lock=1')).toEqual({
       room: 'e2e-two',
       scene: '3-infinite-tunnel',
+      lock: true,
+      pose: null,
       warnings: [],
     });
     const bad = readUrlOptions('?room=../etc&scene=a/b');
