@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "net/scene_catalog.h"
+#include "stream/scene_catalog.h"
 #include "scene/load.h"
 #include "scene/mesh.h"
 #include "shared_files.h"
