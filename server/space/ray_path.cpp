@@ -537,7 +537,9 @@ std::uint32_t LightPathPacket::advance(const PacketHits& hits, const Tables& tab
             const int across = (beyond & -entering) | (left & ~-entering);
             const int crossed = (beyond & -portal) | (across & ~-portal);
             const int region = (crossed & -cross) | (region_[k] & ~-cross);
-            const int r = region + 1;
+            // Lanes that cross nothing read the warp of no region (entry 0), as they read triangle
+            // 0: a lane never started in this scene holds a region of another scene, or none.
+            const int r = (region + 1) & -cross;
             float wx, wy, wz;
             Warp<float>::apply(factor[r], axis_x[r], axis_y[r], axis_z[r], jx, jy, jz, wx, wy, wz);
             const float speed = std::sqrt(wx * wx + wy * wy + wz * wz);

@@ -277,5 +277,31 @@ TEST(Reliability, ASmallViewGetsItsShareOfRenderTimeBesideLargeOnes) {
                                                           << json(large).dump();
 }
 
+// Found by the live fuzzer (tests/fuzz/README.md). A render thread's light path packet keeps its
+// lanes from one packet to the next, also those a packet does not start; where no lane of a step
+// crossed a portal, every lane still read the warp of its region, and a lane never started held a
+// region the scene does not have: in a scene without regions, past the warp table's one entry.
+// Only AddressSanitizer sees that stray read, so this fails only against a server built with it
+// (BOLYAI_TEST_SERVER=build-asan/bolyai, as `make asan-server` builds it): it ended the server at
+// the first frame through the portal.
+TEST(Reliability, FramesThroughAPortalInASceneWithoutRegionsKeepTheServerUp) {
+    TestServer server;
+    WsClient client(server.port());
+    client.send_text(R"({"type": "hello", "protocol": 1})");
+    client.send_text(R"({"type": "join", "room": "portal", "scene": "2-simple-portal"})");
+    client.send_text(R"({"type": "view", "width": 160, "height": 120})");
+    json room = json::object();
+    for (int i = 0; i < 30 && room.value("scene", "") != "2-simple-portal"; ++i) room = receive_json(client, "room", 2000);
+    ASSERT_EQ(room["scene"], "2-simple-portal");
+    // A full turn in steps of 30 degrees (a count turns 0.1 degrees): the portal is in some of them.
+    int frames = 0;
+    for (std::uint32_t seq = 1; seq <= 12 && server.alive(); ++seq) {
+        client.send_text(json{{"type", "input"}, {"seq", seq}, {"events", {{{"kind", "mouse"}, {"dx", 300}, {"dy", 0}}}}}.dump());
+        if (next_frame(client, 5000)) ++frames;
+    }
+    EXPECT_TRUE(server.alive());
+    EXPECT_EQ(frames, 12);
+}
+
 }  // namespace
 }  // namespace bolyai::testing
