@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 WEB_SOURCES := $(shell find web/src web/index.html web/vite.config.ts web/tsconfig.json -type f 2>/dev/null)
 
-.PHONY: all deps test-deps fuzz-deps build web test unit-tests web-tests e2e-tests run thesis render bench bench-accuracy references fuzz stress clean
+.PHONY: all deps test-deps fuzz-deps build web test unit-tests web-tests e2e-tests live-fuzz-short run thesis render bench bench-accuracy references fuzz live-fuzz soak stress clean
 
 all: build
 
@@ -45,7 +45,9 @@ web-tests: build
 e2e-tests: test-deps build
 	BOLYAI_BINARY=$(abspath $(BUILD)/bolyai) node tests/e2e/run.mjs
 
+# The short live fuzz last (a recipe, not a prerequisite, so that -j does not start it beside the others).
 test: test-deps unit-tests web-tests e2e-tests
+	@$(MAKE) --no-print-directory live-fuzz-short
 
 run: build
 	$(BUILD)/bolyai serve --host $(HOST) --port $(PORT) --scenes scenes --web web/dist
@@ -106,7 +108,11 @@ FUZZ_TARGETS := scene_load obj_mtl thesis_import protocol
 $(FUZZ_BUILD)/build.ninja: tests/fuzz/CMakeLists.txt | fuzz-deps
 	CC=clang-14 CXX=clang++-14 cmake -S tests/fuzz -B $(FUZZ_BUILD) -G Ninja
 
-fuzz: fuzz-deps $(FUZZ_BUILD)/build.ninja
+# make fuzz: the parser targets, then the live server.
+fuzz: fuzz-parsers live-fuzz
+
+.PHONY: fuzz-parsers
+fuzz-parsers: fuzz-deps $(FUZZ_BUILD)/build.ninja
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 	@mkdir -p $(FUZZ_BUILD)/crashes
 	@for target in $(FUZZ_TARGETS); do \
@@ -119,5 +125,47 @@ fuzz: fuzz-deps $(FUZZ_BUILD)/build.ninja
 	  grep -E '^stat::number_of_executed_units|^#[0-9]+ *DONE' $(FUZZ_BUILD)/$$target.log | tail -n 2; \
 	done
 
+# The live server under AddressSanitizer and UndefinedBehaviorSanitizer (tests/fuzz/README.md, "The
+# live server"): `bolyai serve` built in $(ASAN_BUILD)/ (Debian's Embree stays uninstrumented), the
+# live fuzzer and the soak in $(LIVE_BUILD)/. The fuzzer starts and stops its own server; a seed is
+# printed at the start (FUZZ_SEED=N replays one). make test runs it for LIVE_FUZZ_SHORT_SECONDS,
+# make fuzz for FUZZ_SECONDS.
+ASAN_BUILD ?= build-asan
+LIVE_BUILD ?= build-live
+# Assertions stay on (no NDEBUG); -g1 keeps file:line in the reports' stacks.
+SANITIZE := -fsanitize=address,undefined -fno-omit-frame-pointer
+ASAN_OPTIMIZE := -O2 -g1
+LIVE_FUZZ_SHORT_SECONDS ?= 60
+FUZZ_SEED ?=
+LIVE_FUZZ = $(LIVE_BUILD)/bolyai_live_fuzz --server $(ASAN_BUILD)/bolyai --scenes scenes --web web/dist \
+	--server-log $(LIVE_BUILD)/server.log --trace $(LIVE_BUILD)/actions.log $(if $(FUZZ_SEED),--seed $(FUZZ_SEED))
+
+$(ASAN_BUILD)/build.ninja: CMakeLists.txt
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=OFF \
+		-DCMAKE_C_FLAGS="$(SANITIZE)" -DCMAKE_CXX_FLAGS="$(SANITIZE)" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+		-DCMAKE_C_FLAGS_RELWITHDEBINFO="$(ASAN_OPTIMIZE)" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(ASAN_OPTIMIZE)" $(CMAKE_FLAGS)
+
+$(LIVE_BUILD)/build.ninja: tests/fuzz/live/CMakeLists.txt
+	cmake -S tests/fuzz/live -B $(LIVE_BUILD) -G Ninja
+
+.PHONY: asan-server live-tools
+asan-server: deps $(ASAN_BUILD)/build.ninja
+	cmake --build $(ASAN_BUILD) -j $(JOBS) --target bolyai
+
+live-tools: deps $(LIVE_BUILD)/build.ninja
+	cmake --build $(LIVE_BUILD) -j $(JOBS)
+
+live-fuzz-short: asan-server live-tools web
+	$(LIVE_FUZZ) --seconds $(LIVE_FUZZ_SHORT_SECONDS)
+
+live-fuzz: asan-server live-tools web
+	$(LIVE_FUZZ) --seconds $(FUZZ_SECONDS)
+
+# The soak under churn (tests/fuzz/README.md, "The soak"): SOAK_SECONDS of viewers joining,
+# switching scenes, stalling and leaving around three that stay, against the release server.
+SOAK_SECONDS ?= 600
+soak: build live-tools
+	$(LIVE_BUILD)/bolyai_soak --server $(BUILD)/bolyai --scenes scenes --web web/dist --seconds $(SOAK_SECONDS)
+
 clean:
-	rm -rf $(BUILD) $(FUZZ_BUILD) web/dist web/node_modules
+	rm -rf $(BUILD) $(FUZZ_BUILD) $(ASAN_BUILD) $(LIVE_BUILD) web/dist web/node_modules
