@@ -191,8 +191,8 @@ void Soak::sample(Clock::time_point now) {
     long total = frames_of_gone_;
     for (auto& v : steady_) total += v->frames();
     for (auto& v : churners_) total += v->frames();
-    double interval = samples_.empty() ? s.at : s.at - samples_.back().at;
-    s.frames_per_second = interval > 0 ? double(total - last_frames_total_) / interval : 0;
+    // The first row, at the start, has no interval behind it.
+    s.frames_per_second = samples_.empty() ? 0 : double(total - last_frames_total_) / (s.at - samples_.back().at);
     last_frames_total_ = total;
     s.worst_wait = interval_worst_wait_;
     worst_wait_ = std::max(worst_wait_, interval_worst_wait_);
