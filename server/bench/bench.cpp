@@ -1,10 +1,8 @@
 #include "bench/bench.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <time.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -12,19 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/ray_budget.h"
 #include "bench/stream_bench.h"
 #include "bench/svg_plot.h"
 #include "encode/jpeg.h"
 #include "image/image.h"
-#include "space/ray_offset.h"
-#include "space/ray_packet.h"
 #include "stream/scene_catalog.h"
-#include "util/thread_pool.h"
 
 namespace bolyai {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // Each scene's path: the camera moves in a straight line from..to, looking through its element.
 struct CameraPath {
@@ -50,26 +44,6 @@ const CameraPath kPaths[] = {
 // The thesis' renderer, 200-290 ms per 800x600 frame on this machine: the middle of that range.
 constexpr double kSeedFrameMs = 245;
 
-// Wall time, and the process's CPU time across all threads: on a shared machine the second
-// shows the work done whatever else the cores were busy with.
-struct Timing {
-    double wall_ms, cpu_ms;
-};
-
-double process_cpu_ms() {
-    timespec now;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
-    return double(now.tv_sec) * 1e3 + double(now.tv_nsec) * 1e-6;
-}
-
-template <class Work>
-Timing timed(Work&& work) {
-    auto start = Clock::now();
-    double cpu_start = process_cpu_ms();
-    work();
-    return {std::chrono::duration<double, std::milli>(Clock::now() - start).count(), process_cpu_ms() - cpu_start};
-}
-
 Camera camera_on(const CameraPath& path, const Scene& scene, int frame, int frames) {
     Camera camera;
     double t = frames > 1 ? double(frame) / (frames - 1) : 0;
@@ -89,55 +63,6 @@ std::vector<Avatar> viewers_ahead(const Camera& camera, const Scene& scene) {
     for (const glm::dvec3& offset : in_camera_space)
         avatars.push_back({glm::vec3(camera.position + camera.orientation * offset), float(r)});
     return avatars;
-}
-
-// The bare loop: the same primary rays (4x4 packets, coherent) and one shadow ray per light per
-// hit (16 at a time), no shading, no textures, nothing written. What rendering costs at the least.
-void trace_bare_rays(const LoadedScene& loaded, const Camera& camera, int width, int height) {
-    const Scene& scene = loaded.world.scene;
-    const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
-    const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
-    const glm::vec3 origin(camera.position);
-    const int blocks_x = (width + 3) / 4, blocks_y = (height + 3) / 4;
-    constexpr int kBlocksPerTask = 16;  // several 4x4 blocks per grab of the shared counter
-    const std::size_t tasks = (std::size_t(blocks_x) * blocks_y + kBlocksPerTask - 1) / kBlocksPerTask;
-    ThreadPool::shared().parallel_for(tasks, [&](std::size_t task, unsigned) {
-        RTCIntersectContext coherent, incoherent;
-        rtcInitIntersectContext(&coherent);
-        rtcInitIntersectContext(&incoherent);
-        coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        for (std::size_t b = task * kBlocksPerTask; b < std::min((task + 1) * kBlocksPerTask, std::size_t(blocks_x) * blocks_y); ++b) {
-            int bx = int(b % blocks_x) * 4, by = int(b / blocks_x) * 4;
-            alignas(64) int valid[16];
-            PacketHits hits;
-            alignas(64) float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16];
-            for (int i = 0; i < 16; ++i) {
-                int x = bx + i % 4, y = by + i / 4;
-                valid[i] = x < width && y < height ? -1 : 0;
-                glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, width, height, tan_half_fov));
-                ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
-            }
-            intersect_packet(valid, loaded.world.rays.handle(), coherent, {ox, oy, oz, dx, dy, dz}, kLightMask, hits);
-            RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
-            for (const Light& light : scene.lights) {
-                alignas(64) int shadow_valid[16];
-                empty_packet_rays(shadows);
-                for (int i = 0; i < 16; ++i) {
-                    const bool hit = valid[i] && hits.geometry[i] != RTC_INVALID_GEOMETRY_ID;
-                    shadow_valid[i] = hit ? -1 : 0;
-                    if (!hit) continue;
-                    glm::vec3 p = origin + hits.t[i] * glm::vec3(dx[i], dy[i], dz[i]);
-                    glm::vec3 n = loaded.world.rays.surface(hits.geometry[i]).normals[hits.primitive[i]];
-                    glm::vec3 to_light = light.kind == Light::Kind::Distant ? -light.direction : glm::normalize(light.position - p);
-                    float distance = light.kind == Light::Kind::Distant ? std::numeric_limits<float>::infinity()
-                                                                        : glm::length(light.position - p);
-                    set_packet_ray(shadows, i, offset_ray_origin(p, glm::dot(n, to_light) > 0 ? n : -n), to_light, distance,
-                                   kSolidMask);
-                }
-                occluded_packet(shadow_valid, loaded.world.rays.handle(), incoherent, shadows);
-            }
-        }
-    });
 }
 
 }  // namespace
@@ -294,6 +219,114 @@ std::string utc_timestamp() {
     return date;
 }
 
+namespace {
+
+// One path at one size, frame by frame: each variant's time, and the JPEG's size.
+struct PathTimes {
+    std::vector<double> render_ms, render_cpu_ms, encode_ms, general_ms, exact_ms, among_viewers_ms, bare_ms, bare_cpu_ms,
+        kilobytes;
+};
+
+Expected<PathTimes> time_path(const CameraPath& path, const LoadedScene& scene, const std::string& size,
+                              const BenchOptions& options, JpegEncoder& encoder, std::vector<std::uint8_t>& jpeg) {
+    int width = 0, height = 0;
+    char x;
+    std::istringstream(size) >> width >> x >> height;
+    RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    RenderSettings general = settings, exact = settings;
+    general.specialised_kernel = false;
+    exact.cached_shadows = false;
+    PathTimes times;
+    for (int frame = 0; frame < options.frames; ++frame) {
+        Camera camera = camera_on(path, scene.world.scene, frame, options.frames);
+        // Side by side, frame by frame: the machine's noise hits every variant alike.
+        Image8 image, among_viewers_image;
+        Timing render = timed([&] { image = scene.renderer.render(camera, settings); });
+        Timing encode = timed([&] {
+            jpeg.clear();
+            encoder.encode(image, options.jpeg_quality, jpeg);
+        });
+        Timing general_render = timed([&] { scene.renderer.render(camera, general); });
+        Timing exact_render = timed([&] { scene.renderer.render(camera, exact); });
+        const std::vector<Avatar> viewers = viewers_ahead(camera, scene.world.scene);
+        Timing among_viewers = timed([&] { among_viewers_image = scene.renderer.render(camera, settings, viewers); });
+        Timing bare = timed([&] { trace_bare_rays(scene.world, camera, width, height); });
+        if (!options.frames_out.empty()) {
+            const std::string name = std::string(path.scene) + "-" + size + "-" + std::to_string(frame);
+            for (const auto& [file, written_image] : {std::pair{name + ".png", &image}, {name + "-viewers.png", &among_viewers_image}})
+                if (auto written = write_image(options.frames_out / file, *written_image); !written) return Error{written.error()};
+        }
+        times.render_ms.push_back(render.wall_ms);
+        times.render_cpu_ms.push_back(render.cpu_ms);
+        times.encode_ms.push_back(encode.wall_ms);
+        times.general_ms.push_back(general_render.wall_ms);
+        times.exact_ms.push_back(exact_render.wall_ms);
+        times.among_viewers_ms.push_back(among_viewers.wall_ms);
+        times.bare_ms.push_back(bare.wall_ms);
+        times.bare_cpu_ms.push_back(bare.cpu_ms);
+        times.kilobytes.push_back(double(jpeg.size()) / 1024.0);
+    }
+    return times;
+}
+
+// The path's row of the table on stdout, and its medians as JSON.
+nlohmann::json path_result(const CameraPath& path, const std::string& size, const PathTimes& times,
+                           const Renderer::KernelFeatures& features, const BenchOptions& options) {
+    double render = median(times.render_ms), encode = median(times.encode_ms), bare = median(times.bare_ms);
+    double fps = 1000 / (render + encode);
+    double cpu_ratio = median(times.render_cpu_ms) / median(times.bare_cpu_ms);
+    // The thesis' own renderer took 200-290 ms a frame at 800x600 on this machine (issue #5).
+    double seed_speedup = kSeedFrameMs / (render + encode);
+    std::printf("%-22s %-8s %5.1fms %5.1fms %6.1f %5.1fms %5.1fms %5.1fms %5.1fms %6.2f %7.2f %5.0fx %6.1f\n", path.scene,
+                size.c_str(), render, encode, fps, median(times.general_ms), median(times.exact_ms),
+                median(times.among_viewers_ms), bare, render / bare, cpu_ratio, seed_speedup, median(times.kilobytes));
+    std::fflush(stdout);
+    return {{"scene", path.scene},
+            {"size", size},
+            {"frames", options.frames},
+            {"kernel", {{"textures", features.textures}, {"specular", features.specular}, {"elements", features.elements}}},
+            {"render_ms_median", render},
+            {"render_cpu_ms_median", median(times.render_cpu_ms)},
+            {"encode_ms_median", encode},
+            {"fps", fps},
+            {"general_kernel_ms_median", median(times.general_ms)},
+            {"exact_shadows_ms_median", median(times.exact_ms)},
+            {"among_viewers_ms_median", median(times.among_viewers_ms)},
+            {"bare_rays_ms_median", bare},
+            {"bare_rays_cpu_ms_median", median(times.bare_cpu_ms)},
+            {"ray_budget_ratio", render / bare},
+            {"ray_budget_cpu_ratio", cpu_ratio},
+            {"seed_speedup", seed_speedup},
+            {"jpeg_kb_median", median(times.kilobytes)}};
+}
+
+// Every path at every size, as a JSON array of their results.
+Expected<nlohmann::json> time_paths(const BenchOptions& options) {
+    auto catalog = SceneCatalog::scan(options.scenes);
+    if (!catalog) return Error{catalog.error()};
+    nlohmann::json results = nlohmann::json::array();
+    JpegEncoder encoder;
+    std::vector<std::uint8_t> jpeg;
+    std::printf("%-22s %-8s %7s %7s %6s %7s %7s %7s %7s %6s %7s %6s %6s\n", "scene", "size", "render", "encode", "fps",
+                "general", "exact", "viewers", "bare", "budget", "cpu", "seed", "kB");
+    for (const CameraPath& path : kPaths) {
+        if (!options.only.empty() && options.only != path.scene) continue;
+        auto loaded = catalog->load(path.scene);
+        if (!loaded) return Error{loaded.error()};
+        const LoadedScene& scene = *loaded.value();
+        for (const std::string& size : options.sizes) {
+            auto times = time_path(path, scene, size, options, encoder, jpeg);
+            if (!times) return Error{times.error()};
+            results.push_back(path_result(path, size, times.value(), scene.renderer.scene_features(), options));
+        }
+    }
+    return results;
+}
+
+}  // namespace
+
 int run_bench(const BenchOptions& options) {
     if (!options.from.empty()) {
         std::ifstream file(options.from);
@@ -313,96 +346,10 @@ int run_bench(const BenchOptions& options) {
             return 1;
         }
     }
-    auto catalog = SceneCatalog::scan(options.scenes);
-    if (!catalog) {
-        std::fprintf(stderr, "%s\n", catalog.error().c_str());
+    auto results = time_paths(options);
+    if (!results) {
+        std::fprintf(stderr, "%s\n", results.error().c_str());
         return 1;
-    }
-    nlohmann::json results = nlohmann::json::array();
-    JpegEncoder encoder;
-    std::vector<std::uint8_t> jpeg;
-    std::printf("%-22s %-8s %7s %7s %6s %7s %7s %7s %7s %6s %7s %6s %6s\n", "scene", "size", "render", "encode", "fps",
-                "general", "exact", "viewers", "bare", "budget", "cpu", "seed", "kB");
-    for (const CameraPath& path : kPaths) {
-        if (!options.only.empty() && options.only != path.scene) continue;
-        auto loaded = catalog->load(path.scene);
-        if (!loaded) {
-            std::fprintf(stderr, "%s\n", loaded.error().c_str());
-            return 1;
-        }
-        const LoadedScene& scene = *loaded.value();
-        const Renderer::KernelFeatures features = scene.renderer.scene_features();
-        for (const std::string& size : options.sizes) {
-            int width = 0, height = 0;
-            char x;
-            std::istringstream(size) >> width >> x >> height;
-            RenderSettings settings;
-            settings.width = width;
-            settings.height = height;
-            RenderSettings general = settings, exact = settings;
-            general.specialised_kernel = false;
-            exact.cached_shadows = false;
-            std::vector<double> render_ms, render_cpu_ms, encode_ms, general_ms, exact_ms, among_viewers_ms, bare_ms, bare_cpu_ms,
-                kilobytes;
-            for (int frame = 0; frame < options.frames; ++frame) {
-                Camera camera = camera_on(path, scene.world.scene, frame, options.frames);
-                // Side by side, frame by frame: the machine's noise hits every variant alike.
-                Image8 image, among_viewers_image;
-                Timing render = timed([&] { image = scene.renderer.render(camera, settings); });
-                Timing encode = timed([&] {
-                    jpeg.clear();
-                    encoder.encode(image, options.jpeg_quality, jpeg);
-                });
-                Timing general_render = timed([&] { scene.renderer.render(camera, general); });
-                Timing exact_render = timed([&] { scene.renderer.render(camera, exact); });
-                const std::vector<Avatar> viewers = viewers_ahead(camera, scene.world.scene);
-                Timing among_viewers = timed([&] { among_viewers_image = scene.renderer.render(camera, settings, viewers); });
-                Timing bare = timed([&] { trace_bare_rays(scene, camera, width, height); });
-                if (!options.frames_out.empty()) {
-                    const std::string name = std::string(path.scene) + "-" + size + "-" + std::to_string(frame);
-                    for (const auto& [file, written_image] : {std::pair{name + ".png", &image}, {name + "-viewers.png", &among_viewers_image}})
-                        if (auto written = write_image(options.frames_out / file, *written_image); !written) {
-                            std::fprintf(stderr, "%s\n", written.error().c_str());
-                            return 1;
-                        }
-                }
-                render_ms.push_back(render.wall_ms);
-                render_cpu_ms.push_back(render.cpu_ms);
-                encode_ms.push_back(encode.wall_ms);
-                general_ms.push_back(general_render.wall_ms);
-                exact_ms.push_back(exact_render.wall_ms);
-                among_viewers_ms.push_back(among_viewers.wall_ms);
-                bare_ms.push_back(bare.wall_ms);
-                bare_cpu_ms.push_back(bare.cpu_ms);
-                kilobytes.push_back(double(jpeg.size()) / 1024.0);
-            }
-            double render = median(render_ms), encode = median(encode_ms), bare = median(bare_ms);
-            double fps = 1000 / (render + encode);
-            double cpu_ratio = median(render_cpu_ms) / median(bare_cpu_ms);
-            // The thesis' own renderer took 200-290 ms a frame at 800x600 on this machine (issue #5).
-            double seed_speedup = kSeedFrameMs / (render + encode);
-            std::printf("%-22s %-8s %5.1fms %5.1fms %6.1f %5.1fms %5.1fms %5.1fms %5.1fms %6.2f %7.2f %5.0fx %6.1f\n", path.scene,
-                        size.c_str(), render, encode, fps, median(general_ms), median(exact_ms), median(among_viewers_ms), bare,
-                        render / bare, cpu_ratio, seed_speedup, median(kilobytes));
-            std::fflush(stdout);
-            results.push_back({{"scene", path.scene},
-                               {"size", size},
-                               {"frames", options.frames},
-                               {"kernel", {{"textures", features.textures}, {"specular", features.specular}, {"elements", features.elements}}},
-                               {"render_ms_median", render},
-                               {"render_cpu_ms_median", median(render_cpu_ms)},
-                               {"encode_ms_median", encode},
-                               {"fps", fps},
-                               {"general_kernel_ms_median", median(general_ms)},
-                               {"exact_shadows_ms_median", median(exact_ms)},
-                               {"among_viewers_ms_median", median(among_viewers_ms)},
-                               {"bare_rays_ms_median", bare},
-                               {"bare_rays_cpu_ms_median", median(bare_cpu_ms)},
-                               {"ray_budget_ratio", render / bare},
-                               {"ray_budget_cpu_ratio", cpu_ratio},
-                               {"seed_speedup", seed_speedup},
-                               {"jpeg_kb_median", median(kilobytes)}});
-        }
     }
     nlohmann::json streaming;
     if (options.streaming && options.only.empty()) {
@@ -416,7 +363,7 @@ int run_bench(const BenchOptions& options) {
                              {"machine", machine_description()},
                              {"command", "make bench"},
                              {"jpeg_quality", options.jpeg_quality},
-                             {"results", results},
+                             {"results", results.value()},
                              {"streaming", streaming}};
     std::filesystem::create_directories(options.out.parent_path());
     std::ofstream(options.out) << report.dump(2) << "\n";
