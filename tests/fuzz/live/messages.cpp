@@ -8,9 +8,11 @@ namespace {
 using nlohmann::json;
 
 const std::vector<std::string> kTypes = {"hello", "join", "view", "input", "shading", "reset", "select_scene", "ack",
-                                         "welcome", "room", "", "HELLO", "ping"};
+                                         "settings", "lock", "place", "welcome", "room", "", "HELLO", "ping"};
 const std::vector<std::string> kFields = {"type", "protocol", "client", "room", "scene", "width", "height", "dpr",
-                                          "seq", "events", "shading", "frame", "kind", "key", "down", "dx", "dy", "mode"};
+                                          "seq", "events", "shading", "frame", "kind", "key", "down", "dx", "dy", "mode",
+                                          "name", "locked", "fov_deg", "jpeg_quality", "quality", "position", "yaw_deg",
+                                          "pitch_deg"};
 
 json random_event(Rng& rng) {
     switch (rng.between(0, 2)) {
@@ -33,6 +35,8 @@ json hello_message() { return {{"type", "hello"}, {"protocol", 1}, {"client", "b
 json join_message(Rng& rng, const std::string& room, const MessageContext& context) {
     json join = {{"type", "join"}, {"room", room}};
     if (rng.chance(0.3)) join["scene"] = scene_id(rng, context);
+    if (rng.chance(0.3)) join["name"] = rng.chance(0.9) ? "viewer " + std::to_string(rng.between(1, 99)) : std::string(200, 'n');
+    if (rng.chance(0.1)) join["locked"] = rng.chance(0.5);
     return join;
 }
 
@@ -66,6 +70,24 @@ json select_message(Rng& rng, const MessageContext& context) {
 
 json ack_message(std::uint32_t frame) { return {{"type", "ack"}, {"frame", frame}}; }
 
+json settings_message(Rng& rng) {
+    json settings = {{"type", "settings"}};
+    if (rng.chance(0.6)) settings["fov_deg"] = rng.uniform(30, 150);
+    if (rng.chance(0.6)) settings["jpeg_quality"] = rng.between(10, 100);
+    if (rng.chance(0.6)) settings["quality"] = rng.chance(0.5) ? "auto" : "fixed";
+    return settings;
+}
+
+json lock_message(Rng& rng) { return {{"type", "lock"}, {"locked", rng.chance(0.5)}}; }
+
+// Anywhere in or around the thesis scenes' extents, walls and solids included.
+json place_message(Rng& rng) {
+    return {{"type", "place"},
+            {"position", {rng.uniform(-2000, 2000), rng.uniform(-300, 300), rng.uniform(-2000, 2000)}},
+            {"yaw_deg", rng.uniform(-360, 360)},
+            {"pitch_deg", rng.uniform(-89.9, 89.9)}};
+}
+
 std::string scene_id(Rng& rng, const MessageContext& context) {
     if (!context.scenes.empty() && rng.chance(0.9)) return rng.pick(context.scenes);
     return rng.pick(std::vector<std::string>{"no-such-scene", "../scenes/thesis/1-3d-portal", "1-3d-portal.json",
@@ -73,7 +95,7 @@ std::string scene_id(Rng& rng, const MessageContext& context) {
 }
 
 json any_valid_message(Rng& rng, MessageContext& context) {
-    switch (rng.between(0, 7)) {
+    switch (rng.between(0, 10)) {
         case 0: return hello_message();
         case 1: return join_message(rng, context.rooms.empty() ? "lobby" : rng.pick(context.rooms), context);
         case 2: return view_message(rng, false);
@@ -81,6 +103,9 @@ json any_valid_message(Rng& rng, MessageContext& context) {
         case 4: return shading_message(rng);
         case 5: return reset_message();
         case 6: return select_message(rng, context);
+        case 7: return settings_message(rng);
+        case 8: return lock_message(rng);
+        case 9: return place_message(rng);
         default: return ack_message(context.last_frame);
     }
 }

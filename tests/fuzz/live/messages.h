@@ -45,6 +45,9 @@ nlohmann::json shading_message(Rng& rng);
 nlohmann::json reset_message();
 nlohmann::json select_message(Rng& rng, const MessageContext& context);
 nlohmann::json ack_message(std::uint32_t frame);
+nlohmann::json settings_message(Rng& rng);
+nlohmann::json lock_message(Rng& rng);
+nlohmann::json place_message(Rng& rng);
 
 // A scene id: mostly from the catalog, sometimes one that is not (unknown, a path, too long).
 std::string scene_id(Rng& rng, const MessageContext& context);
