@@ -21,6 +21,8 @@ test('a click takes pointer lock and the mouse looks around', { timeout: 180_000
     await waitForStillPicture(page);
     const before = await canvasSamples(page);
 
+    // The start card first, as a newcomer does: at this size it covers most of the view.
+    await page.click('#start-card-close');
     await page.click('canvas');
     // Headless Chromium (Debian's 156, checked) grants pointer lock to a clicked page. It
     // refuses the raw-motion variant ({unadjustedMovement: true}) there, so this also checks the

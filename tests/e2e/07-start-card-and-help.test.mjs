@@ -107,12 +107,15 @@ test('the start card, the help overlay and the toolbar, by keyboard alone', { ti
     await waitForState(page, () => !window.__bolyai.helpOpen, undefined, 5000);
 
     // M toggles full screen (the toolbar button says which way it goes).
+    // The button follows the fullscreenchange event, which comes after fullscreenElement is set.
+    const buttonSays = (text) =>
+      page.waitForFunction((t) => document.querySelector('#fullscreen-button')?.textContent === t, text, { timeout: 5000 });
     await page.keyboard.press('m');
     await page.waitForFunction(() => document.fullscreenElement !== null, undefined, { timeout: 5000 });
-    assert.equal(await page.textContent('#fullscreen-button'), 'Leave full screen');
+    await buttonSays('Leave full screen');
     await page.keyboard.press('m');
     await page.waitForFunction(() => document.fullscreenElement === null, undefined, { timeout: 5000 });
-    assert.equal(await page.textContent('#fullscreen-button'), 'Full screen');
+    await buttonSays('Full screen');
 
     // A scene switch brings up the new scene's card; walking dismisses it.
     await page.keyboard.press('2');
