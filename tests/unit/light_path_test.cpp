@@ -232,6 +232,7 @@ TEST(LightPath, ObliqueRayBendsInsideAndResumesItsDirection) {
 // ---- Stress: rays at the elements' edges and corners, and along surfaces ----------------------
 
 const std::filesystem::path kScenes = std::filesystem::path(BOLYAI_SOURCE_DIR) / "scenes";
+const std::filesystem::path kTestScenes = std::filesystem::path(BOLYAI_SOURCE_DIR) / "tests/data/scenes";
 
 // Edges used by one triangle only: a planar portal's rim (a quad's diagonal is not one).
 std::vector<std::pair<glm::vec3, glm::vec3>> rim_edges(const TriangleMesh& mesh) {
@@ -437,10 +438,11 @@ INSTANTIATE_TEST_SUITE_P(Scenes, StressLightPaths,
 // more than the offset that moves it off the exit near z = 0: the path starts a hair in front
 // of the twin door and meets it at once, a hit skipped as rounding. Embree compares t with tnear
 // before its last rounding, so it may hand the same hit back a hair before the tnear asked for;
-// asking again from there never ended with Embree's AVX2 kernels (this ray, from make bench).
+// asking again from there never ended with Embree's AVX2 kernels (this ray, from make bench, in
+// the scene as it was then: its hall stood on the plain at x = 10000, now it lies underground).
 TEST(LightPath, SkippingTheSurfaceLeftEndsWhereEmbreeRoundsTheHitBeforeTnear) {
     setenv("BOLYAI_EMBREE_CONFIG", "max_isa=avx2", 1);  // the kernels it hung with, before the device exists
-    auto loaded = load_scene(kScenes / "showcase/bigger-inside.json");
+    auto loaded = load_scene(kTestScenes / "bigger-inside-hall-at-x10000.json");
     ASSERT_TRUE(loaded.ok()) << loaded.error();
     const Scene& scene = loaded.value();
     RayScene rays(scene);
@@ -489,6 +491,13 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
     std::vector<Bounds> eye_boxes{bounds};
     for (const Region& region : scene.regions)
         if (region.affects_rays()) eye_boxes.push_back(mesh_bounds(region.mesh));
+    // And round each portal, a doorway's size away: the bounds of a scene whose far rooms lie in
+    // a block of earth are mostly earth, whose eyes see no door.
+    for (const Portal& portal : scene.portals) {
+        Bounds near = mesh_bounds(portal.mesh);
+        const glm::vec3 reach(glm::length(near.max - near.min));
+        eye_boxes.push_back({near.min - reach, near.max + reach});
+    }
     // Half the packets aim at a portal or region, where random directions would seldom go.
     std::vector<Bounds> targets;
     for (const Portal& portal : scene.portals) targets.push_back(mesh_bounds(portal.mesh));

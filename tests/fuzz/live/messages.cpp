@@ -151,7 +151,9 @@ std::string mutate(Rng& rng, const json& message) {
             case 1: mutated[rng.pick(kFields)] = random_value(rng, 2); break;  // added or retyped
             case 2: mutated["type"] = rng.pick(kTypes); break;                   // fields of another type
             case 3:
-                if (mutated.contains("events") && mutated["events"].is_array() && !mutated["events"].empty())
+                // events may have been retyped by an earlier round (case 1): only an event object has fields
+                if (mutated.contains("events") && mutated["events"].is_array() && !mutated["events"].empty() &&
+                    mutated["events"][0].is_object())
                     mutated["events"][0][rng.pick(kFields)] = random_value(rng, 1);
                 break;
             case 4: mutated = random_value(rng, 3); break;  // not the object it should be
