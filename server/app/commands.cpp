@@ -18,6 +18,8 @@
 #include "render/renderer.h"
 #include "scene/load.h"
 #include "scene/thesis_import.h"
+#include "app/options.h"
+#include "app/probe.h"
 #include "app/serve.h"
 #include "sim/simulation.h"
 
@@ -53,35 +55,6 @@ private:
     int shown_ = -1;
 };
 
-bool parse_size(const std::string& text, int& width, int& height) {
-    char x = 0;
-    std::istringstream in(text);
-    return (in >> width >> x >> height) && x == 'x' && in.eof() && width > 0 && height > 0 && width <= 16384 &&
-           height <= 16384;
-}
-
-// WIDTHxHEIGHT options, refused by CLI11 with the option's name as its other checks are.
-const CLI::Validator kImageSize(
-    [](std::string& text) {
-        int width = 0, height = 0;
-        return parse_size(text, width, height) ? std::string() : "expected WIDTHxHEIGHT (each 1..16384), got '" + text + "'";
-    },
-    "WIDTHxHEIGHT");
-
-bool parse_pose(const std::string& text, Camera& camera, double* yaw_out = nullptr, double* pitch_out = nullptr) {
-    std::istringstream in(text);
-    double x, y, z, yaw, pitch;
-    if (!(in >> x >> y >> z >> yaw >> pitch)) return false;
-    std::string rest;
-    if (in >> rest) return false;
-    if (!std::isfinite(x + y + z + yaw + pitch)) return false;
-    camera.position = {x, y, z};
-    camera.orientation = orientation_from_yaw_pitch(yaw, pitch);
-    if (yaw_out) *yaw_out = yaw;
-    if (pitch_out) *pitch_out = pitch;
-    return true;
-}
-
 int run_render(const RenderOptions& options) {
     auto scene = load_scene(options.scene);
     if (!scene) {
@@ -95,16 +68,7 @@ int run_render(const RenderOptions& options) {
         return 2;
     }
     Camera camera;
-    camera.position = scene->start.position;
-    camera.orientation = orientation_from_yaw_pitch(scene->start.yaw_deg, scene->start.pitch_deg);
-    camera.fov_deg = scene->fov_deg;
-    if (!options.pose.empty()) {
-        if (!parse_pose(options.pose, camera)) {
-            std::fprintf(stderr, "--pose: expected \"x y z yaw pitch\" (five numbers, degrees), got '%s'\n", options.pose.c_str());
-            return 2;
-        }
-        camera.position -= scene->anchor;  // poses are in the file's coordinates
-    }
+    if (!camera_at_pose(*scene, options.pose, camera)) return 2;
     settings.shading = options.shading == "lambert" ? Shading::Lambert : Shading::Phong;
     settings.samples_per_pixel = options.spp > 0 ? options.spp : 1;
     settings.max_portal_depth = options.max_portal_depth;
@@ -407,6 +371,7 @@ void add_commands(CLI::App& app) {
     add_compare(app);
     add_import_thesis(app);
     add_simulate(app);
+    add_probe(app, g_exit_code);
     add_serve(app, g_exit_code);
     add_load(app);
     add_bench(app);

@@ -29,6 +29,7 @@ FrameJob FrameScheduler::job_for(ViewerConnection& viewer, const LiveRoom& live,
     job.scene = live.scene;
     job.camera.position = body.eye;
     job.camera.orientation = body.view();
+    job.camera.up = body.frame * glm::dvec3(0, 1, 0);
     job.camera.fov_deg = stream.fov_deg.value_or(room.world().scene.fov_deg);
     job.policy = policy_;
     if (stream.jpeg_quality) job.policy.jpeg_quality = *stream.jpeg_quality;

@@ -12,6 +12,9 @@ struct Camera {
     glm::dvec3 position{0};
     glm::dquat orientation{1, 0, 0, 0};  // camera space -> world space
     double fov_deg = 90;                 // vertical
+    // The up axis of the viewer's frame without pitch (a body's, which portals may have turned):
+    // light paths in rotating regions turn that frame as the body's would (SPEC 3.4).
+    glm::dvec3 up{0, 1, 0};
 };
 
 // Yaw turns left about +y, then pitch tilts up about the turned right axis.

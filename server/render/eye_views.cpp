@@ -19,7 +19,7 @@ ViewFaces::ViewFaces(const Scene& scene, const RayScene& rays) {
     factor_.assign(scene.regions.size(), 0), axis_.assign(scene.regions.size(), glm::dvec3(0));
     bool bent = false;  // whether any warped region bends light
     for (std::size_t r = 0; r < scene.regions.size(); ++r) {
-        if (!scene.regions[r].affects_rays()) continue;
+        if (!scene.regions[r].warps_light()) continue;
         const Warp<double> warp(scene.regions[r].warped);
         factor_[r] = warp.factor, axis_[r] = glm::normalize(warp.axis);
         bent = true;
@@ -43,7 +43,7 @@ ViewFaces::ViewFaces(const Scene& scene, const RayScene& rays) {
         face_of_.insert(face_of_.end(), surface.mesh->triangles.size(), -1);
         const TriangleMesh& mesh = *surface.mesh;
         auto corner = [&](std::size_t t, int c) { return glm::dvec3(mesh.positions[mesh.triangles[t][c]]); };
-        if (surface.kind == SurfaceKind::Region && scene.regions[surface.index].affects_rays()) {
+        if (surface.kind == SurfaceKind::Region && scene.regions[surface.index].warps_light()) {
             const int region = surface.index;
             const glm::dvec3 axis = axis_[region];
             const Bounds bounds = mesh_bounds(mesh);

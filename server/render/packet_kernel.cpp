@@ -89,7 +89,8 @@ void Renderer::trace_packet(const Frame& frame, int bx, int by, int sample, std:
     generate_camera_rays(frame, bx, by, sample, kFeatures.elements && frame.eye_region >= 0, rays);
     PacketVisibility visibility(*this, frame, bx, by);
     PacketHits hits;
-    visibility.primary(frame.origin, rays, hits);
+    // From an eye inside a rotating region every path curves from the start (follow_light_paths).
+    if (!kFeatures.elements || !frame.turning.count) visibility.primary(frame.origin, rays, hits);
     ShadingQueue queue;
     if constexpr (kFeatures.elements)
         follow_light_paths<kFeatures.textures>(frame, rays, visibility, hits, queue);
@@ -204,14 +205,20 @@ void Renderer::queue_hits(const Frame& frame, const CameraRays& rays, const Pack
 template <bool kTextures>
 void Renderer::follow_light_paths(const Frame& frame, const CameraRays& rays, PacketVisibility& visibility, PacketHits& hits,
                                   ShadingQueue& queue) const {
-    AvatarsMet met;
-    const std::uint32_t starting = queue_primary_hits<kTextures>(frame, rays, hits, met, queue);
-    if (!starting) return;
     // Per thread, so that packets allocate none.
     thread_local PacketPaths paths;
-    paths.start({&scene_, &rays_, &path_tables_, frame.max_portal_depth, frame.avatars, &visibility.context()}, starting,
-                frame.origin, rays.dx, rays.dy, rays.dz, frame.eye_region);
-    paths.step(hits, met.any ? met.avatar : nullptr, met.t);
+    const PacketPaths::Space space{&scene_, &rays_, &path_tables_, frame.max_portal_depth, frame.avatars, &visibility.context(),
+                                   frame.up, frame.chords};
+    if (frame.turning.count) {
+        paths.start_turning(space, lane_bits<kLanes>(rays.valid), frame.origin, rays.dx, rays.dy, rays.dz, frame.eye_region,
+                            frame.turning);
+    } else {
+        AvatarsMet met;
+        const std::uint32_t starting = queue_primary_hits<kTextures>(frame, rays, hits, met, queue);
+        if (!starting) return;
+        paths.start(space, starting, frame.origin, rays.dx, rays.dy, rays.dz, frame.eye_region);
+        paths.step(hits, met.any ? met.avatar : nullptr, met.t);
+    }
     // Each path's crossings are bounded, so this ends.
     paths.follow(hits, [&](const PacketPaths::Segments& segments, PacketHits& next) { visibility.segments(segments, next); });
     queue_path_ends<kTextures>(frame, paths, queue);

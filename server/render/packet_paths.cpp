@@ -18,6 +18,16 @@ void PacketPaths::start(const Space& space, std::uint32_t lanes, const glm::vec3
     packet_.start(lanes, origin, dx, dy, dz, warped_region, space.max_portal_crossings, *space.tables);
 }
 
+void PacketPaths::start_turning(const Space& space, std::uint32_t lanes, const glm::vec3& origin, const float* dx,
+                                const float* dy, const float* dz, int warped_region, const TurningRegions& turning) {
+    start(space, 0, origin, dx, dy, dz, warped_region);
+    for_each_lane(lanes, [&](int lane) {
+        const RayStart ray{origin, {dx[lane], dy[lane], dz[lane]}, warped_region, 1.0f, space.up, turning, space.chords};
+        own_paths_[lane].emplace(*space.scene, *space.rays, ray, space.max_portal_crossings, space.avatars);
+    });
+    on_own_paths_ = lanes;
+}
+
 void PacketPaths::step(const PacketHits& hits, const int* avatar, const float* avatar_t) {
     take_over(packet_.advance(hits, *space_.tables, avatar, avatar_t), hits);
 }
@@ -33,17 +43,20 @@ void PacketPaths::step_own_path(int lane, const PacketHits& hits) {
 
 void PacketPaths::take_over(std::uint32_t handed, const PacketHits& hits) {
     for_each_lane(handed, [&](int lane) {
-        own_paths_[lane].emplace(*space_.scene, *space_.rays, packet_.state(lane), space_.max_portal_crossings, space_.avatars);
+        PathState state = packet_.state(lane);
+        state.up = space_.up, state.chords = space_.chords;
+        own_paths_[lane].emplace(*space_.scene, *space_.rays, state, space_.max_portal_crossings, space_.avatars);
         on_own_paths_ |= 1u << lane;
         step_own_path(lane, hits);
     });
 }
 
-bool PacketPaths::next_segments(Segments& segments) const {
+bool PacketPaths::next_segments(Segments& segments) {
     packet_.segments(origin_, dx_, dy_, dz_, segments.ox, segments.oy, segments.oz, segments.sx, segments.sy, segments.sz);
     std::uint32_t on_own = 0;
     for_each_lane(on_own_paths_, [&](int i) {
-        const LightPath& path = *own_paths_[i];
+        LightPath& path = *own_paths_[i];
+        while (path.turning() && !path.done()) path.advance_single(*space_.context);
         if (path.done()) return;
         on_own |= 1u << i;
         const glm::vec3 origin = path.origin(), velocity = path.velocity();

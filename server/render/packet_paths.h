@@ -30,6 +30,10 @@ public:
         int max_portal_crossings;
         std::span<const Avatar> avatars;
         RTCIntersectContext* context;  // for a LightPath that looks beyond the surface it left, alone
+        // Where rotating regions turn the paths (SPEC 3.4): the up axis of the viewer's frame, and
+        // how closely a path follows its curve. A path inside one traces its chords itself.
+        glm::vec3 up{0, 1, 0};
+        ChordBound chords{};
     };
 
     // Every lane's next segment, as LightPath::origin() and velocity() give it: the ray from
@@ -48,6 +52,9 @@ public:
     // (dx, dy, dz)[k], in the warped region (-1: none), at scale 1. Other lanes hold no path.
     void start(const Space& space, std::uint32_t lanes, const glm::vec3& origin, const float* dx, const float* dy,
                const float* dz, int warped_region);
+    // The same from an eye inside rotating regions: every path is a LightPath from the start.
+    void start_turning(const Space& space, std::uint32_t lanes, const glm::vec3& origin, const float* dx, const float* dy,
+                       const float* dz, int warped_region, const TurningRegions& turning);
     // Takes each path's step with its current segment's nearest hit in hits, or, where avatar[k]
     // is an avatar (avatars_before the hits; null: none), ends it there at avatar_t[k].
     void step(const PacketHits& hits, const int* avatar, const float* avatar_t);
@@ -81,8 +88,9 @@ public:
     }
 
 private:
-    // Whether any path goes on, and if so its segment and every other's.
-    bool next_segments(Segments& segments) const;
+    // Whether any path goes on, and if so its segment and every other's; a LightPath inside a
+    // rotating region first follows its chords to where it leaves or ends.
+    bool next_segments(Segments& segments);
     void step_segments(const Segments& segments, const PacketHits& hits);
     // The step a lane on a LightPath of its own takes with the hit just traced for it.
     void step_own_path(int lane, const PacketHits& hits);

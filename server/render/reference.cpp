@@ -4,6 +4,7 @@
 #include <mutex>
 #include <random>
 
+#include "space/coincident.h"
 #include "space/ray_path.h"
 #include "util/thread_pool.h"
 
@@ -47,6 +48,9 @@ Image8 ReferenceRenderer::render_in(const Camera& camera, const ReferenceSetting
     const glm::mat<3, 3, T> to_world = glm::mat3_cast(glm::qua<T>(camera.orientation));
     const Vec3<T> origin(camera.position);
     const int eye_region = warped_region_at(renderer_.scene(), glm::vec3(origin));
+    const TurningRegions turning = rotating_regions_beyond(renderer_.scene(), camera.position, camera.orientation * glm::dvec3(0, 0, -1));
+    const ChordBound chords{glm::radians(settings.chord_turn_deg), settings.chord_pixels * 2 * std::tan(glm::radians(camera.fov_deg) / 2) / height};
+    const Vec3<T> up(camera.up);
     // The renderer's footprint of a pixel, or none: the finest texture level.
     const float footprint = settings.exact_textures ? 0.0f : float(2 * tan_half_fov / T(height));
 
@@ -64,7 +68,7 @@ Image8 ReferenceRenderer::render_in(const Camera& camera, const ReferenceSetting
                 glm::dvec2 at = sampler(s);
                 Vec3<T> direction = glm::normalize(
                     to_world * camera_ray_direction<T>(T(x + at.x), T(y + at.y), width, height, tan_half_fov));
-                BasicPathEnd<T> end = trace_light_path<T>(renderer_.scene(), renderer_.rays(), {origin, direction, eye_region, T(1)},
+                BasicPathEnd<T> end = trace_light_path<T>(renderer_.scene(), renderer_.rays(), {origin, direction, eye_region, T(1), up, turning, chords},
                                                           settings.max_portal_depth, context);
                 sum += renderer_.shade_exactly(PathEnd(end), footprint, settings.shading);
             }

@@ -24,6 +24,9 @@ struct ReferenceSettings {
     // true: every sample reads the finest texture level bilinearly, so the pixel's average is a
     // box-filter estimate of the texture under it; false: the renderer's isotropic mip guess.
     bool exact_textures = true;
+    // Light's chords in rotating regions (RenderSettings' bounds), tight: a fiftieth of a pixel.
+    double chord_pixels = 0.02;
+    double chord_turn_deg = 0.5;
     // Called after each finished row with (rows done, rows), never concurrently.
     std::function<void(int, int)> progress;
 };

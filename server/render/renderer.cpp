@@ -7,6 +7,7 @@
 
 #include "image/colour.h"
 #include "render/packet.h"
+#include "space/coincident.h"
 #include "util/thread_pool.h"
 
 namespace bolyai {
@@ -59,9 +60,9 @@ Renderer::Renderer(const Scene& scene, std::unique_ptr<RayScene> own_rays, const
         if (rays_.surface(geometry).kind != SurfaceKind::Object) paths_go_on_[geometry] = -1;
     features_.textures = inputs_.textured();
     features_.specular = inputs_.specular();
-    features_.elements = !scene.portals.empty() ||
-                         std::any_of(scene.regions.begin(), scene.regions.end(),
-                                     [](const Region& region) { return region.kind == Region::Kind::Warped; });
+    features_.elements = !scene.portals.empty() || std::any_of(scene.regions.begin(), scene.regions.end(), [](const Region& region) {
+        return region.warps_light() || region.turns_light();
+    });
 }
 
 glm::vec3 Renderer::trace(const glm::vec3& origin, const glm::vec3& direction, float footprint, Shading shading,
@@ -105,6 +106,10 @@ Renderer::Frame Renderer::frame_of(const Camera& camera, const RenderSettings& s
     frame.origin = glm::vec3(camera.position);
     // A viewer whose eye is inside a warped region sends its primary rays already warped.
     frame.eye_region = warped_region_at(scene_, frame.origin);
+    frame.up = glm::vec3(camera.up);
+    if (rays_.turns_light())
+        frame.turning = rotating_regions_beyond(scene_, camera.position, camera.orientation * glm::dvec3(0, 0, -1));
+    frame.chords = {glm::radians(settings.chord_turn_deg), frame.footprint * settings.chord_pixels};
     frame.max_portal_depth = settings.max_portal_depth < 0 ? scene_.max_portal_depth : settings.max_portal_depth;
     frame.shading = settings.shading;
     frame.cached_shadows = settings.cached_shadows;

@@ -53,6 +53,10 @@ struct RenderSettings {
     bool specialised_kernel = true;
     // Trace this fraction of width x height and upsample bilinearly: fewer rays, a softer image.
     double resolution_scale = 1;
+    // How closely light follows its curve in rotating regions (space/ray_path.h, ChordBound): a
+    // chord strays from it by at most this many pixels, and turns by at most this many degrees.
+    double chord_pixels = 1.0 / 3;
+    double chord_turn_deg = 20;
 };
 
 // The size of the image the rays are traced for: width x height times resolution_scale, at least 1x1.
@@ -117,6 +121,11 @@ private:
         glm::mat3 to_world;
         glm::vec3 origin;
         int eye_region;  // the warped region the eye is in, or -1
+        // The up axis of the viewer's frame without pitch, the rotating regions the eye is in,
+        // and how closely paths follow their curves there.
+        glm::vec3 up;
+        TurningRegions turning;
+        ChordBound chords;
         int max_portal_depth;
         Shading shading;
         bool cached_shadows;

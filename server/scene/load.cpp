@@ -533,7 +533,7 @@ private:
             throw SceneError{closed.error()};
         for (std::size_t other = 0; other < scene_.regions.size(); ++other) {
             const Region& earlier = scene_.regions[other];
-            if (region.affects_rays() && earlier.affects_rays() && closed_meshes_overlap(region.mesh, earlier.mesh))
+            if (region.warps_light() && earlier.warps_light() && closed_meshes_overlap(region.mesh, earlier.mesh))
                 r.fail("this warped region overlaps the warped region at " + region_places_[other] +
                        "; regions that bend rays may not overlap");
         }

@@ -282,8 +282,10 @@ TriangleMesh build_mesh(const Reader& reader, const PartCorners& part, const std
             int* link = &first_variant[corner.position];
             while (*link >= 0 && (variants[*link].texcoord != corner.texcoord || variants[*link].normal != normal))
                 link = &variants[*link].next;
-            if (*link < 0) {
-                *link = int(variants.size());
+            // By index from here: link may point into variants, which the push_back moves.
+            int variant = *link;
+            if (variant < 0) {
+                variant = *link = int(variants.size());
                 variants.push_back({corner.texcoord, normal, std::uint32_t(mesh.positions.size()), -1});
                 mesh.positions.push_back(positions[corner.position]);
                 mesh.normals.push_back(normal);
@@ -296,7 +298,7 @@ TriangleMesh build_mesh(const Reader& reader, const PartCorners& part, const std
                     mesh.uvs.push_back(uv);
                 }
             }
-            triangle[i] = variants[*link].vertex;
+            triangle[i] = variants[variant].vertex;
         }
         mesh.triangles.push_back(triangle);
         mesh.source_lines.push_back(part.lines[t]);

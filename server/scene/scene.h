@@ -107,7 +107,8 @@ struct Region {
     ScalingRegion scaling{};
     RotatingRegion rotating{};
 
-    bool affects_rays() const { return kind == Kind::Warped; }
+    bool warps_light() const { return kind == Kind::Warped; }
+    bool turns_light() const { return kind == Kind::Rotating; }  // and bodies (SPEC 3.4)
 };
 
 enum class SkyKind { Colour, CubeCross };

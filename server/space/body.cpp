@@ -100,7 +100,7 @@ void BodySpace::refresh_memberships(BodyState& body) const {
     body.warped_region = warped_region_at(scene_, eye);
     body.body_regions.clear();
     for (std::size_t r = 0; r < scene_.regions.size(); ++r)
-        if (!scene_.regions[r].affects_rays() && point_inside_closed(eye, scene_.regions[r].mesh))
+        if (!scene_.regions[r].warps_light() && point_inside_closed(eye, scene_.regions[r].mesh))
             body.body_regions.push_back(int(r));
 }
 
@@ -415,7 +415,7 @@ void BodySpace::memberships_beyond(BodyState& body, const glm::dvec3& direction)
     body.warped_region = warped_region_beyond(scene_, body.eye, direction);
     body.body_regions.clear();
     for (std::size_t r = 0; r < scene_.regions.size(); ++r)
-        if (!scene_.regions[r].affects_rays() && inside_beyond(scene_.regions[r].mesh, body.eye, direction))
+        if (!scene_.regions[r].warps_light() && inside_beyond(scene_.regions[r].mesh, body.eye, direction))
             body.body_regions.push_back(int(r));
 }
 
@@ -463,7 +463,7 @@ bool BodySpace::cross(BodyState& body, const ElementTriangle& crossed, const glm
     for (auto m = met.begin(); m != portal; ++m) {
         const int index = m->element.index;
         const bool entering = glm::dot(m->triangle->normal, direction) < 0;
-        if (scene_.regions[index].affects_rays()) {
+        if (scene_.regions[index].warps_light()) {
             if (entering) {
                 body.warped_region = index;
             } else if (body.warped_region == index) {

@@ -78,18 +78,30 @@ bool inside_beyond(const TriangleMesh& mesh, const glm::dvec3& point, const glm:
     return nearest <= tolerance ? inside : point_inside_closed(glm::vec3(point), mesh);
 }
 
+namespace {
+
+bool goes_on_inside(const Region& region, const glm::dvec3& point, const glm::dvec3& direction) {
+    const Bounds bounds = mesh_bounds(region.mesh);
+    const double reach = coincidence_tolerance(point);
+    if (glm::any(glm::lessThan(point + reach, glm::dvec3(bounds.min))) ||
+        glm::any(glm::greaterThan(point - reach, glm::dvec3(bounds.max))))
+        return false;
+    return inside_beyond(region.mesh, point, direction);
+}
+
+}  // namespace
+
 int warped_region_beyond(const Scene& scene, const glm::dvec3& point, const glm::dvec3& direction) {
-    for (std::size_t r = 0; r < scene.regions.size(); ++r) {
-        const Region& region = scene.regions[r];
-        if (!region.affects_rays()) continue;
-        const Bounds bounds = mesh_bounds(region.mesh);
-        const double reach = coincidence_tolerance(point);
-        if (glm::any(glm::lessThan(point + reach, glm::dvec3(bounds.min))) ||
-            glm::any(glm::greaterThan(point - reach, glm::dvec3(bounds.max))))
-            continue;
-        if (inside_beyond(region.mesh, point, direction)) return int(r);
-    }
+    for (std::size_t r = 0; r < scene.regions.size(); ++r)
+        if (scene.regions[r].warps_light() && goes_on_inside(scene.regions[r], point, direction)) return int(r);
     return -1;
+}
+
+TurningRegions rotating_regions_beyond(const Scene& scene, const glm::dvec3& point, const glm::dvec3& direction) {
+    TurningRegions inside;
+    for (std::size_t r = 0; r < scene.regions.size(); ++r)
+        if (scene.regions[r].turns_light() && goes_on_inside(scene.regions[r], point, direction)) inside.add(int(r));
+    return inside;
 }
 
 }  // namespace bolyai

@@ -11,6 +11,7 @@
 #include <glm/glm.hpp>
 
 #include "scene/scene.h"
+#include "space/laws.h"
 #include "space/sweep.h"
 
 namespace bolyai {
@@ -39,6 +40,10 @@ bool inside_beyond(const TriangleMesh& mesh, const glm::dvec3& point, const glm:
 // The warped region a state at the point moving along direction goes on in, or -1 (regions that
 // bend rays do not overlap, so there is at most one).
 int warped_region_beyond(const Scene& scene, const glm::dvec3& point, const glm::dvec3& direction);
+
+// The rotating regions a state at the point moving along direction goes on in, by the scene's
+// order (those beyond TurningRegions::kMax left out).
+TurningRegions rotating_regions_beyond(const Scene& scene, const glm::dvec3& point, const glm::dvec3& direction);
 
 // The order a stack of crossings is applied in: region boundaries before portals, each kind by
 // its index in the scene.

@@ -2,6 +2,7 @@
 // bodies all call these; T is float for interactive rays and double for bodies and references.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/glm.hpp>
@@ -68,5 +69,40 @@ inline double rotation_rate(const RotatingRegion& r) { return glm::radians(r.ang
 inline glm::dquat turn_after(const RotatingRegion& r, const glm::dquat& body, double axial_distance) {
     return glm::normalize(body * glm::angleAxis(rotation_rate(r) * axial_distance, r.body_axis));
 }
+
+// The rotating regions a state is in, in the order their turns apply (entered, or by the scene's
+// order where it starts or comes out of a portal). More at one point than kMax is more than any
+// scene has: a light path that would enter more ends exhausted.
+struct TurningRegions {
+    static constexpr int kMax = 8;
+    int count = 0;
+    int index[kMax];
+    bool contains(int region) const { return std::find(index, index + count, region) != index + count; }
+    bool add(int region) { return contains(region) || (count < kMax && (index[count++] = region, true)); }
+    void remove(int region) { count = int(std::remove(index, index + count, region) - index); }
+};
+
+// Light obeys the same law: a light path carries the state of a flying body looking along it, a
+// frame without pitch (body space: x right, y up, looking down -z) and a pitch above its
+// horizontal plane, and inside rotating regions that frame turns as a body's does.
+struct LookingFrame {
+    glm::dquat frame{1, 0, 0, 0};
+    double pitch = 0;  // radians
+
+    // The frame whose up axis is up (unit) and whose forward axis is direction's horizontal part.
+    static LookingFrame along(const glm::dvec3& direction, const glm::dvec3& up) {
+        const double rise = std::clamp(glm::dot(direction, up), -1.0, 1.0);
+        glm::dvec3 forward = direction - rise * up;
+        // Straight up or down, any horizontal axis is forward (a body never looks so: its pitch
+        // stops short of 90 degrees).
+        if (glm::dot(forward, forward) < 1e-24) forward = glm::cross(up, std::abs(up.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1));
+        forward = glm::normalize(forward);
+        const glm::dmat3 axes(glm::cross(forward, up), up, -forward);
+        return {glm::normalize(glm::quat_cast(axes)), std::asin(rise)};
+    }
+    static glm::dvec3 looking(double pitch) { return {0, std::sin(pitch), -std::cos(pitch)}; }  // in the frame
+    glm::dvec3 direction() const { return frame * looking(pitch); }
+    glm::dvec3 up() const { return frame * glm::dvec3(0, 1, 0); }
+};
 
 }  // namespace bolyai

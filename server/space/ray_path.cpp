@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <cmath>
 #include <limits>
 #include <optional>
 
@@ -34,11 +35,27 @@ Triangle triangle_of(const TriangleMesh& mesh, unsigned t) {
     return {glm::dvec3(mesh.positions[tri.x]), glm::dvec3(mesh.positions[tri.y]), glm::dvec3(mesh.positions[tri.z])};
 }
 
+// Where the segment meets the triangle Embree found. In float, from Embree's barycentrics; in
+// double, where the segment's own line, from the point it left (not the ray's origin, offset off
+// that surface by float ULPs), meets the triangle's plane: the barycentrics are those of the float
+// ray Embree traced, and the offset, up to 1e-2 units at 700 from the origin, would shift the
+// path across its way at every crossing.
 template <typename T>
-Vec3<T> hit_point(const Surface& surface, unsigned primitive, float u, float v) {
+Vec3<T> hit_point(const Surface& surface, unsigned primitive, float u, float v, const Vec3<T>& origin, const Vec3<T>& velocity) {
     const auto& tri = surface.mesh->triangles[primitive];
     const auto& p = surface.mesh->positions;
-    return (T(1) - T(u) - T(v)) * Vec3<T>(p[tri.x]) + T(u) * Vec3<T>(p[tri.y]) + T(v) * Vec3<T>(p[tri.z]);
+    const Vec3<T> a(p[tri.x]), b(p[tri.y]), c(p[tri.z]);
+    const Vec3<T> on_triangle = (T(1) - T(u) - T(v)) * a + T(u) * b + T(v) * c;
+    if constexpr (std::is_same_v<T, double>) {
+        const Vec3<T> normal = glm::cross(b - a, c - a);
+        const T along = glm::dot(normal, velocity);
+        if (along != 0) {
+            const Vec3<T> on_line = origin + velocity * (glm::dot(normal, a - origin) / along);
+            // Embree's answer stands where the line runs (nearly) in the plane.
+            if (glm::length(on_line - on_triangle) < T(1e-3) * (T(1) + glm::length(on_triangle))) return on_line;
+        }
+    }
+    return on_triangle;
 }
 
 // Start just off the surface on the side the path continues to, by the scale-aware offset. The
@@ -117,7 +134,7 @@ void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, co
 int warped_region_at(const Scene& scene, const glm::vec3& point) {
     for (std::size_t r = 0; r < scene.regions.size(); ++r) {
         const Region& region = scene.regions[r];
-        if (!region.affects_rays()) continue;
+        if (!region.warps_light()) continue;
         Bounds bounds = mesh_bounds(region.mesh);
         if (glm::any(glm::lessThan(point, bounds.min)) || glm::any(glm::greaterThan(point, bounds.max))) continue;
         if (point_inside_closed(point, region.mesh)) return int(r);
@@ -129,15 +146,18 @@ template <typename T>
 BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, const BasicRayStart<T>& start,
                                   int max_portal_crossings, std::span<const Avatar> avatars)
     : scene_(&scene), rays_(&rays), avatars_(avatars), intended_(start.direction), scale_(start.scale), max_portal_crossings_(max_portal_crossings),
-      boundary_limit_(boundary_crossing_limit(int(scene.regions.size()), max_portal_crossings)) {
+      boundary_limit_(boundary_crossing_limit(int(scene.regions.size()), max_portal_crossings)), up_(start.up),
+      turning_(start.turning), chords_(start.chords) {
     from_ = origin_ = start.origin;
     move_into(start.warped_region);
+    if (turning()) looking_ = LookingFrame::along(glm::dvec3(intended_), glm::dvec3(up_)), turned_at_ = glm::dvec3(from_);
 }
 
 template <typename T>
 BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, const PathState& state, int max_portal_crossings,
                                   std::span<const Avatar> avatars) requires std::is_same_v<T, float>
-    : BasicLightPath(scene, rays, RayStart{state.origin, state.intended, state.region, state.scale}, max_portal_crossings, avatars) {
+    : BasicLightPath(scene, rays, RayStart{state.origin, state.intended, state.region, state.scale, state.up, {}, state.chords},
+                     max_portal_crossings, avatars) {
     from_ = state.from;
     apparent_ = state.apparent_distance;
     end_.intended_distance = state.intended_distance;
@@ -168,6 +188,7 @@ void BasicLightPath<T>::cover(T world_length) {
 
 template <typename T>
 void BasicLightPath<T>::finish(PathEndKind kind) {
+    if (kind == PathEndKind::Exhausted) note(PathEvent::Kind::Exhausted, from_);
     end_.kind = kind;
     end_.direction = velocity_ * intended_per_world_;
     end_.apparent_distance = apparent_;
@@ -176,29 +197,40 @@ void BasicLightPath<T>::finish(PathEndKind kind) {
 }
 
 template <typename T>
+bool BasicLightPath<T>::meets_avatar_before(T t_max) {
+    auto avatar = avatars_.empty() ? std::nullopt : nearest_avatar(avatars_, Segment<T>{from_, origin_, velocity_}, t_max);
+    if (!avatar) return false;
+    Vec3<T> point = origin_ + velocity_ * avatar->t;
+    cover(glm::length(point - from_));
+    if (turning()) turn_to(point);
+    end_.avatar = avatar->index;
+    end_.position = point;
+    end_.normal = glm::normalize(point - Vec3<T>(avatars_[avatar->index].centre));
+    note(PathEvent::Kind::Avatar, point, avatar->index);
+    finish(PathEndKind::Avatar);
+    return true;
+}
+
+template <typename T>
 void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, float v, float t) {
-    T surface_t = geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<T>::infinity() : T(t);
-    auto avatar = avatars_.empty() ? std::nullopt : nearest_avatar(avatars_, Segment<T>{from_, origin_, velocity_}, surface_t);
-    if (avatar) {
-        Vec3<T> point = origin_ + velocity_ * avatar->t;
-        cover(glm::length(point - from_));
-        end_.avatar = avatar->index;
-        end_.position = point;
-        end_.normal = glm::normalize(point - Vec3<T>(avatars_[avatar->index].centre));
-        return finish(PathEndKind::Avatar);
+    if (meets_avatar_before(geometry == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<T>::infinity() : T(t))) return;
+    if (geometry == RTC_INVALID_GEOMETRY_ID) {
+        note(PathEvent::Kind::Sky, origin_);
+        return finish(PathEndKind::Sky);
     }
-    if (geometry == RTC_INVALID_GEOMETRY_ID) return finish(PathEndKind::Sky);
 
     const Surface& surface = rays_->surface(geometry);
-    const Vec3<T> point = hit_point<T>(surface, primitive, u, v);
+    const Vec3<T> point = hit_point<T>(surface, primitive, u, v, from_, velocity_);
     // Measured from the surface left, not the offset origin, so offsets do not add up.
     cover(glm::length(point - from_));
+    if (turning()) turn_to(point);
     const glm::vec3 normal = surface.normals[primitive];
     if (surface.kind == SurfaceKind::Object) {
         end_.position = point;
         end_.geometry = geometry;
         end_.primitive = primitive;
         end_.u = u, end_.v = v;
+        note(PathEvent::Kind::Solid, point, surface.index);
         return finish(PathEndKind::Solid);
     }
     // What lies on the triangle at the point is crossed with it (space/coincident.h): region
@@ -206,7 +238,7 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
     const std::span<const SurfaceTriangle> stacked = rays_->stacked_on(geometry, primitive);
     if (stacked.empty()) {
         if (surface.kind == SurfaceKind::Portal) return cross_portal(surface.index, primitive, point, normal);
-        if (cross_boundary(surface.index, normal, velocity_)) go_on_from(point, normal, geometry, primitive);
+        if (cross_boundary(surface.index, normal, velocity_, point)) go_on_from(point, normal, geometry, primitive);
         return;
     }
     struct Met {
@@ -225,7 +257,7 @@ void BasicLightPath<T>::advance(unsigned geometry, unsigned primitive, float u, 
     for (const Met& crossed : met) {
         const glm::vec3& crossed_normal = rays_->surface(crossed.triangle.geometry).normals[crossed.triangle.primitive];
         if (crossed.element.portal) return cross_portal(crossed.element.index, crossed.triangle.primitive, point, crossed_normal);
-        if (!cross_boundary(crossed.element.index, crossed_normal, arrival)) return;
+        if (!cross_boundary(crossed.element.index, crossed_normal, arrival, point)) return;
     }
     go_on_from(point, normal, geometry, primitive);
 }
@@ -235,11 +267,17 @@ void BasicLightPath<T>::cross_portal(int index, unsigned primitive, const Vec3<T
     if (end_.portal_crossings == max_portal_crossings_) return finish(PathEndKind::Exhausted);
     ++end_.portal_crossings;
     const Portal& portal = scene_->portals[index];
+    note(PathEvent::Kind::Portal, point, index);
     Vec3<T> exit = portal_point(portal.transform, point);
     intended_ = portal_direction(portal.transform, intended_);
+    up_ = portal_direction(portal.transform, up_);
     scale_ = T(portal_scale(portal.transform, scale_));
-    // Where the exit lies decides the region the path continues in.
+    // Where the exit lies decides the regions the path continues in.
     move_into(warped_region_beyond(*scene_, glm::dvec3(exit), glm::dvec3(intended_)));
+    if (rays_->turns_light()) {
+        turning_ = rotating_regions_beyond(*scene_, glm::dvec3(exit), glm::dvec3(intended_));
+        if (turning()) looking_ = LookingFrame::along(glm::dvec3(intended_), glm::dvec3(up_)), turned_at_ = glm::dvec3(exit);
+    }
     from_ = exit;
     origin_ = leave_surface(exit, portal_direction(portal.transform, normal), velocity_);
     // The twin's triangles mirror ours.
@@ -248,13 +286,15 @@ void BasicLightPath<T>::cross_portal(int index, unsigned primitive, const Vec3<T
 }
 
 template <typename T>
-bool BasicLightPath<T>::cross_boundary(int region, const glm::vec3& normal, const Vec3<T>& arrival) {
+bool BasicLightPath<T>::cross_boundary(int region, const glm::vec3& normal, const Vec3<T>& arrival, const Vec3<T>& point) {
     if (++end_.boundary_crossings > boundary_limit_) {
         finish(PathEndKind::Exhausted);
         return false;
     }
     // Entering when moving against its outward normal.
     const bool entering = glm::dot(Vec3<T>(normal), arrival) < 0;
+    note(entering ? PathEvent::Kind::EnterRegion : PathEvent::Kind::LeaveRegion, point, region);
+    if (scene_->regions[region].turns_light()) return cross_rotating_boundary(region, entering, point);
     move_into(entering ? region : region_ == region ? -1 : region_);
     return true;
 }
@@ -274,8 +314,19 @@ bool BasicLightPath<T>::skips(unsigned geometry, unsigned primitive) const {
 
 template <typename T>
 void BasicLightPath<T>::advance_single(RTCIntersectContext& context) {
+    std::optional<Chord> chord;
+    if (turning()) {
+        if (++chord_count_ > kMaxChords) return finish(PathEndKind::Exhausted);
+        chord = next_chord();
+        intended_ = chord->direction;
+        move_into(region_);
+    }
     RTCRayHit query;
     float tnear = 0;
+    // A chord's ray reaches a little past its end, by the reach within which surfaces count as
+    // met at one point (space/coincident.h): a surface through the end is met by this chord,
+    // which Embree's rounding of t might otherwise leave to the next, whose ray starts on it.
+    const float tfar = chord ? float(chord->length + T(coincidence_tolerance(glm::dvec3(from_)))) : std::numeric_limits<float>::infinity();
     const glm::vec3 origin = this->origin(), velocity = this->velocity();
     // Ignore the one triangle the segment starts on: a straight ray cannot meet the plane it
     // leaves again, so any such hit is rounding. Embree tests t against tnear before its last
@@ -286,12 +337,14 @@ void BasicLightPath<T>::advance_single(RTCIntersectContext& context) {
         query.ray.org_x = origin.x, query.ray.org_y = origin.y, query.ray.org_z = origin.z;
         query.ray.dir_x = velocity.x, query.ray.dir_y = velocity.y, query.ray.dir_z = velocity.z;
         query.ray.tnear = tnear;
-        query.ray.tfar = std::numeric_limits<float>::infinity();
+        query.ray.tfar = tfar;
         query.ray.mask = kLightMask;
         query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(rays_->handle(), &context, &query);
         tnear = std::nextafter(std::max(query.ray.tfar, tnear), std::numeric_limits<float>::infinity());
-    } while (query.hit.geomID != RTC_INVALID_GEOMETRY_ID && skips(query.hit.geomID, query.hit.primID));
+    } while (query.hit.geomID != RTC_INVALID_GEOMETRY_ID && skips(query.hit.geomID, query.hit.primID) && tnear < tfar);
+    if (query.hit.geomID != RTC_INVALID_GEOMETRY_ID && skips(query.hit.geomID, query.hit.primID)) query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID && chord && std::isfinite(chord->length)) return end_chord(chord->length);
     advance(query.hit.geomID, query.hit.primID, query.hit.u, query.hit.v, query.ray.tfar);
 }
 
@@ -320,7 +373,7 @@ std::optional<int> portal_exit_region(const Scene& scene, const Portal& portal, 
         exit.min = glm::min(exit.min, mapped), exit.max = glm::max(exit.max, mapped);
     }
     for (const Region& region : scene.regions) {
-        if (!region.affects_rays()) continue;
+        if (!region.warps_light()) continue;
         const Bounds bounds = mesh_bounds(region.mesh);
         if (glm::all(glm::lessThanEqual(exit.min, bounds.max)) && glm::all(glm::lessThanEqual(bounds.min, exit.max)))
             return std::nullopt;
@@ -344,11 +397,14 @@ LightPathPacket::Tables::Tables(const Scene& scene, const RayScene& rays) {
         const Surface& surface = rays.surface(g);
         if (surface.kind == SurfaceKind::Object) step_[g] = kEndOnSolid;
         if (rays.has_stacked(g)) continue;  // what lies on its triangles is crossed with them, by LightPath
-        if (surface.kind == SurfaceKind::Region && scene.regions[surface.index].affects_rays()) {
+        if (surface.kind == SurfaceKind::Region && scene.regions[surface.index].warps_light()) {
             step_[g] = kCrossBoundary;
             region_[g] = surface.index;
             lands_on_[g] = g;
         } else if (surface.kind == SurfaceKind::Portal) {
+            // Where rotating regions turn paths, a path carries its frame's up axis through
+            // portals: LightPath's, which the packet does not keep.
+            if (rays.turns_light()) continue;
             const Portal& portal = scene.portals[surface.index];
             const std::optional<int> exit_region = portal_exit_region(scene, portal, *surface.mesh);
             if (!exit_region) continue;
@@ -383,7 +439,7 @@ LightPathPacket::Tables::Tables(const Scene& scene, const RayScene& rays) {
     warp_factor_.assign(scene.regions.size() + 1, 0);
     axis_x_.assign(scene.regions.size() + 1, 0), axis_y_ = axis_x_, axis_z_ = axis_x_;
     for (std::size_t r = 0; r < scene.regions.size(); ++r) {
-        if (!scene.regions[r].affects_rays()) continue;
+        if (!scene.regions[r].warps_light()) continue;
         const Warp<float> warp(scene.regions[r].warped);
         warp_factor_[r + 1] = warp.factor;
         axis_x_[r + 1] = warp.axis.x, axis_y_[r + 1] = warp.axis.y, axis_z_[r + 1] = warp.axis.z;

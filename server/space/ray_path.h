@@ -18,14 +18,36 @@
 
 namespace bolyai {
 
+// How closely a path in a rotating region follows its curve, by straight chords (each a segment
+// Embree traces): a chord turns the path by at most max_turn (radians), and strays from the curve
+// by at most max_stray_per_distance times the distance the viewer sees it at (in world units: a
+// pixel's footprint, times the pixels the bound allows). Defaults: a third of a pixel of a
+// 600-row, 90-degree view, and 20 degrees.
+struct ChordBound {
+    double max_turn = 0.349;
+    double max_stray_per_distance = 1.1e-3;
+};
+
 template <typename T>
 struct BasicRayStart {
     Vec3<T> origin;
     Vec3<T> direction;        // unit: the intended direction (outside any warped region)
     int warped_region = -1;   // the warped region the origin lies in, or -1
     T scale = 1;
+    // Where rotating regions turn the path: the viewer's frame's up axis (the frame without
+    // pitch; a camera's, or a body's), and the rotating regions the origin lies in.
+    Vec3<T> up{0, 1, 0};
+    TurningRegions turning{};
+    ChordBound chords{};
 };
 using RayStart = BasicRayStart<float>;
+
+// What a path did, step by step, for `bolyai probe` and the tests: where each segment ends and why.
+struct PathEvent {
+    enum class Kind { Chord, EnterRegion, LeaveRegion, Portal, Solid, Avatar, Sky, Exhausted } kind;
+    glm::dvec3 point;  // the segment's end (for the sky: its start)
+    int index = -1;    // the region, portal, or the object met; the avatar
+};
 
 // Another viewer's body as light sees it: a sphere, met wherever paths go, through portals too.
 struct Avatar {
@@ -89,6 +111,8 @@ struct PathState {
     float apparent_distance = 0, intended_distance = 0;
     int boundary_crossings = 0, portal_crossings = 0;
     unsigned skip_geometry = RTC_INVALID_GEOMETRY_ID, skip_primitive = 0;
+    glm::vec3 up{0, 1, 0};  // the frame's, as BasicRayStart's (a packet's lanes have crossed no portal)
+    ChordBound chords{};
 };
 
 // One ray's path, step by step, so that many can be advanced together: ask it for its current
@@ -114,8 +138,17 @@ public:
     // The segment's nearest hit (geometry RTC_INVALID_GEOMETRY_ID: none): crosses a portal or a
     // region boundary by the element laws, or ends the path.
     void advance(unsigned geometry, unsigned primitive, float u, float v, float t);
-    // Finds the nearest hit itself, with one rtcIntersect1.
+    // Finds the nearest hit itself, with one rtcIntersect1; inside rotating regions, along the
+    // next chord of the curve.
     void advance_single(RTCIntersectContext& context);
+    // Inside a rotating region the path is curved: it traces its chords itself, with
+    // advance_single, until it leaves or ends.
+    bool turning() const { return turning_.count > 0; }
+    // A path that circles in one for this many chords (a whole turn takes 2 pi / max_turn of
+    // them) is taken as exhausted.
+    static constexpr int kMaxChords = 1 << 14;
+    // Keeps what the path does in events (null: nothing), until the path is gone.
+    void record(std::vector<PathEvent>* events) { events_ = events; }
 
 private:
     // Continues in the region (-1: none): its velocity there, and what follows from it.
@@ -124,9 +157,23 @@ private:
     void cross_portal(int portal, unsigned primitive, const Vec3<T>& point, const glm::vec3& normal);
     // Crosses the boundary of the region (normal: the triangle's outward one) arriving with the
     // given velocity; false if that was one crossing too many (the path then ends exhausted).
-    bool cross_boundary(int region, const glm::vec3& normal, const Vec3<T>& arrival);
+    bool cross_boundary(int region, const glm::vec3& normal, const Vec3<T>& arrival, const Vec3<T>& point);
+    // Ends the path on the nearest avatar the segment's ray enters before t_max, if any.
+    bool meets_avatar_before(T t_max);
     void go_on_from(const Vec3<T>& point, const glm::vec3& normal, unsigned geometry, unsigned primitive);
     void finish(PathEndKind kind);
+    void note(PathEvent::Kind kind, const Vec3<T>& point, int index = -1) const {
+        if (events_) events_->push_back({kind, glm::dvec3(point), index});
+    }
+    // Rotating regions (space/turning_path.cpp).
+    bool cross_rotating_boundary(int region, bool entering, const Vec3<T>& point);
+    void turn_to(const Vec3<T>& point);  // the frame turned for the way from turned_at_
+    struct Chord {
+        Vec3<T> direction;  // unit
+        T length;           // infinite where the curve is straight
+    };
+    Chord next_chord() const;
+    void end_chord(T length);  // the chord met nothing: on from its end
 
     const Scene* scene_ = nullptr;
     const RayScene* rays_ = nullptr;
@@ -142,6 +189,15 @@ private:
     unsigned skip_geometry_ = RTC_INVALID_GEOMETRY_ID, skip_primitive_ = 0;
     BasicPathEnd<T> end_;
     bool done_ = false;
+    // The state of a flying body looking along the path: its up axis outside rotating regions;
+    // inside, the regions, the frame and where it was last turned to, and the chords so far.
+    Vec3<T> up_{0, 1, 0};
+    TurningRegions turning_;
+    LookingFrame looking_;
+    glm::dvec3 turned_at_{0};
+    ChordBound chords_;
+    int chord_count_ = 0;
+    std::vector<PathEvent>* events_ = nullptr;
 };
 using LightPath = BasicLightPath<float>;
 

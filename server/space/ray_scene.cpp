@@ -37,11 +37,15 @@ RayScene::RayScene(const Scene& scene) : scene_(rtcNewScene(embree_device())) {
         add(scene.objects[i].mesh, SurfaceKind::Object, int(i), kSolidMask);
     for (std::size_t i = 0; i < scene.portals.size(); ++i)
         portal_geometry_.push_back(add(scene.portals[i].mesh, SurfaceKind::Portal, int(i), kPortalMask));
-    // Only the regions that bend light: bodies meet the others in BodySpace's own list of
-    // elements, and here their boundaries, which enclose the solids inside them, would only be
-    // rays' work to pass through.
-    for (std::size_t i = 0; i < scene.regions.size(); ++i)
-        if (scene.regions[i].affects_rays()) add(scene.regions[i].mesh, SurfaceKind::Region, int(i), kWarpedRegionMask);
+    // Only the regions that act on light (warped and rotating ones): bodies meet the others in
+    // BodySpace's own list of elements, and here their boundaries, which enclose the solids
+    // inside them, would only be rays' work to pass through.
+    for (std::size_t i = 0; i < scene.regions.size(); ++i) {
+        const Region& region = scene.regions[i];
+        if (region.warps_light()) add(region.mesh, SurfaceKind::Region, int(i), kWarpedRegionMask);
+        if (region.turns_light()) add(region.mesh, SurfaceKind::Region, int(i), kRotatingRegionMask);
+        turns_light_ = turns_light_ || region.turns_light();
+    }
     rtcCommitScene(scene_);
     find_stacked();
 }

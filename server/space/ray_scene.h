@@ -20,7 +20,8 @@ enum RayMask : unsigned {
     kSolidMask = 1u,
     kPortalMask = 2u,
     kWarpedRegionMask = 4u,
-    kLightMask = kSolidMask | kPortalMask | kWarpedRegionMask,
+    kRotatingRegionMask = 8u,
+    kLightMask = kSolidMask | kPortalMask | kWarpedRegionMask | kRotatingRegionMask,
 };
 
 enum class SurfaceKind : std::uint8_t { Object, Portal, Region };
@@ -57,6 +58,8 @@ public:
     std::span<const SurfaceTriangle> stacked_on(unsigned geometry, unsigned primitive) const;
     // Whether any triangle of the geometry has some.
     bool has_stacked(unsigned geometry) const { return surfaces_[geometry].stacked; }
+    // Whether the scene has rotating regions, whose boundaries light crosses too (SPEC 3.4).
+    bool turns_light() const { return turns_light_; }
 
 private:
     unsigned add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsigned mask);
@@ -65,6 +68,7 @@ private:
     RTCScene scene_;
     std::vector<Surface> surfaces_;
     std::vector<unsigned> portal_geometry_;  // Embree geometry of each portal
+    bool turns_light_ = false;
     std::vector<SurfaceTriangle> stacked_;
 };
 

@@ -174,26 +174,34 @@ Region warped_box(glm::vec3 min, glm::vec3 max, bool compressed, double intensit
 
 // Light meets only the regions that bend it: a rotating region's boundary, which bodies meet in
 // BodySpace, would only be in the way of every ray near it.
-TEST(RayScene, HoldsTheRegionsThatBendLightAndNoOthers) {
+TEST(RayScene, HoldsTheRegionsThatActOnLightAndNoOthers) {
     Fixture f{with_material(), {}};
-    Region rotating = warped_box({-100, -100, -600}, {100, 100, -100}, true, 1);
+    Region scaling = warped_box({-100, -100, -300}, {100, 100, -100}, true, 1);
+    scaling.kind = Region::Kind::Scaling;
+    scaling.scaling = {{0, 0, -1}, 2, 200, 1000};
+    f.scene.regions.push_back(scaling);
+    // Rolling about the path's own direction: the path turns its frame but keeps its way.
+    Region rotating = warped_box({-100, -100, -650}, {100, 100, -350}, true, 1);
     rotating.kind = Region::Kind::Rotating;
-    rotating.rotating = {{0, 0, -1}, 180, {0, 0, -1}, 500};
+    rotating.rotating = {{0, 0, -1}, 180, {0, 0, 1}, 300};
     f.scene.regions.push_back(rotating);
     f.scene.regions.push_back(warped_box({-100, -100, -1000}, {100, 100, -700}, true, 3));
     f.scene.objects.push_back({"end wall", make_quad({-500, -500, -1100}, {500, 500, -1100}, 2, true, 0), 0});
     f.build();
-    ASSERT_EQ(f.rays->geometry_count(), 2u);
-    for (unsigned g = 0; g < 2; ++g) {
+    ASSERT_EQ(f.rays->geometry_count(), 3u);
+    for (unsigned g = 0; g < 3; ++g) {
         const Surface& surface = f.rays->surface(g);
         const bool the_wall = surface.kind == SurfaceKind::Object && surface.index == 0;
-        const bool the_warped_region = surface.kind == SurfaceKind::Region && surface.index == 1;
-        EXPECT_TRUE(the_wall || the_warped_region) << "geometry " << g;
+        const bool a_region_acting_on_light = surface.kind == SurfaceKind::Region && (surface.index == 1 || surface.index == 2);
+        EXPECT_TRUE(the_wall || a_region_acting_on_light) << "geometry " << g;
     }
-    // Through the rotating region as if it were not there, then compressed by the warped one.
+    EXPECT_TRUE(f.rays->turns_light());
+    // Through the scaling region as if it were not there, straight through the rotating one,
+    // then compressed by the warped one.
     PathEnd end = f.trace({0, 0, 0}, {0, 0, -1});
     ASSERT_EQ(end.kind, PathEnd::Kind::Solid);
     EXPECT_NEAR(end.intended_distance, 700 + 300.0 / 4 + 100, 1e-2);
+    EXPECT_EQ(end.boundary_crossings, 4);
 }
 
 TEST(LightPath, CompressedRegionShortensTheIntendedDistanceAlongItsAxis) {
@@ -270,7 +278,8 @@ struct PathChecker {
 
     // The end, or nothing if the path needed more steps than its bounds allow.
     std::optional<PathEnd> follow(LightPath& path, RTCIntersectContext& context) {
-        const long step_bound = long(max_crossings + 1) * (2 * long(scene.regions.size()) + 2) + max_crossings + 1;
+        const long step_bound =
+            long(max_crossings + 1) * (2 * long(scene.regions.size()) + 2) + max_crossings + 1 + LightPath::kMaxChords;
         for (long step = 0; !path.done(); ++step) {
             if (step > step_bound) return std::nullopt;
             path.advance_single(context);
@@ -381,7 +390,7 @@ TEST_P(StressLightPaths, EdgesCornersAndGrazingRays) {
     }
     // 2. Region corners and edges.
     for (const Region& region : scene.regions) {
-        if (!region.affects_rays()) continue;
+        if (!region.warps_light() && !region.turns_light()) continue;
         const TriangleMesh& mesh = region.mesh;
         const float size = size_of(mesh);
         for (long i = 0; i < per_kind / long(scene.regions.size()); ++i) {
@@ -490,7 +499,7 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
     const float coordinate_ulp = std::max(glm::length(bounds.min), glm::length(bounds.max)) * std::numeric_limits<float>::epsilon();
     std::vector<Bounds> eye_boxes{bounds};
     for (const Region& region : scene.regions)
-        if (region.affects_rays()) eye_boxes.push_back(mesh_bounds(region.mesh));
+        if (region.warps_light()) eye_boxes.push_back(mesh_bounds(region.mesh));
     // And round each portal, a doorway's size away: the bounds of a scene whose far rooms lie in
     // a block of earth are mostly earth, whose eyes see no door.
     for (const Portal& portal : scene.portals) {
@@ -502,7 +511,7 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
     std::vector<Bounds> targets;
     for (const Portal& portal : scene.portals) targets.push_back(mesh_bounds(portal.mesh));
     for (const Region& region : scene.regions)
-        if (region.affects_rays()) targets.push_back(mesh_bounds(region.mesh));
+        if (region.warps_light()) targets.push_back(mesh_bounds(region.mesh));
     std::mt19937 random(12);
     std::uniform_real_distribution<float> unit(0, 1), sym(-1, 1);
     int compared = 0, handed_over = 0, crossed = 0, on_avatars = 0, differing = 0;

@@ -44,13 +44,30 @@ void change_mesh(json& mesh, const Change& c) {
         m["translation"] = to_json(c.point(u));
         return;
     }
-    ASSERT_FALSE(mesh.contains("obj")) << "OBJ meshes would need their files beside the changed scene";
+    if (mesh.contains("obj")) {
+        mesh["transform"] = {{"scale", c.s}, {"translation", to_json(c.t)}};
+        return;
+    }
     for (const char* shape : {"box", "quad"})
         if (mesh.contains(shape))
             for (const char* corner : {"min", "max"}) mesh[shape][corner] = to_json(c.point(from_json(mesh[shape][corner])));
 }
 
-json change_scene(json scene, const Change& c) {
+// The changed scene is written elsewhere: the files it names (meshes, textures) by their whole
+// path, from the folder of the scene it was made from.
+void name_files_from(json& node, const std::filesystem::path& folder) {
+    if (node.is_object()) {
+        for (auto& [key, value] : node.items()) {
+            if ((key == "obj" || key == "file") && value.is_string()) value = (folder / value.get<std::string>()).string();
+            else name_files_from(value, folder);
+        }
+    } else if (node.is_array()) {
+        for (auto& element : node) name_files_from(element, folder);
+    }
+}
+
+json change_scene(json scene, const Change& c, const std::filesystem::path& folder) {
+    name_files_from(scene, folder);
     scene["floor_y"] = scene.value("floor_y", -200.0) * c.s + c.t.y;
     for (const char* length : {"eye_height", "body_radius", "walk_speed"})
         if (scene.contains(length)) scene[length] = scene[length].get<double>() * c.s;
@@ -156,7 +173,7 @@ TEST_P(ScenePrecision, ChangedScenesRenderLikeTheOriginals) {
         SCOPED_TRACE(name);
         if (scene_path != loaded_path) {
             std::filesystem::path changed_path = dir / (scene_path.stem().string() + "-" + change.name + ".json");
-            std::ofstream(changed_path) << change_scene(json::parse(std::ifstream(scene_path)), change).dump(1);
+            std::ofstream(changed_path) << change_scene(json::parse(std::ifstream(scene_path)), change, scene_path.parent_path()).dump(1);
             changed = load(changed_path);
             ASSERT_TRUE(changed.scene);
             loaded_path = scene_path;
@@ -196,7 +213,7 @@ TEST(ScenePrecisionAnchor, NearTheStartAndExact) {
     std::filesystem::create_directories(dir);
     Change far{"far", 1, glm::dvec3(1e6, -3e6, 2.5e6)};
     std::filesystem::path path = dir / "door-onto-ceiling-anchor.json";
-    std::ofstream(path) << change_scene(json::parse(std::ifstream(kSource / "scenes/showcase/door-onto-ceiling.json")), far);
+    std::ofstream(path) << change_scene(json::parse(std::ifstream(kSource / "scenes/showcase/door-onto-ceiling.json")), far, kSource / "scenes/showcase");
     auto moved = load_scene(path);
     ASSERT_TRUE(moved.ok()) << moved.error();
     EXPECT_EQ(moved->anchor, glm::dvec3(999424, -3000320, 2500608));  // the nearest multiples of 2048

@@ -115,7 +115,13 @@ Agreement compare_with_embree(const RayScene& rays, const PrimaryVisibility& vis
                 // Embree leaves the primitive of a ray that met nothing as it was.
                 const bool same = ours.geometry[k] == embree.geometry[k] &&
                                   (ours.geometry[k] == RTC_INVALID_GEOMETRY_ID || ours.primitive[k] == embree.primitive[k]);
-                if (!same) ++agreement.other_triangle;
+                // Surfaces lying on one another (scene 8's two regions over one box) are met
+                // together, whichever of them a traversal finds first.
+                bool stacked = false;
+                if (!same && ours.geometry[k] != RTC_INVALID_GEOMETRY_ID && embree.geometry[k] != RTC_INVALID_GEOMETRY_ID)
+                    for (const SurfaceTriangle& other : rays.stacked_on(ours.geometry[k], ours.primitive[k]))
+                        stacked = stacked || (other.geometry == embree.geometry[k] && other.primitive == embree.primitive[k]);
+                if (!same && !stacked) ++agreement.other_triangle;
                 auto grazes = [&](const PacketHits& hits) {
                     return hits.geometry[k] != RTC_INVALID_GEOMETRY_ID &&
                            grazes_an_edge(rays, hits.geometry[k], hits.primitive[k], r, k, hits.t[k]);
@@ -182,7 +188,7 @@ TEST(PrimaryVisibility, MeetsWhatEmbreeMeetsInEveryThesisAndShowcaseScene) {
         }
         EXPECT_LE(all.other_triangle, all.rays / 10000) << "of " << all.rays << " rays";
         EXPECT_GT(all.served, all.packets / 2) << "packets left to Embree";
-        if (scene.regions.size() == 1 && scene.regions[0].affects_rays() && scene.portals.empty()) {
+        if (scene.regions.size() == 1 && scene.regions[0].warps_light() && scene.portals.empty()) {
             EXPECT_TRUE(eye_warped) << "the path was to reach the warped region";
         }
     }

@@ -142,7 +142,14 @@ public:
 
 private:
     struct Loaded {
-        explicit Loaded(Scene loaded) : scene(std::move(loaded)), renderer(scene) {}
+        explicit Loaded(Scene loaded) : scene(straight_light(std::move(loaded))), renderer(scene) {}
+        // The thesis bent no light in rotating regions (they turned bodies only), and Bolyai
+        // does (SPEC 3.4): its pictures of scenes 7 and 8 are of the scene without them, so that
+        // what is compared is the import's geometry and textures.
+        static Scene straight_light(Scene scene) {
+            std::erase_if(scene.regions, [](const Region& region) { return region.turns_light(); });
+            return scene;
+        }
         Scene scene;
         Renderer renderer;
     };
