@@ -53,8 +53,9 @@ const SceneObject* object_named(const Scene& scene, const std::string& name) {
 TEST(Gltf, TheExampleSceneLoadsItsMeshesMaterialsAndElements) {
     auto scene = load_scene(example_scene);
     ASSERT_TRUE(scene) << scene.error();
-    // Floor, three wall pieces, pillar, terrace, sphere; the doorway and the box are elements.
-    EXPECT_EQ(scene->objects.size(), 7u);
+    // The scene file's room walls and roof (five), then the glTF's floor, three wall pieces,
+    // pillar, terrace, sphere; the doorway and the box are elements.
+    EXPECT_EQ(scene->objects.size(), 12u);
     ASSERT_EQ(scene->portals.size(), 2u);  // two-way: the doorway and its return
     const Portal& door = scene->portals[0];
     EXPECT_EQ(door.name, "Doorway");

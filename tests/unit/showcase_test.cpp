@@ -85,6 +85,38 @@ TEST_P(ShowcaseFarRooms, ShowOnlyThroughTheirDoors) {
     EXPECT_GT(through_doors, 20) << "too few rays went through the doors for the test to tell";
 }
 
+// The glTF example's terrace stands in the open, but its room is closed: from anywhere inside,
+// light reaches the terrace only through the doorway.
+TEST(ShowcaseFarRooms, TheGltfRoomShowsItsTerraceOnlyThroughItsDoorway) {
+    auto loaded = load_scene(kScenes / "gltf-portal-room.json");
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    const Scene& scene = loaded.value();
+    RayScene rays(scene);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    const Bounds room{{-790, -190, -1390}, {790, 590, 390}};  // inside its walls and roof
+    const Bounds door = mesh_bounds(scene.portals[0].mesh);
+    std::mt19937 random(26);
+    std::uniform_real_distribution<float> unit(0, 1), sym(-1, 1);
+    int in_sight = 0, through_doors = 0;
+    for (int ray = 0; ray < 20000; ++ray) {
+        const glm::vec3 eye = room.min + glm::vec3(unit(random), unit(random), unit(random)) * (room.max - room.min);
+        glm::vec3 direction(sym(random), sym(random), sym(random));
+        if (ray % 2) direction = door.min + glm::vec3(unit(random), unit(random), unit(random)) * (door.max - door.min) - eye;
+        const PathEnd end = trace_light_path(scene, rays, {eye, glm::normalize(direction), warped_region_at(scene, eye), 1},
+                                             scene.max_portal_depth, context);
+        if (end.kind != PathEndKind::Solid || rays.surface(end.geometry).kind != SurfaceKind::Object) continue;
+        const std::string& name = scene.objects[rays.surface(end.geometry).index].name;
+        if (name != "Terrace" && name != "Sphere") continue;
+        ++in_sight;
+        if (end.portal_crossings > 0) ++through_doors;
+    }
+    std::printf("[ far room ] gltf-portal-room.json: %d of 20000 rays end on the terrace, %d through the doorway\n", in_sight,
+                through_doors);
+    EXPECT_EQ(through_doors, in_sight) << "the terrace is in sight from inside the room";
+    EXPECT_GT(through_doors, 20);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Scenes, ShowcaseFarRooms,
     ::testing::Values(
