@@ -115,6 +115,11 @@ struct PathState {
     ChordBound chords{};
 };
 
+// Region boundaries are crossed at most twice per region per straight segment, so a path has
+// at most this many boundary crossings in all; beyond it, something is degenerate (or a curved
+// path circles in and out) and the path ends as exhausted rather than looping.
+int boundary_crossing_limit(int regions, int max_portal_crossings);
+
 // One ray's path, step by step, so that many can be advanced together: ask it for its current
 // segment, find the segment's nearest hit (in 16-wide packets or one by one), hand the hit back.
 template <typename T>
