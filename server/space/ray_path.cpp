@@ -144,7 +144,10 @@ BasicLightPath<T>::BasicLightPath(const Scene& scene, const RayScene& rays, cons
       turning_(start.turning), chords_(start.chords) {
     from_ = origin_ = start.origin;
     move_into(start.warped_region);
-    if (turning()) looking_ = LookingFrame::along(glm::dvec3(intended_), glm::dvec3(up_)), turned_at_ = glm::dvec3(from_);
+    if (turning()) {
+        looking_ = LookingFrame::along(glm::dvec3(intended_), glm::dvec3(up_)), turned_at_ = glm::dvec3(from_);
+        settle_turn();
+    }
 }
 
 template <typename T>
@@ -270,7 +273,10 @@ void BasicLightPath<T>::cross_portal(int index, unsigned primitive, const Vec3<T
     move_into(warped_region_beyond(*scene_, glm::dvec3(exit), glm::dvec3(intended_)));
     if (rays_->turns_light()) {
         turning_ = rotating_regions_beyond(*scene_, glm::dvec3(exit), glm::dvec3(intended_));
-        if (turning()) looking_ = LookingFrame::along(glm::dvec3(intended_), glm::dvec3(up_)), turned_at_ = glm::dvec3(exit);
+        if (turning()) {
+            looking_ = LookingFrame::along(glm::dvec3(intended_), glm::dvec3(up_)), turned_at_ = glm::dvec3(exit);
+            settle_turn();
+        }
     }
     from_ = exit;
     origin_ = leave_surface(exit, portal_direction(portal.transform, normal), velocity_);
@@ -311,9 +317,10 @@ void BasicLightPath<T>::advance_single(RTCIntersectContext& context) {
     std::optional<Chord> chord;
     if (turning()) {
         if (++chord_count_ > kMaxChords) return finish(PathEndKind::Exhausted);
-        chord = next_chord();
+        chord = next_chord(free_reach());
         intended_ = chord->direction;
         move_into(region_);
+        if (!chord->traced) return end_chord(chord->length);
     }
     RTCRayHit query;
     float tnear = 0;
@@ -339,6 +346,11 @@ void BasicLightPath<T>::advance_single(RTCIntersectContext& context) {
     } while (query.hit.geomID != RTC_INVALID_GEOMETRY_ID && skips(query.hit.geomID, query.hit.primID) && tnear < tfar);
     if (query.hit.geomID != RTC_INVALID_GEOMETRY_ID && skips(query.hit.geomID, query.hit.primID)) query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID && chord && std::isfinite(chord->length)) return end_chord(chord->length);
+    if (chord && query.hit.geomID != RTC_INVALID_GEOMETRY_ID && rays_->surface(query.hit.geomID).kind != SurfaceKind::Object &&
+        double(chord->length) > 1.01 * chord->crossing_length) {  // (a chord cut to it, rounded, is not retraced)
+        crossing_cap_ = chord->crossing_length;  // the crossing retraced by shorter chords
+        return;
+    }
     advance(query.hit.geomID, query.hit.primID, query.hit.u, query.hit.v, query.ray.tfar);
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -173,11 +174,22 @@ private:
     // Rotating regions (space/turning_path.cpp).
     bool cross_rotating_boundary(int region, bool entering, const Vec3<T>& point);
     void turn_to(const Vec3<T>& point);  // the frame turned for the way from turned_at_
+    // The turn's constants for the regions the path is now in, from looking_ at turned_at_.
+    void settle_turn();
+    // looking_.frame as the path has turned since (the one-axis turn keeps it only at its start).
+    void catch_up_frame();
     struct Chord {
         Vec3<T> direction;  // unit
         T length;           // infinite where the curve is straight
+        bool traced;        // false: the curve up to the chord's end meets nothing (free space)
+        // At most how long a chord that crosses a portal or a region boundary may be: where it
+        // crosses is where the turn goes on from, and a stray there turns all the path beyond.
+        double crossing_length;
     };
-    Chord next_chord() const;
+    // How far along its curve, from where it stands, nothing can meet the path.
+    double free_reach() const;
+    // The next chord, given that reach.
+    Chord next_chord(double free_reach) const;
     void end_chord(T length);  // the chord met nothing: on from its end
 
     const Scene* scene_ = nullptr;
@@ -200,6 +212,24 @@ private:
     TurningRegions turning_;
     LookingFrame looking_;
     glm::dvec3 turned_at_{0};
+    // Where every region the path is in turns the frame about one axis b of its own (one region;
+    // scene 8's two), that axis stays fixed in the world, u = frame b, and the direction turns
+    // about it by theta = k . (x - start), k the regions' axes weighted by their rates: the
+    // curve's constants in the world, worked out when the path enters or leaves a region.
+    struct TurnAboutOneAxis {
+        bool holds = false;
+        glm::dvec3 u{0}, k{0}, start{0};  // start: where theta = 0
+        glm::dquat frame{1, 0, 0, 0};     // looking_.frame at theta = 0
+        glm::dvec3 on_axis{0}, across{0}, aside{0};     // the direction at theta = 0, about u
+        glm::dvec3 up_on_axis{0}, up_across{0}, up_aside{0};  // the frame's up axis likewise
+        double rate_on_axis = 0, rate_across = 0, rate_aside = 0;  // k . on_axis, across, aside
+        double bend = 0;  // |b x looking(pitch)|: the curvature per unit of theta's rate
+    };
+    TurnAboutOneAxis one_axis_;
+    double cos_theta_ = 1, sin_theta_ = 0, theta_ = 0;
+    // The length chords keep to since one crossed a portal or boundary while longer than that
+    // allows (until the path takes the crossing).
+    double crossing_cap_ = std::numeric_limits<double>::infinity();
     ChordBound chords_;
     int chord_count_ = 0;
     std::vector<PathEvent>* events_ = nullptr;

@@ -48,6 +48,14 @@ RayScene::RayScene(const Scene& scene) : scene_(rtcNewScene(embree_device())) {
     }
     rtcCommitScene(scene_);
     find_stacked();
+    if (turns_light_) {
+        std::vector<const TriangleMesh*> meshes;
+        for (const Surface& surface : surfaces_) meshes.push_back(surface.mesh);
+        Bounds rotating;
+        for (const Region& region : scene.regions)
+            if (region.turns_light()) rotating.extend(mesh_bounds(region.mesh).min), rotating.extend(mesh_bounds(region.mesh).max);
+        free_space_ = FreeSpace(meshes, rotating);
+    }
 }
 
 void RayScene::find_stacked() {

@@ -10,6 +10,7 @@
 #include <embree3/rtcore.h>
 
 #include "scene/scene.h"
+#include "space/free_space.h"
 
 namespace bolyai {
 
@@ -60,6 +61,8 @@ public:
     bool has_stacked(unsigned geometry) const { return surfaces_[geometry].stacked; }
     // Whether the scene has rotating regions, whose boundaries light crosses too (SPEC 3.4).
     bool turns_light() const { return turns_light_; }
+    // Where those regions let a curved path go without rays (none if there are no such regions).
+    const FreeSpace& free_space() const { return free_space_; }
 
 private:
     unsigned add(const TriangleMesh& mesh, SurfaceKind kind, int index, unsigned mask);
@@ -69,6 +72,7 @@ private:
     std::vector<Surface> surfaces_;
     std::vector<unsigned> portal_geometry_;  // Embree geometry of each portal
     bool turns_light_ = false;
+    FreeSpace free_space_;
     std::vector<SurfaceTriangle> stacked_;
 };
 
