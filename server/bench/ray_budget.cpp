@@ -6,6 +6,7 @@
 
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
+#include "util/lanes.h"
 #include "util/thread_pool.h"
 
 namespace bolyai {
@@ -15,8 +16,8 @@ void trace_bare_rays(const World& world, const Camera& camera, int width, int he
     const float tan_half_fov = float(std::tan(glm::radians(camera.fov_deg) / 2));
     const glm::mat3 to_world = glm::mat3_cast(glm::quat(camera.orientation));
     const glm::vec3 origin(camera.position);
-    const int blocks_x = (width + 3) / 4, blocks_y = (height + 3) / 4;
-    constexpr int kBlocksPerTask = 16;  // several 4x4 blocks per grab of the shared counter
+    const int blocks_x = (width + kPacketSide - 1) / kPacketSide, blocks_y = (height + kPacketSide - 1) / kPacketSide;
+    constexpr int kBlocksPerTask = 16;  // several packets per grab of the shared counter
     const std::size_t tasks = (std::size_t(blocks_x) * blocks_y + kBlocksPerTask - 1) / kBlocksPerTask;
     ThreadPool::shared().parallel_for(tasks, [&](std::size_t task, unsigned) {
         RTCIntersectContext coherent, incoherent;
@@ -24,12 +25,12 @@ void trace_bare_rays(const World& world, const Camera& camera, int width, int he
         rtcInitIntersectContext(&incoherent);
         coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         for (std::size_t b = task * kBlocksPerTask; b < std::min((task + 1) * kBlocksPerTask, std::size_t(blocks_x) * blocks_y); ++b) {
-            int bx = int(b % blocks_x) * 4, by = int(b / blocks_x) * 4;
-            alignas(64) int valid[16];
+            int bx = int(b % blocks_x) * kPacketSide, by = int(b / blocks_x) * kPacketSide;
+            alignas(64) int valid[kLanes];
             PacketHits hits;
-            alignas(64) float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16];
-            for (int i = 0; i < 16; ++i) {
-                int x = bx + i % 4, y = by + i / 4;
+            alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], dx[kLanes], dy[kLanes], dz[kLanes];
+            for (int i = 0; i < kLanes; ++i) {
+                int x = bx + i % kPacketSide, y = by + i / kPacketSide;
                 valid[i] = x < width && y < height ? -1 : 0;
                 glm::vec3 d = glm::normalize(to_world * camera_ray_direction(x + 0.5f, y + 0.5f, width, height, tan_half_fov));
                 ox[i] = origin.x, oy[i] = origin.y, oz[i] = origin.z, dx[i] = d.x, dy[i] = d.y, dz[i] = d.z;
@@ -37,9 +38,9 @@ void trace_bare_rays(const World& world, const Camera& camera, int width, int he
             intersect_packet(valid, world.rays.handle(), coherent, {ox, oy, oz, dx, dy, dz}, kLightMask, hits);
             RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
             for (const Light& light : scene.lights) {
-                alignas(64) int shadow_valid[16];
+                alignas(64) int shadow_valid[kLanes];
                 empty_packet_rays(shadows);
-                for (int i = 0; i < 16; ++i) {
+                for (int i = 0; i < kLanes; ++i) {
                     const bool hit = valid[i] && hits.geometry[i] != RTC_INVALID_GEOMETRY_ID;
                     shadow_valid[i] = hit ? -1 : 0;
                     if (!hit) continue;

@@ -125,7 +125,7 @@ void EyeViews::prepare(const PrimaryVisibility& visibility, const ViewFaces& fac
     }
 }
 
-int EyeViews::beyond(const ViewFaces& faces, int view, const PacketHits& hits, std::uint32_t lanes) const {
+int EyeViews::beyond(const ViewFaces& faces, int view, const PacketHits& hits, LaneMask lanes) const {
     if (view < 0 || view >= count_ || lanes == 0) return -1;
     const int first = std::countr_zero(lanes);
     const unsigned geometry = hits.geometry[first];
@@ -133,7 +133,7 @@ int EyeViews::beyond(const ViewFaces& faces, int view, const PacketHits& hits, s
     const int* face_of = &faces.face_of_[faces.first_triangle_[geometry]];
     const int face = face_of[hits.primitive[first]];
     if (face < 0) return -1;
-    for (std::uint32_t rest = lanes; rest; rest &= rest - 1) {
+    for (LaneMask rest = lanes; rest; rest &= rest - 1) {
         const int k = std::countr_zero(rest);
         if (hits.geometry[k] != geometry || face_of[hits.primitive[k]] != face) return -1;
     }

@@ -65,7 +65,7 @@ public:
     float scale(int index) const { return views_[index].scale; }
     // The view the lanes' paths go on in after crossing what hits shows them meeting, from view:
     // when all of them crossed one face. Else -1.
-    int beyond(const ViewFaces& faces, int view, const PacketHits& hits, std::uint32_t lanes) const;
+    int beyond(const ViewFaces& faces, int view, const PacketHits& hits, LaneMask lanes) const;
 
 private:
     struct Beyond {

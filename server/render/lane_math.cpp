@@ -37,7 +37,7 @@ inline float exp2_bounded(float y) {
 
 void highlight_lobes(const float* __restrict r_dot_v, const float* __restrict exponent, float* __restrict lobe) {
     // Below 2^-126 the lobe is 0, as flush-to-zero would make it.
-    for (int k = 0; k < kMathLanes; ++k) {
+    for (int k = 0; k < kLanes; ++k) {
         const float base = std::min(r_dot_v[k], 1.0f);
         const float y = exponent[k] * log2_positive(std::max(base, 1e-30f));
         const float power = y < -126 ? 0.0f : exp2_bounded(y);
@@ -47,7 +47,7 @@ void highlight_lobes(const float* __restrict r_dot_v, const float* __restrict ex
 
 void mip_levels(const float* __restrict texels, float* __restrict level) {
     // The floor keeps log2 finite, far below any level a texture has.
-    for (int k = 0; k < kMathLanes; ++k) level[k] = log2_positive(std::max(texels[k], 1e-8f));
+    for (int k = 0; k < kLanes; ++k) level[k] = log2_positive(std::max(texels[k], 1e-8f));
 }
 
 }  // namespace bolyai

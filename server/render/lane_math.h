@@ -4,9 +4,9 @@
 // (docs/decisions/0009-shading-in-vector-loops.md).
 #pragma once
 
-namespace bolyai {
+#include "util/lanes.h"
 
-inline constexpr int kMathLanes = 16;
+namespace bolyai {
 
 // The Phong highlight's falloff about the mirror direction: lobe[k] = max(r_dot_v[k], 0) ^ exponent[k]
 // (r_dot_v taken at most 1), within 1e-6.

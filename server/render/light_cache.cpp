@@ -6,12 +6,12 @@
 #include "render/shading.h"
 #include "space/ray_offset.h"
 #include "space/ray_packet.h"
+#include "util/lanes.h"
 #include "util/thread_pool.h"
 
 namespace bolyai {
 namespace {
 
-constexpr unsigned kPacketLanes = 16;
 // Corners sampled by one task of the thread pool: enough to fill packets across small triangles
 // and to amortise the task, few enough that the tasks of a small scene spread over the threads.
 constexpr std::size_t kCornersPerRun = 256;
@@ -105,26 +105,26 @@ void LightVisibilityCache::see_lights(const Scene& scene, const RayScene& rays, 
         glm::vec3 position, front;
         std::size_t corner;  // in corners_
     };
-    Lane lanes[kPacketLanes];
-    unsigned filled = 0;
+    Lane lanes[kLanes];
+    int filled = 0;
     const auto trace = [&] {
         for (unsigned side = 0; side < 2; ++side)
             for (std::size_t l = 0; l < scene.lights.size(); ++l) {
-                alignas(64) int valid[kPacketLanes] = {};
+                alignas(64) int valid[kLanes] = {};
                 bool any = false;
                 empty_packet_rays(shadows);
-                for (unsigned k = 0; k < filled; ++k) {
+                for (int k = 0; k < filled; ++k) {
                     const glm::vec3 normal = side == 0 ? lanes[k].front : -lanes[k].front;
                     const LightArrival arrival = light_arrival(scene.lights[l], lanes[k].position);
                     if (light_cosine(arrival, normal.x, normal.y, normal.z) <= 0) continue;
                     valid[k] = -1;
                     any = true;
-                    set_packet_ray(shadows, int(k), offset_ray_origin(lanes[k].position, normal),
+                    set_packet_ray(shadows, k, offset_ray_origin(lanes[k].position, normal),
                                    {arrival.tx, arrival.ty, arrival.tz}, arrival.distance, kSolidMask);
                 }
                 if (!any) continue;
                 occluded_packet(valid, rays.handle(), context, shadows);
-                for (unsigned k = 0; k < filled; ++k)
+                for (int k = 0; k < filled; ++k)
                     if (valid[k] && shadows.tfar[k] >= 0)  // -inf when occluded
                         corners_[side][lanes[k].corner] |= std::uint8_t(1u << l);
             }
@@ -138,7 +138,7 @@ void LightVisibilityCache::see_lights(const Scene& scene, const RayScene& rays, 
             const glm::vec2 at = corner_sample(float(corner % columns) / float(grid.cells_u),
                                                float(corner / columns) / float(grid.cells_v));
             lanes[filled++] = {point_at(*surface.mesh, triangle, at.x, at.y), surface.normals[t], grid.first + corner};
-            if (filled == kPacketLanes) trace();
+            if (filled == kLanes) trace();
         }
     }
     if (filled > 0) trace();
@@ -162,15 +162,15 @@ bool LightVisibilityCache::Grid::triangle_cells_agree(const std::uint8_t* corner
 void LightVisibilityCache::locate_on_triangle(unsigned geometry, unsigned primitive, const float* u, const float* v,
                                               const int* back, Cell* cells) const {
     if (geometry >= grids_.size() || grids_[geometry].empty()) {
-        std::fill_n(cells, kPacketLanes, Cell{});
+        std::fill_n(cells, kLanes, Cell{});
         return;
     }
     const Grid& grid = grids_[geometry][primitive];
-    alignas(64) std::uint32_t offset[kPacketLanes];
+    alignas(64) std::uint32_t offset[kLanes];
     #pragma omp simd
-    for (unsigned k = 0; k < kPacketLanes; ++k) offset[k] = grid.cell_at(u[k], v[k]);
+    for (int k = 0; k < kLanes; ++k) offset[k] = grid.cell_at(u[k], v[k]);
     const unsigned columns = grid.cells_u + 1;
-    for (unsigned k = 0; k < kPacketLanes; ++k) {
+    for (int k = 0; k < kLanes; ++k) {
         const std::uint8_t* row = &corners_[back[k] ? 1 : 0][grid.first + offset[k]];
         __builtin_prefetch(row);
         __builtin_prefetch(row + columns);

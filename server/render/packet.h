@@ -17,10 +17,7 @@
 
 namespace bolyai {
 
-inline constexpr int kPacketSide = 4;  // 4x4 rays: Embree's 16-wide packets
-inline constexpr int kLanes = kPacketSide * kPacketSide;
-static_assert(kLanes == kMathLanes && kLanes == ShadingPoints::kLanes && kLanes == kAvatarTestLanes && kLanes == TextureSet::kLanes && kLanes == SkyMap::kLanes &&
-              kLanes == LightPathPacket::kLanes && kPacketSide == PrimaryVisibility::kPacketSide);
+static_assert(kLanes == kAvatarTestLanes && kLanes == LightPathPacket::kLanes, "light paths are traced a packet at a time");
 
 // Whether all sixteen lanes met one triangle of one geometry.
 inline bool on_one_triangle(const unsigned* geometry, const unsigned* primitive) {

@@ -214,7 +214,7 @@ void Renderer::follow_light_paths(const Frame& frame, const CameraRays& rays, Pa
                             frame.turning);
     } else {
         AvatarsMet met;
-        const std::uint32_t starting = queue_primary_hits<kTextures>(frame, rays, hits, met, queue);
+        const LaneMask starting = queue_primary_hits<kTextures>(frame, rays, hits, met, queue);
         if (!starting) return;
         paths.start(space, starting, frame.origin, rays.dx, rays.dy, rays.dz, frame.eye_region);
         paths.step(hits, met.any ? met.avatar : nullptr, met.t);
@@ -225,7 +225,7 @@ void Renderer::follow_light_paths(const Frame& frame, const CameraRays& rays, Pa
 }
 
 template <bool kTextures>
-std::uint32_t Renderer::queue_primary_hits(const Frame& frame, const CameraRays& rays, const PacketHits& hits, AvatarsMet& met,
+LaneMask Renderer::queue_primary_hits(const Frame& frame, const CameraRays& rays, const PacketHits& hits, AvatarsMet& met,
                                            ShadingQueue& queue) const {
     alignas(64) float t_max[kLanes];
     for (int i = 0; i < kLanes; ++i) t_max[i] = hit_distance(hits, i);
@@ -272,8 +272,8 @@ std::uint32_t Renderer::queue_primary_hits(const Frame& frame, const CameraRays&
 
 template <bool kTextures>
 void Renderer::queue_path_ends(const Frame& frame, const PacketPaths& paths, ShadingQueue& queue) const {
-    std::uint32_t ended = paths.ended_in_packet();
-    if (ended == 0xffffu && queue.points.count == 0) {
+    LaneMask ended = paths.ended_in_packet();
+    if (ended == kAllLanes && queue.points.count == 0) {
         // Most packets whose paths all went on end on one triangle: its points filled at once.
         const LightPathPacket::Ends& ends = paths.packet_ends();
         bool on_solids = true;

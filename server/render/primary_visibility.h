@@ -32,13 +32,12 @@
 
 #include "space/ray_packet.h"
 #include "space/ray_scene.h"
+#include "util/lanes.h"
 
 namespace bolyai {
 
 class PrimaryVisibility {
 public:
-    static constexpr int kLanes = 16;  // a 4x4 packet of pixels
-    static constexpr int kPacketSide = 4;
     // Beyond this many triangles the per-frame work and the packets' lists would outgrow Embree's
     // traversal: such scenes keep Embree for their primary rays.
     static constexpr std::size_t kMaxTriangles = 1024;

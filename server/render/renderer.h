@@ -163,8 +163,8 @@ private:
                             ShadingQueue& queue) const;
     // Queues the lanes whose primary ray ends at its hit, and returns those whose path goes on.
     template <bool kTextures>
-    std::uint32_t queue_primary_hits(const Frame& frame, const CameraRays& rays, const PacketHits& hits, AvatarsMet& met,
-                                     ShadingQueue& queue) const;
+    LaneMask queue_primary_hits(const Frame& frame, const CameraRays& rays, const PacketHits& hits, AvatarsMet& met,
+                                ShadingQueue& queue) const;
     template <bool kTextures>
     void queue_path_ends(const Frame& frame, const PacketPaths& paths, ShadingQueue& queue) const;
     // What is done where a path ends: on a solid or an avatar, a point to shade; in the sky, a

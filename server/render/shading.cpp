@@ -6,12 +6,6 @@
 #include "util/lane_select.h"
 
 namespace bolyai {
-namespace {
-
-constexpr int kLanes = kShadingLanes;
-static_assert(kLanes == kMathLanes);
-
-}  // namespace
 
 void light_arrivals(const Light& light, const float* __restrict px, const float* __restrict py, const float* __restrict pz,
                     const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,

@@ -17,12 +17,11 @@
 
 #include "render/light_cache.h"
 #include "scene/scene.h"
+#include "util/lanes.h"
 
 namespace bolyai {
 
 enum class Shading { Lambert, Phong };
-
-inline constexpr int kShadingLanes = 16;
 
 // What one light delivers to a surface point: the unit direction (tx, ty, tz) towards it, how far
 // away it is (infinity for a distant light), and the falloff of its power (intensity * colour)
@@ -55,8 +54,8 @@ inline float light_cosine(const LightArrival& arrival, float nx, float ny, float
 
 // The light law at sixteen points at once, lane k at (px, py, pz)[k] with unit normal (nx, ny, nz)[k].
 struct LightArrivals {
-    alignas(64) float tx[kShadingLanes], ty[kShadingLanes], tz[kShadingLanes];
-    alignas(64) float distance[kShadingLanes], falloff[kShadingLanes], cosine[kShadingLanes];
+    alignas(64) float tx[kLanes], ty[kLanes], tz[kLanes];
+    alignas(64) float distance[kLanes], falloff[kLanes], cosine[kLanes];
 };
 void light_arrivals(const Light& light, const float* px, const float* py, const float* pz, const float* nx, const float* ny,
                     const float* nz, LightArrivals& out);
@@ -67,7 +66,6 @@ void light_arrivals(const Light& light, const float* px, const float* py, const 
 // used. Left uninitialised until then: most packets fill every lane, and clearing 1.3 kB for
 // each of them cost more than shading some.
 struct ShadingPoints {
-    static constexpr int kLanes = kShadingLanes;
     int count = 0;
     int lane[kLanes];  // the packet lane each point came from
     alignas(64) float px[kLanes], py[kLanes], pz[kLanes];  // position, from the triangle's own coordinates

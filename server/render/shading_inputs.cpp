@@ -9,8 +9,6 @@
 namespace bolyai {
 namespace {
 
-constexpr int kLanes = ShadingInputs::kLanes;
-
 float triangle_texel_density(const TriangleMesh& mesh, std::size_t t, const TextureSet& textures, int texture) {
     const auto& tri = mesh.triangles[t];
     glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];

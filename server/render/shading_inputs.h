@@ -19,8 +19,6 @@ namespace bolyai {
 
 class ShadingInputs {
 public:
-    static constexpr int kLanes = ShadingPoints::kLanes;
-
     // All must outlive the inputs; the textures are the scene's, in its order.
     ShadingInputs(const Scene& scene, const RayScene& rays, const TextureSet& textures, const LightVisibilityCache& cache);
 

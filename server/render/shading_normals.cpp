@@ -6,7 +6,7 @@ void interpolate_normals(const glm::vec3* vertex_normals, const glm::uvec3& tria
                          const float* __restrict v, float* __restrict nx, float* __restrict ny, float* __restrict nz) {
     const glm::vec3 n0 = vertex_normals[triangle.x], n1 = vertex_normals[triangle.y], n2 = vertex_normals[triangle.z];
     #pragma omp simd
-    for (int k = 0; k < 16; ++k) {
+    for (int k = 0; k < kLanes; ++k) {
         const float w = 1 - u[k] - v[k];
         float x = w * n0.x + u[k] * n1.x + v[k] * n2.x;
         float y = w * n0.y + u[k] * n1.y + v[k] * n2.y;

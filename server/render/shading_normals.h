@@ -7,6 +7,8 @@
 
 #include <glm/glm.hpp>
 
+#include "util/lanes.h"
+
 namespace bolyai {
 
 // The unit normal at barycentrics (u, v) of the triangle's vertex normals, on the side of facing,

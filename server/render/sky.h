@@ -7,13 +7,12 @@
 
 #include "render/texture.h"
 #include "scene/scene.h"
+#include "util/lanes.h"
 
 namespace bolyai {
 
 class SkyMap {
 public:
-    static constexpr int kLanes = 16;
-
     explicit SkyMap(const Sky& sky);
     // Lane k's colour for the direction (dx[k], dy[k], dz[k]), sixteen lanes at once in vector
     // loops: a packet's rays that leave the scene are looked up together.

@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include "image/image.h"
+#include "util/lanes.h"
 
 namespace bolyai {
 
@@ -82,7 +83,6 @@ inline void bilinear_lane(const TexelGrid::Texel* texels, std::int32_t start, st
 // once, in vector loops that gather texels from one base.
 class TextureSet {
 public:
-    static constexpr int kLanes = 16;
     // Texels in all levels of all textures, borders included: indices into them must fit the
     // 32 bits of a vector gather. Scenes stay far below (the loader's image limit).
     static constexpr std::size_t kMaxTexels = std::size_t(1) << 31;

@@ -15,7 +15,7 @@ bool traces_16_natively() {
     return native;
 }
 
-constexpr int kHalf = 8;
+constexpr int kHalf = kLanes / 2;
 
 template <typename T>
 void copy_half(T* to, const T* from) {
@@ -78,9 +78,9 @@ void intersect_packet(const int* valid, RTCScene scene, RTCIntersectContext& con
                       unsigned mask, PacketHits& hits) {
     if (traces_16_natively()) {
         RTCRayHit16 query;
-        set_queries<16>(valid, rays, 0, mask, query);
+        set_queries<kLanes>(valid, rays, 0, mask, query);
         rtcIntersect16(valid, scene, &context, &query);
-        take_hits<16>(query, 0, hits);
+        take_hits<kLanes>(query, 0, hits);
         return;
     }
     for (int half = 0; half < 2; ++half) {

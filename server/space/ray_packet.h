@@ -7,7 +7,11 @@
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
 
+#include "util/lanes.h"
+
 namespace bolyai {
+
+static_assert(kLanes == 16, "a packet is traced as one of Embree's RTCRay16");
 
 inline void set_packet_ray(RTCRay16& ray, int lane, const glm::vec3& origin, const glm::vec3& direction, float tfar,
                            unsigned mask) {
@@ -32,8 +36,8 @@ struct PacketRays {
 // left out). Ours rather than Embree's RTCRayHit16, which on AVX2 is traced in two halves: the
 // queries are built in those halves and only what the renderer reads comes back.
 struct PacketHits {
-    alignas(64) unsigned geometry[16], primitive[16];
-    alignas(64) float u[16], v[16], t[16];
+    alignas(64) unsigned geometry[kLanes], primitive[kLanes];
+    alignas(64) float u[kLanes], v[kLanes], t[kLanes];
 };
 
 // Tracing 16-wide packets: rtcIntersect16 and rtcOccluded16 where Embree has 16-wide kernels
@@ -50,7 +54,7 @@ void occluded_packet(const int* valid, RTCScene scene, RTCIntersectContext& cont
 // interval [0, -inf], or it is traced again, whatever it last held.
 inline void empty_packet_rays(RTCRay16& ray) {
     #pragma omp simd
-    for (int lane = 0; lane < 16; ++lane) {
+    for (int lane = 0; lane < kLanes; ++lane) {
         ray.tnear[lane] = 0;
         ray.tfar[lane] = -std::numeric_limits<float>::infinity();
     }

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "util/lanes.h"
+
 namespace bolyai {
 
 // a where mask is all ones, b where it is zero (for float, int and unsigned lanes). Bit
@@ -19,25 +21,25 @@ T pick(int mask, T a, T b) {
 
 // The lanes whose mask is all ones (the others zero), lane k as bit k, in a vector reduction
 // (GCC leaves a loop of shifts by k scalar).
-template <int kLanes>
-std::uint32_t lane_bits(const int* mask) {
-    static_assert(kLanes <= 32);
+template <int kWidth = kLanes>
+LaneMask lane_bits(const int* mask) {
+    static_assert(kWidth <= kLanes);
     static constexpr auto kBits = [] {
         struct Bits {
-            alignas(64) std::uint32_t bit[kLanes];
+            alignas(64) LaneMask bit[kWidth];
         } bits{};
-        for (int k = 0; k < kLanes; ++k) bits.bit[k] = 1u << k;
+        for (int k = 0; k < kWidth; ++k) bits.bit[k] = LaneMask(1) << k;
         return bits;
     }();
-    std::uint32_t bits = 0;
+    LaneMask bits = 0;
     #pragma omp simd reduction(| : bits)
-    for (int k = 0; k < kLanes; ++k) bits |= kBits.bit[k] & std::uint32_t(mask[k]);
+    for (int k = 0; k < kWidth; ++k) bits |= kBits.bit[k] & LaneMask(mask[k]);
     return bits;
 }
 
 // f(lane) for each lane whose bit is set, lowest first.
 template <typename F>
-void for_each_lane(std::uint32_t lanes, F f) {
+void for_each_lane(LaneMask lanes, F f) {
     for (; lanes != 0; lanes &= lanes - 1) f(std::countr_zero(lanes));
 }
 

@@ -187,7 +187,7 @@ std::vector<PathEnd> packet_ends(const World& world, const glm::vec3& origin, co
     for (int k = 0; k < kLanes; ++k) dx[k] = directions[k].x, dy[k] = directions[k].y, dz[k] = directions[k].z;
     LightPathPacket packet;
     packet.clear();
-    packet.start(0xffffu, origin, dx, dy, dz, warped_region_at(world.scene, origin), depth, tables);
+    packet.start(kAllLanes, origin, dx, dy, dz, warped_region_at(world.scene, origin), depth, tables);
     std::vector<std::optional<PathEnd>> ends(kLanes);
     while (packet.active()) {
         alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], vx[kLanes], vy[kLanes], vz[kLanes];

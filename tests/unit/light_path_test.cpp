@@ -537,7 +537,7 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
         }
         // Through the renderer's own driver, with Embree finding every packet of segments' hits.
         bolyai::PacketPaths paths;  // the driver (this suite shares its name)
-        paths.start({&scene, &rays, &tables, depth, avatars, &context}, 0xffffu, eye, dx, dy, dz, region);
+        paths.start({&scene, &rays, &tables, depth, avatars, &context}, kAllLanes, eye, dx, dy, dz, region);
         PacketHits hits;
         paths.follow(hits, [&](const bolyai::PacketPaths::Segments& segments, PacketHits& next) {
             intersect_packet(segments.active, rays.handle(), context, segments.rays(), kLightMask, next);
@@ -548,7 +548,7 @@ TEST_P(PacketPaths, EndWhereEachPathAloneEnds) {
                     ++crossed;
         });
         handed_over += std::popcount(paths.on_own_paths());
-        ASSERT_EQ(paths.ended_in_packet() | paths.on_own_paths(), 0xffffu) << "a lane neither ended nor was handed over";
+        ASSERT_EQ(paths.ended_in_packet() | paths.on_own_paths(), kAllLanes) << "a lane neither ended nor was handed over";
         std::optional<PathEnd> ends[kLanes];
         paths.for_each_end(paths.ended_in_packet(), [&](int k, const PathEnd& end) { ends[k] = end; });
         for (int k = 0; k < kLanes; ++k) {

@@ -21,8 +21,6 @@
 namespace bolyai {
 namespace {
 
-constexpr int kLanes = PrimaryVisibility::kLanes, kSide = PrimaryVisibility::kPacketSide;
-
 // One frame's primary rays, packet by packet, as the renderer makes them (pixel centres, or
 // jittered within the pixel), warped by the region the eye is in.
 struct Frame {
@@ -41,7 +39,7 @@ PacketRaysOf packet_rays(const Frame& frame, int bx, int by, std::mt19937& rando
     std::uniform_real_distribution<float> within(-frame.jitter, frame.jitter);
     PacketRaysOf rays;
     for (int k = 0; k < kLanes; ++k) {
-        const int x = bx + k % kSide, y = by + k / kSide;
+        const int x = bx + k % kPacketSide, y = by + k / kPacketSide;
         rays.valid[k] = x < frame.eye.width && y < frame.eye.height ? -1 : 0;
         const glm::vec3 c = camera_ray_direction(float(x) + 0.5f + within(random), float(y) + 0.5f + within(random),
                                                  frame.eye.width, frame.eye.height, frame.eye.tan_half_fov);
@@ -96,8 +94,8 @@ Agreement compare_with_embree(const RayScene& rays, const PrimaryVisibility& vis
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     Agreement agreement;
-    for (int by = 0; by < frame.eye.height; by += kSide) {
-        for (int bx = 0; bx < frame.eye.width; bx += kSide) {
+    for (int by = 0; by < frame.eye.height; by += kPacketSide) {
+        for (int bx = 0; bx < frame.eye.width; bx += kPacketSide) {
             const PacketRaysOf r = packet_rays(frame, bx, by, random);
             PacketHits ours, embree;
             ++agreement.packets;
@@ -273,8 +271,8 @@ TEST(PrimaryVisibility, BeyondASquareFaceMeetsWhatEmbreeMeetsFromTheCrossing) {
                 EyeViews views;
                 views.prepare(visibility, faces, frame.eye, frame.warped ? 0 : -1);
                 ASSERT_NE(views.view(0), nullptr);
-                for (int by = 0; by < frame.eye.height; by += kSide) {
-                    for (int bx = 0; bx < frame.eye.width; bx += kSide) {
+                for (int by = 0; by < frame.eye.height; by += kPacketSide) {
+                    for (int bx = 0; bx < frame.eye.width; bx += kPacketSide) {
                         const PacketRaysOf r = packet_rays(frame, bx, by, random);
                         PacketHits hits;
                         if (!visibility.intersect(*views.view(0), bx, by, r.valid, r.dx, r.dy, r.dz, hits)) continue;
@@ -346,8 +344,8 @@ TEST(PrimaryVisibility, BeyondAPortalMeetsWhatEmbreeMeetsFromTheExit) {
         EyeViews views;
         views.prepare(visibility, faces, frame.eye, -1);
         ASSERT_NE(views.view(0), nullptr);
-        for (int by = 0; by < frame.eye.height; by += kSide) {
-            for (int bx = 0; bx < frame.eye.width; bx += kSide) {
+        for (int by = 0; by < frame.eye.height; by += kPacketSide) {
+            for (int bx = 0; bx < frame.eye.width; bx += kPacketSide) {
                 PacketRaysOf r = packet_rays(frame, bx, by, random);
                 PacketHits hits;
                 if (!visibility.intersect(*views.view(0), bx, by, r.valid, r.dx, r.dy, r.dz, hits)) continue;
@@ -424,7 +422,7 @@ TEST(PrimaryVisibility, NoRayPassesBetweenTrianglesThatShareAnEdge) {
     for (int view = 0; view < 2000; ++view) {
         // One packet, its image wide enough to hold the square: every triangle is a candidate.
         const PrimaryVisibility::Eye eye{{0.9f * sym(random), 0.9f * sym(random), 1.5f + sym(random)}, glm::mat3(1),
-                                         glm::mat3(1), kSide, kSide, 10.0f};
+                                         glm::mat3(1), kPacketSide, kPacketSide, 10.0f};
         PrimaryVisibility::View seen;
         visibility.prepare(eye, seen);
         alignas(64) int valid[kLanes];
@@ -480,8 +478,8 @@ TEST(PrimaryVisibility, AtAnEdgeTheFaceMetIsTheSameWhateverTheSceneLists) {
     std::uniform_real_distribution<float> across(-1.5f, 1.5f), unit(0, 1);
     std::uniform_int_distribution<int> corner(0, 7), axis(0, 2);
     for (int view = 0; view < 500; ++view) {
-        const PrimaryVisibility::Eye eye{{across(random), across(random), unit(random)}, glm::mat3(1), glm::mat3(1), kSide,
-                                         kSide, 10.0f};
+        const PrimaryVisibility::Eye eye{{across(random), across(random), unit(random)}, glm::mat3(1), glm::mat3(1), kPacketSide,
+                                         kPacketSide, 10.0f};
         PrimaryVisibility::View closed_view, face_view;
         closed_visibility.prepare(eye, closed_view);
         face_visibility.prepare(eye, face_view);

@@ -12,8 +12,6 @@
 namespace bolyai {
 namespace {
 
-constexpr int kLanes = 16;
-
 // A room with a pillar in it: rays from inside meet walls, floor, ceiling or the pillar.
 Scene room_with_pillar() {
     Scene scene;

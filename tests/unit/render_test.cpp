@@ -80,16 +80,16 @@ TEST(Shading, TheLightLawOfALaneIsTheLightLawOfAPoint) {
     const Light lights[] = {distant({0.3f, -1, 0.2f}, 2), point({12.5f, 300, -7}, 5e5f), point({0.1f, 0.2f, 0.3f}, 1)};
     for (const Light& light : lights)
         for (int packet = 0; packet < 64; ++packet) {
-            alignas(64) float px[kShadingLanes], py[kShadingLanes], pz[kShadingLanes];
-            alignas(64) float nx[kShadingLanes], ny[kShadingLanes], nz[kShadingLanes];
-            for (int k = 0; k < kShadingLanes; ++k) {
+            alignas(64) float px[kLanes], py[kLanes], pz[kLanes];
+            alignas(64) float nx[kLanes], ny[kLanes], nz[kLanes];
+            for (int k = 0; k < kLanes; ++k) {
                 px[k] = coordinate(random), py[k] = coordinate(random), pz[k] = coordinate(random);
                 const glm::vec3 n = glm::normalize(glm::vec3(unit(random), unit(random), unit(random)) + glm::vec3(1e-3f));
                 nx[k] = n.x, ny[k] = n.y, nz[k] = n.z;
             }
             LightArrivals lanes;
             light_arrivals(light, px, py, pz, nx, ny, nz, lanes);
-            for (int k = 0; k < kShadingLanes; ++k) {
+            for (int k = 0; k < kLanes; ++k) {
                 const glm::vec3 p(px[k], py[k], pz[k]);
                 const LightArrival one = light_arrival(light, p);
                 SCOPED_TRACE("lane " + std::to_string(k));
@@ -158,32 +158,32 @@ TEST(Shading, HighlightLobesAreThePowersOfTheirCosines) {
     // Sixteen lanes at a time over cosines from 0 to 1 and exponents from 0 to 1000, fractional
     // ones too, against double precision: within 1e-6 of the lobe's peak of 1.
     for (float exponent : {0.0f, 0.5f, 1.0f, 2.0f, 7.3f, 10.0f, 64.0f, 127.5f, 1000.0f}) {
-        for (int first = 0; first <= 4096; first += kMathLanes) {
-            alignas(64) float cosine[kMathLanes], exponents[kMathLanes], lobe[kMathLanes];
-            for (int k = 0; k < kMathLanes; ++k) {
+        for (int first = 0; first <= 4096; first += kLanes) {
+            alignas(64) float cosine[kLanes], exponents[kLanes], lobe[kLanes];
+            for (int k = 0; k < kLanes; ++k) {
                 cosine[k] = std::min(1.0f, float(first + k) / 4096.0f);
                 exponents[k] = exponent;
             }
             highlight_lobes(cosine, exponents, lobe);
-            for (int k = 0; k < kMathLanes; ++k) {
+            for (int k = 0; k < kLanes; ++k) {
                 double expected = std::pow(double(cosine[k]), double(exponent));
                 ASSERT_NEAR(lobe[k], expected, 1e-6) << cosine[k] << " ^ " << exponent;
             }
         }
     }
-    alignas(64) float negative[kMathLanes], exponents[kMathLanes], lobe[kMathLanes];
-    for (int k = 0; k < kMathLanes; ++k) negative[k] = -float(k) / kMathLanes, exponents[k] = 10;
+    alignas(64) float negative[kLanes], exponents[kLanes], lobe[kLanes];
+    for (int k = 0; k < kLanes; ++k) negative[k] = -float(k) / kLanes, exponents[k] = 10;
     highlight_lobes(negative, exponents, lobe);
-    for (int k = 0; k < kMathLanes; ++k) EXPECT_EQ(lobe[k], 0.0f) << negative[k];
+    for (int k = 0; k < kLanes; ++k) EXPECT_EQ(lobe[k], 0.0f) << negative[k];
 }
 
 TEST(Shading, MipLevelsAreTheLog2OfFootprints) {
     // Footprints from 1e-9 texels (counted as 1e-8) to a million, against double precision.
     for (float first = 1e-9f; first < 1e6f; first *= 1.37f) {
-        alignas(64) float texels[kMathLanes], level[kMathLanes];
-        for (int k = 0; k < kMathLanes; ++k) texels[k] = first * (1 + 0.0625f * float(k));
+        alignas(64) float texels[kLanes], level[kLanes];
+        for (int k = 0; k < kLanes; ++k) texels[k] = first * (1 + 0.0625f * float(k));
         mip_levels(texels, level);
-        for (int k = 0; k < kMathLanes; ++k)
+        for (int k = 0; k < kLanes; ++k)
             ASSERT_NEAR(level[k], std::log2(std::max(double(texels[k]), double(1e-8f))), 1e-6) << texels[k];
     }
 }

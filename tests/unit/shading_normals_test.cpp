@@ -108,10 +108,10 @@ TEST(ShadingNormals, TurnToTheSideTheViewerSees) {
     const glm::vec3 back = interpolated_normal(normals, triangle, 0.5f, 0, {0, 0, -1});
     EXPECT_NEAR(back.z, -glm::normalize(glm::vec3(0, 0.3f, 0.9f)).z, 1e-6);
     // The sixteen-lane form agrees with the one-point form.
-    alignas(64) float u[16], v[16], nx[16], ny[16], nz[16];
-    for (int k = 0; k < 16; ++k) u[k] = 0.05f * k, v[k] = 0.3f, nx[k] = 0, ny[k] = 0, nz[k] = k % 2 ? 1.0f : -1.0f;
+    alignas(64) float u[kLanes], v[kLanes], nx[kLanes], ny[kLanes], nz[kLanes];
+    for (int k = 0; k < kLanes; ++k) u[k] = 0.05f * k, v[k] = 0.3f, nx[k] = 0, ny[k] = 0, nz[k] = k % 2 ? 1.0f : -1.0f;
     interpolate_normals(normals, triangle, u, v, nx, ny, nz);
-    for (int k = 0; k < 16; ++k) {
+    for (int k = 0; k < kLanes; ++k) {
         const glm::vec3 one = interpolated_normal(normals, triangle, u[k], v[k], {0, 0, k % 2 ? 1.0f : -1.0f});
         EXPECT_NEAR(nx[k], one.x, 1e-6);
         EXPECT_NEAR(ny[k], one.y, 1e-6);

@@ -110,7 +110,7 @@ TEST(Texture, SixteenLanesSampleTheirOwnTexturesAndLanesWithoutOneKeepTheirColou
         set.add(image);
         alone.emplace_back(image);
     }
-    constexpr int n = TextureSet::kLanes;
+    constexpr int n = kLanes;
     alignas(64) int texture[n];
     alignas(64) float u[n], v[n], lod[n], red[n], green[n], blue[n];
     for (int k = 0; k < n; ++k) {
@@ -172,7 +172,7 @@ TEST(Sky, SixteenDirectionsAtOnceSeeWhatEachSeesAlone) {
     sky.cube_cross = Image8(4 * n, 3 * n, 3);
     for (std::size_t i = 0; i < sky.cube_cross.pixels.size(); ++i) sky.cube_cross.pixels[i] = std::uint8_t(i * 29 % 253);
     SkyMap map(sky);
-    constexpr int lanes = SkyMap::kLanes;
+    constexpr int lanes = kLanes;
     alignas(64) float dx[lanes], dy[lanes], dz[lanes], red[lanes], green[lanes], blue[lanes];
     for (int k = 0; k < lanes; ++k) {
         const float angle = 0.7f * float(k);
