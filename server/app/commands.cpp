@@ -26,8 +26,6 @@
 namespace bolyai {
 namespace {
 
-int g_exit_code = 0;
-
 struct RenderOptions {
     std::string scene, out, size = "800x600", pose, shading = "phong";
     int spp = -1, jpeg_quality = 90, max_portal_depth = -1;  // -1: the mode's default
@@ -62,13 +60,19 @@ int run_render(const RenderOptions& options) {
         return 1;
     }
     for (const std::string& warning : scene->warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
-    RenderSettings settings;
-    if (!parse_size(options.size, settings.width, settings.height)) {
-        std::fprintf(stderr, "--size: expected WIDTHxHEIGHT (each 1..16384), got '%s'\n", options.size.c_str());
+    const Expected<ImageSize> size = parse_size(options.size);
+    if (!size) {
+        std::fprintf(stderr, "--size: %s\n", size.error().c_str());
         return 2;
     }
-    Camera camera;
-    if (!camera_at_pose(*scene, options.pose, camera)) return 2;
+    const Expected<Camera> camera = camera_at_pose(*scene, options.pose);
+    if (!camera) {
+        std::fprintf(stderr, "%s\n", camera.error().c_str());
+        return 2;
+    }
+    RenderSettings settings;
+    settings.width = size->width;
+    settings.height = size->height;
     settings.shading = options.shading == "lambert" ? Shading::Lambert : Shading::Phong;
     settings.samples_per_pixel = options.spp > 0 ? options.spp : 1;
     settings.max_portal_depth = options.max_portal_depth;
@@ -88,9 +92,9 @@ int run_render(const RenderOptions& options) {
         if (options.max_portal_depth >= 0) reference.max_portal_depth = options.max_portal_depth;
         reference.progress = ProgressLine();
         settings.samples_per_pixel = reference.samples_per_pixel;
-        image = ReferenceRenderer(renderer).render(camera, reference);
+        image = ReferenceRenderer(renderer).render(*camera, reference);
     } else {
-        image = renderer.render(camera, settings);
+        image = renderer.render(*camera, settings);
     }
     auto rendered = std::chrono::steady_clock::now();
     if (auto written = write_image(options.out, image, options.jpeg_quality); !written) {
@@ -104,7 +108,7 @@ int run_render(const RenderOptions& options) {
     return 0;
 }
 
-void add_render(CLI::App& app) {
+Command add_render(CLI::App& app) {
     auto options = std::make_shared<RenderOptions>();
     auto* cmd = app.add_subcommand("render", "Render one image of a scene");
     cmd->add_option("scene", options->scene, "Scene file (.json)")->required()->check(CLI::ExistingFile);
@@ -127,36 +131,65 @@ void add_render(CLI::App& app) {
     cmd->add_flag("--reference", options->reference,
                   "What the image converges to: double-precision light paths, 256 crossings, 64 jittered samples per "
                   "pixel, exact texture filtering; progress on stderr");
-    cmd->callback([options] { g_exit_code = run_render(*options); });
+    return {cmd, [options] { return run_render(*options); }};
 }
 
-void add_check(CLI::App& app) {
+// Every scene is checked, those that fail too: 1 if any failed.
+int run_check(const std::vector<std::string>& scenes) {
+    int exit_code = 0;
+    for (const auto& path : scenes) {
+        auto scene = load_scene(path);
+        if (!scene) {
+            std::fprintf(stderr, "%s\n", scene.error().c_str());
+            exit_code = 1;
+            continue;
+        }
+        for (const std::string& warning : scene->warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+        std::printf("%s: ok (%s: %zu objects, %zu lights, %zu portals, %zu regions)\n", path.c_str(), scene->name.c_str(),
+                    scene->objects.size(), scene->lights.size(), scene->portals.size(), scene->regions.size());
+    }
+    return exit_code;
+}
+
+Command add_check(CLI::App& app) {
     auto scenes = std::make_shared<std::vector<std::string>>();
     auto* cmd = app.add_subcommand("check", "Validate scene files without rendering");
     cmd->add_option("scenes", *scenes, "Scene files (.json)")->required();
-    cmd->callback([scenes] {
-        for (const auto& path : *scenes) {
-            auto scene = load_scene(path);
-            if (!scene) {
-                std::fprintf(stderr, "%s\n", scene.error().c_str());
-                g_exit_code = 1;
-                continue;
-            }
-            for (const std::string& warning : scene->warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
-            std::printf("%s: ok (%s: %zu objects, %zu lights, %zu portals, %zu regions)\n", path.c_str(),
-                        scene->name.c_str(), scene->objects.size(), scene->lights.size(), scene->portals.size(),
-                        scene->regions.size());
-        }
-    });
+    return {cmd, [scenes] { return run_check(*scenes); }};
 }
 
-void add_compare(CLI::App& app) {
-    struct Options {
-        std::string a, b;
-        double min_psnr = 0, max_bad = 1;
-        int threshold = 8;
-    };
-    auto options = std::make_shared<Options>();
+struct CompareOptions {
+    std::string a, b;
+    double min_psnr = 0, max_bad = 1;
+    int threshold = 8;
+};
+
+// 2 where an image cannot be read or compared, 1 where they differ beyond the thresholds.
+int run_compare(const CompareOptions& options) {
+    auto a = read_image(options.a);
+    if (!a) {
+        std::fprintf(stderr, "%s\n", a.error().c_str());
+        return 2;
+    }
+    auto b = read_image(options.b);
+    if (!b) {
+        std::fprintf(stderr, "%s\n", b.error().c_str());
+        return 2;
+    }
+    auto difference = compare_images(a.value(), b.value(), options.threshold);
+    if (!difference) {
+        std::fprintf(stderr, "%s\n", difference.error().c_str());
+        return 2;
+    }
+    std::printf("psnr_db %.3f\nbad_fraction %.6f\n", difference->psnr_db, difference->bad_pixel_fraction);
+    bool pass = difference->psnr_db >= options.min_psnr && difference->bad_pixel_fraction <= options.max_bad;
+    if (!pass) std::fprintf(stderr, "compare: outside the thresholds (min psnr %.2f dB, max bad %.6f)\n", options.min_psnr,
+                            options.max_bad);
+    return pass ? 0 : 1;
+}
+
+Command add_compare(CLI::App& app) {
+    auto options = std::make_shared<CompareOptions>();
     auto* cmd = app.add_subcommand("compare", "PSNR and bad-pixel fraction of two images");
     cmd->add_option("a", options->a)->required()->check(CLI::ExistingFile);
     cmd->add_option("b", options->b)->required()->check(CLI::ExistingFile);
@@ -165,42 +198,25 @@ void add_compare(CLI::App& app) {
     cmd->add_option("--threshold", options->threshold, "A pixel is bad when a channel differs by more (8-bit steps)")
         ->check(CLI::Range(0, 255))
         ->capture_default_str();
-    cmd->callback([options] {
-        auto a = read_image(options->a);
-        auto b = a ? read_image(options->b) : Expected<Image8>(Error{""});
-        if (!a || !b) {
-            std::fprintf(stderr, "%s\n", (!a ? a.error() : b.error()).c_str());
-            g_exit_code = 2;
-            return;
-        }
-        auto difference = compare_images(a.value(), b.value(), options->threshold);
-        if (!difference) {
-            std::fprintf(stderr, "%s\n", difference.error().c_str());
-            g_exit_code = 2;
-            return;
-        }
-        std::printf("psnr_db %.3f\nbad_fraction %.6f\n", difference->psnr_db, difference->bad_pixel_fraction);
-        bool pass = difference->psnr_db >= options->min_psnr && difference->bad_pixel_fraction <= options->max_bad;
-        if (!pass) std::fprintf(stderr, "compare: outside the thresholds (min psnr %.2f dB, max bad %.6f)\n",
-                                options->min_psnr, options->max_bad);
-        g_exit_code = pass ? 0 : 1;
-    });
+    return {cmd, [options] { return run_compare(*options); }};
 }
 
-void add_import_thesis(CLI::App& app) {
+int run_import_thesis(const std::string& resources, const std::string& out) {
+    auto written = import_thesis(resources, out);
+    if (!written) {
+        std::fprintf(stderr, "%s\n", written.error().c_str());
+        return 1;
+    }
+    for (const auto& path : written.value()) std::printf("%s\n", path.c_str());
+    return 0;
+}
+
+Command add_import_thesis(CLI::App& app) {
     auto dirs = std::make_shared<std::pair<std::string, std::string>>();
     auto* cmd = app.add_subcommand("import-thesis", "Convert the thesis' own resources folder (flat, as its program ships it) into Bolyai scenes");
     cmd->add_option("resources", dirs->first, "The thesis' resources folder")->required()->check(CLI::ExistingDirectory);
     cmd->add_option("--out,-o", dirs->second, "Folder for the scene files")->required();
-    cmd->callback([dirs] {
-        auto written = import_thesis(dirs->first, dirs->second);
-        if (!written) {
-            std::fprintf(stderr, "%s\n", written.error().c_str());
-            g_exit_code = 1;
-            return;
-        }
-        for (const auto& path : written.value()) std::printf("%s\n", path.c_str());
-    });
+    return {cmd, [dirs] { return run_import_thesis(dirs->first, dirs->second); }};
 }
 
 const char* crossing_kind(Crossing::Kind kind) {
@@ -233,12 +249,41 @@ nlohmann::json body_json(const Scene& scene, const Simulation& simulation) {
             {"crossings", crossings}};
 }
 
-void add_simulate(CLI::App& app) {
-    struct Options {
-        std::string scene, inputs, start;
-        double tick_hz = 120, until = -1;
-    };
-    auto options = std::make_shared<Options>();
+struct SimulateOptions {
+    std::string scene, inputs, start;
+    double tick_hz = 120, until = -1;
+};
+
+// 1 where the scene or the events cannot be read, 2 where --start is not a pose.
+int run_simulate(const SimulateOptions& options) {
+    auto scene = load_scene(options.scene);
+    if (!scene) {
+        std::fprintf(stderr, "%s\n", scene.error().c_str());
+        return 1;
+    }
+    auto events = read_input_events(options.inputs);
+    if (!events) {
+        std::fprintf(stderr, "%s\n", events.error().c_str());
+        return 1;
+    }
+    RayScene rays(scene.value());
+    BodySpace space(scene.value(), rays);
+    BodyState start = space.start();
+    if (!options.start.empty()) {
+        const Expected<Pose> pose = parse_pose(options.start);
+        if (!pose) {
+            std::fprintf(stderr, "--start: %s\n", pose.error().c_str());
+            return 2;
+        }
+        start = space.at(pose->position - scene->anchor, pose->yaw_deg, pose->pitch_deg);
+    }
+    Simulation simulation = replay(scene.value(), space, events.value(), options.tick_hz, options.until, &start);
+    std::printf("%s\n", body_json(scene.value(), simulation).dump(2).c_str());
+    return 0;
+}
+
+Command add_simulate(CLI::App& app) {
+    auto options = std::make_shared<SimulateOptions>();
     auto* cmd = app.add_subcommand("simulate", "Replay timed input events and print the final body state as JSON");
     cmd->add_option("scene", options->scene, "Scene file (.json)")->required()->check(CLI::ExistingFile);
     cmd->add_option("--inputs", options->inputs, "Events, one JSON object per line (see README)")
@@ -247,39 +292,10 @@ void add_simulate(CLI::App& app) {
     cmd->add_option("--tick", options->tick_hz, "Simulation ticks per second")->check(CLI::Range(1.0, 100000.0))->capture_default_str();
     cmd->add_option("--until", options->until, "Seconds to simulate (default: the last event's time)");
     cmd->add_option("--start", options->start, "\"x y z yaw pitch\" (degrees); default: the scene's start");
-    cmd->callback([options] {
-        auto scene = load_scene(options->scene);
-        if (!scene) {
-            std::fprintf(stderr, "%s\n", scene.error().c_str());
-            g_exit_code = 1;
-            return;
-        }
-        auto events = read_input_events(options->inputs);
-        if (!events) {
-            std::fprintf(stderr, "%s\n", events.error().c_str());
-            g_exit_code = 1;
-            return;
-        }
-        RayScene rays(scene.value());
-        BodySpace space(scene.value(), rays);
-        BodyState start = space.start();
-        if (!options->start.empty()) {
-            Camera pose;
-            double yaw = 0, pitch = 0;
-            if (!parse_pose(options->start, pose, &yaw, &pitch)) {
-                std::fprintf(stderr, "--start: expected \"x y z yaw pitch\" (five numbers, degrees), got '%s'\n",
-                             options->start.c_str());
-                g_exit_code = 2;
-                return;
-            }
-            start = space.at(pose.position - scene->anchor, yaw, pitch);
-        }
-        Simulation simulation = replay(scene.value(), space, events.value(), options->tick_hz, options->until, &start);
-        std::printf("%s\n", body_json(scene.value(), simulation).dump(2).c_str());
-    });
+    return {cmd, [options] { return run_simulate(*options); }};
 }
 
-void add_load(CLI::App& app) {
+Command add_load(CLI::App& app) {
     auto options = std::make_shared<LoadOptions>();
     auto size = std::make_shared<std::string>("800x600");
     auto* cmd = app.add_subcommand("load", "Step up walking headless viewers on one instance until one falls below --min-fps");
@@ -296,13 +312,14 @@ void add_load(CLI::App& app) {
     cmd->add_option("--qualities", options->qualities, "JPEG qualities measured with one viewer each")
         ->delimiter(',')
         ->check(CLI::Range(1, 100));
-    cmd->callback([options, size] {
-        parse_size(*size, options->width, options->height);  // checked by kImageSize
-        g_exit_code = run_load(*options);
-    });
+    return {cmd, [options, size] {
+        const auto [width, height] = parse_size(*size).value();  // checked by kImageSize
+        options->width = width, options->height = height;
+        return run_load(*options);
+    }};
 }
 
-void add_bench(CLI::App& app) {
+Command add_bench(CLI::App& app) {
     auto options = std::make_shared<BenchOptions>();
     auto* cmd = app.add_subcommand("bench", "Frame rate of every scene along a camera path, against the bare ray budget");
     cmd->add_option("--scenes", options->scenes, "Folder of scene files")->capture_default_str();
@@ -320,10 +337,10 @@ void add_bench(CLI::App& app) {
     cmd->add_flag("!--no-rendering", options->rendering, "Skip the scenes' camera paths (the server benchmarks alone)");
     cmd->add_option("--frames-out", options->frames_out,
                     "Folder to write every frame rendered along the paths to (PNG), to look at or compare");
-    cmd->callback([options] { g_exit_code = run_bench(*options); });
+    return {cmd, [options] { return run_bench(*options); }};
 }
 
-void add_bench_scale(CLI::App& app) {
+Command add_bench_scale(CLI::App& app) {
     auto options = std::make_shared<ScaleBenchOptions>();
     auto size = std::make_shared<std::string>("800x600");
     auto* cmd = app.add_subcommand("bench-scale", "Set-up, frame time and memory against triangle count and portal depth");
@@ -336,13 +353,14 @@ void add_bench_scale(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--size", *size, "WIDTHxHEIGHT")->check(kImageSize)->capture_default_str();
     cmd->add_option("--frames", options->frames, "Frames per walk")->check(CLI::Range(1, 10000))->capture_default_str();
-    cmd->callback([options, size] {
-        parse_size(*size, options->width, options->height);  // checked by kImageSize
-        g_exit_code = run_scale_bench(*options);
-    });
+    return {cmd, [options, size] {
+        const auto [width, height] = parse_size(*size).value();  // checked by kImageSize
+        options->width = width, options->height = height;
+        return run_scale_bench(*options);
+    }};
 }
 
-void add_bench_accuracy(CLI::App& app) {
+Command add_bench_accuracy(CLI::App& app) {
     auto options = std::make_shared<AccuracyOptions>();
     auto size = std::make_shared<std::string>("400x300");
     auto* cmd = app.add_subcommand("bench-accuracy", "Run time against error for every quality knob, against reference renders");
@@ -357,28 +375,25 @@ void add_bench_accuracy(CLI::App& app) {
     cmd->add_option("--repetitions", options->repetitions, "Timed runs of every setting")->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_option("--scene", options->only, "One scene (file stem) only");
     cmd->add_flag("--fresh", options->fresh, "Render the references again even if cached");
-    cmd->callback([options, size] {
-        parse_size(*size, options->width, options->height);  // checked by kImageSize
-        g_exit_code = run_accuracy_bench(*options);
-    });
+    return {cmd, [options, size] {
+        const auto [width, height] = parse_size(*size).value();  // checked by kImageSize
+        options->width = width, options->height = height;
+        return run_accuracy_bench(*options);
+    }};
 }
 
 }  // namespace
 
-void add_commands(CLI::App& app) {
-    add_render(app);
-    add_check(app);
-    add_compare(app);
-    add_import_thesis(app);
-    add_simulate(app);
-    add_probe(app, g_exit_code);
-    add_serve(app, g_exit_code);
-    add_load(app);
-    add_bench(app);
-    add_bench_scale(app);
-    add_bench_accuracy(app);
+std::vector<Command> add_commands(CLI::App& app) {
+    // In this order in --help.
+    return {add_render(app), add_check(app), add_compare(app), add_import_thesis(app), add_simulate(app), add_probe(app),
+            add_serve(app), add_load(app), add_bench(app), add_bench_scale(app), add_bench_accuracy(app)};
 }
 
-int exit_code() { return g_exit_code; }
+int run_chosen(const std::vector<Command>& commands) {
+    for (const Command& command : commands)
+        if (command.options->parsed()) return command.run();
+    return 0;
+}
 
 }  // namespace bolyai

@@ -6,7 +6,7 @@
 int main(int argc, char** argv) {
     CLI::App app{"Bolyai: a streaming ray tracer for non-Euclidean spaces"};
     app.require_subcommand(1);
-    bolyai::add_commands(app);
+    const std::vector<bolyai::Command> commands = bolyai::add_commands(app);
     CLI11_PARSE(app, argc, argv);
-    return bolyai::exit_code();
+    return bolyai::run_chosen(commands);
 }

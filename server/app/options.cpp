@@ -1,50 +1,49 @@
 #include "app/options.h"
 
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
 namespace bolyai {
 
-bool parse_size(const std::string& text, int& width, int& height) {
+Expected<ImageSize> parse_size(const std::string& text) {
+    ImageSize size;
     char x = 0;
     std::istringstream in(text);
-    return (in >> width >> x >> height) && x == 'x' && in.eof() && width > 0 && height > 0 && width <= 16384 &&
-           height <= 16384;
+    if ((in >> size.width >> x >> size.height) && x == 'x' && in.eof() && size.width > 0 && size.height > 0 &&
+        size.width <= 16384 && size.height <= 16384)
+        return size;
+    return Error{"expected WIDTHxHEIGHT (each 1..16384), got '" + text + "'"};
 }
 
 const CLI::Validator kImageSize(
     [](std::string& text) {
-        int width = 0, height = 0;
-        return parse_size(text, width, height) ? std::string() : "expected WIDTHxHEIGHT (each 1..16384), got '" + text + "'";
+        const Expected<ImageSize> size = parse_size(text);
+        return size ? std::string() : size.error();
     },
     "WIDTHxHEIGHT");
 
-bool parse_pose(const std::string& text, Camera& camera, double* yaw_out, double* pitch_out) {
+Expected<Pose> parse_pose(const std::string& text) {
+    const Error refused{"expected \"x y z yaw pitch\" (five numbers, degrees), got '" + text + "'"};
     std::istringstream in(text);
     double x, y, z, yaw, pitch;
-    if (!(in >> x >> y >> z >> yaw >> pitch)) return false;
+    if (!(in >> x >> y >> z >> yaw >> pitch)) return refused;
     std::string rest;
-    if (in >> rest) return false;
-    if (!std::isfinite(x + y + z + yaw + pitch)) return false;
-    camera.position = {x, y, z};
-    camera.orientation = orientation_from_yaw_pitch(yaw, pitch);
-    if (yaw_out) *yaw_out = yaw;
-    if (pitch_out) *pitch_out = pitch;
-    return true;
+    if (in >> rest) return refused;
+    if (!std::isfinite(x + y + z + yaw + pitch)) return refused;
+    return Pose{{x, y, z}, yaw, pitch};
 }
 
-bool camera_at_pose(const Scene& scene, const std::string& pose, Camera& camera) {
+Expected<Camera> camera_at_pose(const Scene& scene, const std::string& pose) {
+    Camera camera;
     camera.position = scene.start.position;
     camera.orientation = orientation_from_yaw_pitch(scene.start.yaw_deg, scene.start.pitch_deg);
     camera.fov_deg = scene.fov_deg;
-    if (pose.empty()) return true;
-    if (!parse_pose(pose, camera)) {
-        std::fprintf(stderr, "--pose: expected \"x y z yaw pitch\" (five numbers, degrees), got '%s'\n", pose.c_str());
-        return false;
-    }
-    camera.position -= scene.anchor;  // poses are in the file's coordinates
-    return true;
+    if (pose.empty()) return camera;
+    const Expected<Pose> parsed = parse_pose(pose);
+    if (!parsed) return Error{"--pose: " + parsed.error()};
+    camera.position = parsed->position - scene.anchor;  // poses are in the file's coordinates
+    camera.orientation = orientation_from_yaw_pitch(parsed->yaw_deg, parsed->pitch_deg);
+    return camera;
 }
 
 }  // namespace bolyai

@@ -45,10 +45,13 @@ int run_probe(const ProbeOptions& options) {
         std::fprintf(stderr, "%s\n", scene.error().c_str());
         return 1;
     }
-    int width = 0, height = 0;
-    parse_size(options.size, width, height);  // checked by kImageSize
-    Camera camera;
-    if (!camera_at_pose(*scene, options.pose, camera)) return 2;
+    const auto [width, height] = parse_size(options.size).value();  // checked by kImageSize
+    const Expected<Camera> pose = camera_at_pose(*scene, options.pose);
+    if (!pose) {
+        std::fprintf(stderr, "%s\n", pose.error().c_str());
+        return 2;
+    }
+    const Camera& camera = *pose;
     const double x = options.pixel[0], y = options.pixel[1];
     if (!(x >= 0 && x < width && y >= 0 && y < height)) {
         std::fprintf(stderr, "--pixel: %g %g lies outside the %dx%d image\n", x, y, width, height);
@@ -105,7 +108,7 @@ int run_probe(const ProbeOptions& options) {
 
 }  // namespace
 
-void add_probe(CLI::App& app, int& exit_code) {
+Command add_probe(CLI::App& app) {
     auto options = std::make_shared<ProbeOptions>();
     auto* cmd = app.add_subcommand("probe", "The light path of one pixel as JSON: its points, every crossing, where it ends");
     cmd->add_option("scene", options->scene, "Scene file (.json)")->required()->check(CLI::ExistingFile);
@@ -119,7 +122,7 @@ void add_probe(CLI::App& app, int& exit_code) {
         ->capture_default_str()
         ->check(CLI::Range(1e-4, 90.0));
     cmd->add_option("--max-portal-depth", options->max_portal_depth, "Portal crossings (default: the scene's)")->check(CLI::Range(0, 4096));
-    cmd->callback([options, &exit_code] { exit_code = run_probe(*options); });
+    return {cmd, [options] { return run_probe(*options); }};
 }
 
 }  // namespace bolyai

@@ -3,9 +3,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/command.h"
+
 namespace bolyai {
 
-// The probe subcommand; its exit code goes to exit_code.
-void add_probe(CLI::App& app, int& exit_code);
+Command add_probe(CLI::App& app);
 
 }  // namespace bolyai

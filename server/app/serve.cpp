@@ -184,7 +184,7 @@ void add_network_options(CLI::App* cmd, ServerConfig& config) {
 
 }  // namespace
 
-void add_serve(CLI::App& app, int& exit_code) {
+Command add_serve(CLI::App& app) {
     auto config = std::make_shared<ServerConfig>();
     auto* cmd = app.add_subcommand("serve", "Serve the browser client and stream the scenes over WebSocket");
     cmd->add_option("--host", config->host, "Address to listen on")->capture_default_str();
@@ -202,7 +202,7 @@ void add_serve(CLI::App& app, int& exit_code) {
         for (char& c : name) c = c == '-' ? '_' : char(std::toupper(static_cast<unsigned char>(c)));
         option->envname(name);
     }
-    cmd->callback([config, &exit_code] { exit_code = run_server(*config); });
+    return {cmd, [config] { return run_server(*config); }};
 }
 
 }  // namespace bolyai

@@ -3,12 +3,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/command.h"
 #include "net/server_config.h"
 
 namespace bolyai {
 
-// The serve subcommand; its exit code goes to exit_code.
-void add_serve(CLI::App& app, int& exit_code);
+Command add_serve(CLI::App& app);
 
 // Runs until SIGINT or SIGTERM; returns the process exit code. Prints the URL once listening.
 int run_server(const ServerConfig& config);
