@@ -156,10 +156,10 @@ json measure_throttled_link(const ServerProcess& server) {
             if (!message) continue;
             if (message->opcode == 2) {
                 auto header = protocol::decode_frame_header(message->data);
-                if (!std::holds_alternative<protocol::FrameHeader>(header)) continue;
+                if (!header) continue;
                 ++frames;
                 bytes += double(message->data.size());
-                client.send_text(json{{"type", "ack"}, {"frame", std::get<protocol::FrameHeader>(header).frame_id}}.dump());
+                client.send_text(json{{"type", "ack"}, {"frame", header->frame_id}}.dump());
             } else if (message->opcode == 1) {
                 json parsed = json::parse(message->data, nullptr, false);
                 if (parsed.value("type", "") == "stats") {

@@ -87,11 +87,10 @@ public:
             }
             if (message->opcode != 2) continue;
             auto header = protocol::decode_frame_header(message->data);
-            if (!std::holds_alternative<protocol::FrameHeader>(header)) continue;
-            auto h = std::get<protocol::FrameHeader>(header);
-            client_->send_text(nlohmann::json{{"type", "ack"}, {"frame", h.frame_id}}.dump());
+            if (!header) continue;
+            client_->send_text(nlohmann::json{{"type", "ack"}, {"frame", header->frame_id}}.dump());
             bytes_ += message->data.size();
-            return h;
+            return header.value();
         }
     }
     std::size_t bytes() const { return bytes_; }

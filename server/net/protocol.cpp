@@ -249,11 +249,11 @@ std::array<std::uint8_t, kFrameHeaderSize> encode_frame_header(const FrameHeader
 
 void set_frame_id(std::vector<std::uint8_t>& frame, std::uint32_t id) { put32(&frame[8], id); }
 
-std::variant<FrameHeader, std::string> decode_frame_header(std::string_view bytes) {
-    if (bytes.size() < kFrameHeaderSize) return std::string("too short");
+Expected<FrameHeader> decode_frame_header(std::string_view bytes) {
+    if (bytes.size() < kFrameHeaderSize) return Error{"too short"};
     auto* b = reinterpret_cast<const std::uint8_t*>(bytes.data());
-    if (std::memcmp(b, kMagic, 4) != 0) return std::string("bad magic");
-    if (get16(b + 4) != kVersion) return std::string("unsupported version");
+    if (std::memcmp(b, kMagic, 4) != 0) return Error{"bad magic"};
+    if (get16(b + 4) != kVersion) return Error{"unsupported version"};
     FrameHeader h;
     h.flags = get16(b + 6);
     h.frame_id = get32(b + 8);

@@ -15,6 +15,7 @@
 #include <glm/glm.hpp>
 
 #include "sim/input.h"
+#include "util/expected.h"
 
 namespace bolyai::protocol {
 
@@ -105,7 +106,7 @@ constexpr std::uint16_t kFlagRefined = 1, kFlagFinal = 2;
 std::array<std::uint8_t, kFrameHeaderSize> encode_frame_header(const FrameHeader& header);
 // Numbers an encoded frame (header and JPEG) in place: frames are numbered as they are sent.
 void set_frame_id(std::vector<std::uint8_t>& frame, std::uint32_t id);
-// Rejects short input, a wrong magic and other versions.
-std::variant<FrameHeader, std::string> decode_frame_header(std::string_view bytes);
+// Rejects short input, a wrong magic and other versions, in the words of protocol/'s test vectors.
+Expected<FrameHeader> decode_frame_header(std::string_view bytes);
 
 }  // namespace bolyai::protocol

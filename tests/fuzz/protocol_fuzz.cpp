@@ -14,8 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (auto* error = std::get_if<ParseError>(&parsed); error && (error->code.empty() || error->message.empty()))
         __builtin_trap();
     auto header = decode_frame_header(bytes);
-    if (auto* decoded = std::get_if<FrameHeader>(&header)) {
-        auto encoded = encode_frame_header(*decoded);
+    if (header) {
+        auto encoded = encode_frame_header(header.value());
         if (std::memcmp(encoded.data(), bytes.data(), kFrameHeaderSize) != 0) __builtin_trap();
     }
     return 0;

@@ -73,15 +73,15 @@ TEST(Protocol, FrameHeadersMatchTheVectorBytes) {
         auto bytes = encode_frame_header(header);
         EXPECT_EQ(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), from_hex(v["hex"])) << v["name"];
         auto decoded = decode_frame_header(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-        ASSERT_TRUE(std::holds_alternative<FrameHeader>(decoded)) << v["name"];
-        EXPECT_EQ(std::get<FrameHeader>(decoded).frame_id, header.frame_id);
-        EXPECT_EQ(std::get<FrameHeader>(decoded).samples, header.samples);
+        ASSERT_TRUE(decoded) << v["name"];
+        EXPECT_EQ(decoded->frame_id, header.frame_id);
+        EXPECT_EQ(decoded->samples, header.samples);
     }
     for (const auto& v : vectors["invalid"]) {
         auto bytes = from_hex(v["hex"]);
         auto decoded = decode_frame_header(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-        ASSERT_TRUE(std::holds_alternative<std::string>(decoded)) << v["name"];
-        EXPECT_EQ(std::get<std::string>(decoded), v["reason"].get<std::string>());
+        ASSERT_FALSE(decoded) << v["name"];
+        EXPECT_EQ(decoded.error(), v["reason"].get<std::string>());
     }
 }
 

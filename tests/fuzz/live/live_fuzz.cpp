@@ -525,10 +525,10 @@ void FuzzRun::handle_slot_messages(Slot& slot) {
     for (auto& message : slot.ws->take_messages()) {
         if (message.opcode == 2) {
             auto header = protocol::decode_frame_header(message.data);
-            if (auto* h = std::get_if<protocol::FrameHeader>(&header)) {
+            if (header) {
                 ++frames_to_fuzz_;
-                slot.context.last_frame = h->frame_id;
-                if (slot.acks) slot.ws->send_text(ack_message(h->frame_id).dump());
+                slot.context.last_frame = header->frame_id;
+                if (slot.acks) slot.ws->send_text(ack_message(header->frame_id).dump());
             }
         } else if (message.opcode == 1) {
             json parsed = json::parse(message.data, nullptr, false);

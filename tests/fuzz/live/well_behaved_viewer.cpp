@@ -36,11 +36,11 @@ void WellBehavedViewer::step(Clock::time_point now) {
     for (auto& message : connection_.take_messages()) {
         if (message.opcode == 2) {
             auto header = protocol::decode_frame_header(message.data);
-            if (!std::holds_alternative<protocol::FrameHeader>(header)) {
-                errors_.push_back("frame header: " + std::get<std::string>(header));
+            if (!header) {
+                errors_.push_back("frame header: " + header.error());
                 continue;
             }
-            connection_.send_text(json{{"type", "ack"}, {"frame", std::get<protocol::FrameHeader>(header).frame_id}}.dump());
+            connection_.send_text(json{{"type", "ack"}, {"frame", header->frame_id}}.dump());
             ++frames_;
             longest_wait_ = std::max(longest_wait_, seconds(now - owed_since_));
             owed_since_ = now;

@@ -18,9 +18,9 @@ glm::vec3 Frame::mean(int x0, int y0, int x1, int y1) const {
 
 std::optional<Frame> decode_frame(const WsMessage& message) {
     auto header = protocol::decode_frame_header(message.data);
-    if (!std::holds_alternative<protocol::FrameHeader>(header)) return std::nullopt;
+    if (!header) return std::nullopt;
     Frame frame;
-    frame.header = std::get<protocol::FrameHeader>(header);
+    frame.header = header.value();
     auto* jpeg = reinterpret_cast<const unsigned char*>(message.data.data()) + protocol::kFrameHeaderSize;
     unsigned long size = message.data.size() - protocol::kFrameHeaderSize;
     tjhandle decoder = tjInitDecompress();
