@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -431,7 +432,7 @@ Rgb sky_background(Vec3 d, std::uint32_t seed) {
 
 }  // namespace
 
-bool parse_procedural_texture(std::string_view name, ProceduralTexture& out) {
+Expected<ProceduralTexture> parse_procedural_texture(std::string_view name) {
     constexpr std::array<std::pair<std::string_view, ProceduralTexture>, 5> kNames = {{
         {"tiles", ProceduralTexture::Tiles},
         {"bricks", ProceduralTexture::Bricks},
@@ -439,13 +440,12 @@ bool parse_procedural_texture(std::string_view name, ProceduralTexture& out) {
         {"wall", ProceduralTexture::Wall},
         {"checker", ProceduralTexture::Checker},
     }};
+    std::string choices;
     for (const auto& [text, kind] : kNames) {
-        if (name == text) {
-            out = kind;
-            return true;
-        }
+        if (name == text) return kind;
+        choices += (choices.empty() ? "'" : ", '") + std::string(text) + "'";
     }
-    return false;
+    return Error{"expected one of " + choices + ", got '" + std::string(name) + "'"};
 }
 
 Image8 generate_texture(ProceduralTexture kind, int size, std::uint32_t seed) {

@@ -8,13 +8,14 @@
 #include <string_view>
 
 #include "image/image.h"
+#include "util/expected.h"
 
 namespace bolyai {
 
 enum class ProceduralTexture { Tiles, Bricks, Rock, Wall, Checker };
 
-// Parses "tiles", "bricks", "rock", "wall", "checker"; returns false on an unknown name.
-bool parse_procedural_texture(std::string_view name, ProceduralTexture& out);
+// Parses "tiles", "bricks", "rock", "wall", "checker"; an unknown name's error lists them.
+Expected<ProceduralTexture> parse_procedural_texture(std::string_view name);
 
 // A seamlessly tileable (wraps at the edges) size x size RGB texture; deterministic for
 // (kind, size, seed). Every pattern is a whole number of periods across the image, so the

@@ -184,13 +184,11 @@ private:
                 if (!image) texture["file"].fail(image.error());
                 loaded.image = std::move(image.value());
             } else {
-                ProceduralTexture kind;
-                std::string name = texture["procedural"].string();
-                if (!parse_procedural_texture(name, kind))
-                    texture["procedural"].fail("expected one of 'tiles', 'bricks', 'rock', 'wall', 'checker', got '" + name + "'");
+                const Expected<ProceduralTexture> kind = parse_procedural_texture(texture["procedural"].string());
+                if (!kind) texture["procedural"].fail(kind.error());
                 int size = texture.has("size") ? int(texture["size"].integer(8, 4096)) : 512;
                 auto seed = texture.has("seed") ? std::uint32_t(texture["seed"].integer(0, 0xffffffffL)) : 1u;
-                loaded.image = generate_texture(kind, size, seed);
+                loaded.image = generate_texture(*kind, size, seed);
             }
             texture_index_[item.key()] = int(scene_.textures.size());
             scene_.textures.push_back(std::move(loaded));

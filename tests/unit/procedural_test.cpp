@@ -64,15 +64,15 @@ ChannelMeans means(const Image8& image) {
 
 TEST(Procedural, ParsesNames) {
     for (ProceduralTexture kind : kAllKinds) {
-        ProceduralTexture parsed = kind == ProceduralTexture::Tiles ? ProceduralTexture::Checker : ProceduralTexture::Tiles;
-        EXPECT_TRUE(parse_procedural_texture(name_of(kind), parsed)) << name_of(kind);
-        EXPECT_EQ(parsed, kind) << name_of(kind);
+        const Expected<ProceduralTexture> parsed = parse_procedural_texture(name_of(kind));
+        ASSERT_TRUE(parsed) << name_of(kind);
+        EXPECT_EQ(*parsed, kind) << name_of(kind);
     }
-    ProceduralTexture untouched = ProceduralTexture::Rock;
     for (const char* bad : {"", "brick", "Tiles", "marble", "rock "}) {
-        EXPECT_FALSE(parse_procedural_texture(bad, untouched)) << '"' << bad << '"';
+        const Expected<ProceduralTexture> parsed = parse_procedural_texture(bad);
+        ASSERT_FALSE(parsed) << '"' << bad << '"';
+        EXPECT_EQ(parsed.error(), "expected one of 'tiles', 'bricks', 'rock', 'wall', 'checker', got '" + std::string(bad) + "'");
     }
-    EXPECT_EQ(untouched, ProceduralTexture::Rock);
 }
 
 TEST(Procedural, Sizes) {
