@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <time.h>
+#include <utility>
 
 #include "render/camera.h"
 #include "space/world.h"
@@ -22,13 +23,30 @@ inline double process_cpu_ms() {
     return double(now.tv_sec) * 1e3 + double(now.tv_nsec) * 1e-6;
 }
 
+// What work returned, and how long it took.
+template <class Result>
+struct Timed {
+    Result result;
+    Timing timing;
+};
+
 template <class Work>
-Timing timed(Work&& work) {
+auto timed_result(Work&& work) {
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = process_cpu_ms();
-    work();
-    return {std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
-            process_cpu_ms() - cpu_start};
+    auto result = work();
+    const Timing timing{std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
+                        process_cpu_ms() - cpu_start};
+    return Timed<decltype(result)>{std::move(result), timing};
+}
+
+template <class Work>
+Timing timed(Work&& work) {
+    return timed_result([&] {
+               work();
+               return 0;
+           })
+        .timing;
 }
 
 // The bare loop: the same primary rays (4x4 packets, coherent) and one shadow ray per light per

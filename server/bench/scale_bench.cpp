@@ -186,8 +186,7 @@ std::size_t triangles_of(const Scene& scene) {
 Expected<json> measure_scene(const std::filesystem::path& file, const Walk& walk, const ScaleBenchOptions& options,
                              const std::vector<int>& portal_depths, const std::filesystem::path& picture) {
     const long resident_before = process_status_kib("self", "VmRSS");
-    Expected<Scene> loaded = Error{""};
-    const Timing parse = timed([&] { loaded = load_scene(file); });
+    auto [loaded, parse] = timed_result([&] { return load_scene(file); });
     if (!loaded) return Error{loaded.error()};
     const std::size_t warnings = loaded->warnings.size();
     std::unique_ptr<World> world;
