@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fuzz_files.h"
-#include "scene/thesis_import.h"
+#include "scene/thesis_files.h"
 
 namespace {
 
