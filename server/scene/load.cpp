@@ -1,11 +1,7 @@
 #include "scene/load.h"
 
 #include <cmath>
-#include <fstream>
-#include <limits>
 #include <map>
-#include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +9,7 @@
 #include "scene/gltf.h"
 #include "scene/mesh.h"
 #include "scene/obj.h"
+#include "scene/scene_nodes.h"
 #include "util/json_node.h"
 
 namespace bolyai {
@@ -32,45 +29,12 @@ constexpr ImageLimits kCubeCrossLimits{4 * 4096, 12 * (std::size_t(1) << 24)};
 using SceneError = JsonError;
 using Node = JsonNode;
 
-std::string line_and_column(const std::string& text, std::size_t byte) {
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-        if (text[i] == '\n') {
-            ++line;
-            column = 1;
-        } else {
-            ++column;
-        }
-    }
-    return std::to_string(line) + ":" + std::to_string(column);
-}
-
 class SceneReader {
 public:
     explicit SceneReader(const std::filesystem::path& path) : path_(path), dir_(path.parent_path()) {}
 
     Scene read() {
-        std::ifstream file(path_);
-        if (!file) throw SceneError{path_.string() + ": cannot open the scene file"};
-        std::stringstream buffer;
-        buffer << file.rdbuf();
-        std::string text = buffer.str();
-        json document;
-        try {
-            document = json::parse(text);
-        } catch (const json::parse_error& e) {
-            // nlohmann reports a byte offset; people look for a line and column.
-            std::string what = e.what();
-            auto detail = what.find("syntax error");
-            throw SceneError{path_.string() + ":" + line_and_column(text, e.byte == 0 ? 0 : e.byte - 1) +
-                             ": invalid JSON: " + (detail == std::string::npos ? what : what.substr(detail))};
-        } catch (const json::out_of_range& e) {
-            // Numbers beyond double range (1e999) fail while parsing, before any path is known.
-            std::string what = e.what();
-            auto detail = what.find("number overflow");
-            throw SceneError{path_.string() + ": " + (detail == std::string::npos ? what : what.substr(detail)) +
-                             "; expected finite numbers"};
-        }
+        const json document = read_scene_document(path_);
         Node root(document, path_.string(), "");
         root.object({"format", "name", "description", "hint", "floor_y", "eye_height", "body_radius", "walk_speed", "fov_deg",
                      "start", "ambient", "max_portal_depth", "exhausted_colour", "sky", "textures", "materials",
@@ -264,75 +228,6 @@ private:
         return parts;
     }
 
-    // The corners relative to offset (the anchor, or 0 for a mesh that is transformed later).
-    void read_extent(const Node& node, glm::vec3& min, glm::vec3& max, int allowed_flat_axes, const glm::dvec3& offset) {
-        glm::dvec3 lower = node["min"].vec3() - offset, upper = node["max"].vec3() - offset;
-        min = glm::vec3(lower);
-        max = glm::vec3(upper);
-        int flat = 0;
-        for (int axis = 0; axis < 3; ++axis) {
-            if (min[axis] > max[axis]) node["max"].fail("expected max >= min in every coordinate (" + std::string(1, "xyz"[axis]) + ")");
-            flat += min[axis] == max[axis];
-        }
-        if (flat != allowed_flat_axes)
-            node.fail(allowed_flat_axes == 0 ? "expected a box with positive size in x, y and z"
-                                             : "expected min and max to agree in exactly one coordinate (the quad's plane)");
-    }
-
-    // Tiles (uv_scale > 0) start where the file's origin is, not the anchor's.
-    static glm::vec3 uv_shift(const glm::dvec3& offset, float uv_scale) {
-        return uv_scale > 0 ? glm::vec3(glm::mod(offset, glm::dvec3(uv_scale))) : glm::vec3(0);
-    }
-
-    TriangleMesh read_box(const Node& node, float uv_scale, const glm::dvec3& offset) {
-        node.object({"min", "max", "omit", "facing"});
-        glm::vec3 min, max;
-        read_extent(node, min, max, 0, offset);
-        BoxFaces faces;
-        if (node.has("omit")) {
-            Node omit = node["omit"];
-            omit.array();
-            for (std::size_t i = 0; i < omit.size(); ++i) {
-                static const char* names[6] = {"-x", "+x", "-y", "+y", "-z", "+z"};
-                std::string face = omit.at(i).one_of({"-x", "+x", "-y", "+y", "-z", "+z"});
-                for (int f = 0; f < 6; ++f)
-                    if (face == names[f]) faces.present[f] = false;
-            }
-        }
-        Facing facing = node.has("facing") && node["facing"].one_of({"outward", "inward"}) == "inward" ? Facing::Inward
-                                                                                                         : Facing::Outward;
-        return make_box(min, max, faces, facing, uv_scale, uv_shift(offset, uv_scale));
-    }
-
-    TriangleMesh read_quad(const Node& node, float uv_scale, const glm::dvec3& offset) {
-        node.object({"min", "max", "facing"});
-        glm::vec3 min, max;
-        read_extent(node, min, max, 1, offset);
-        int axis = min.x == max.x ? 0 : min.y == max.y ? 1 : 2;
-        bool positive = true;
-        if (node.has("facing")) {
-            std::string facing = node["facing"].one_of({"-x", "+x", "-y", "+y", "-z", "+z"});
-            if (facing[1] - 'x' != axis)
-                node["facing"].fail("expected the quad to face along " + std::string(1, char('x' + axis)) +
-                                    ", the axis its min and max agree in");
-            positive = facing[0] == '+';
-        }
-        return make_quad(min, max, axis, positive, uv_scale, uv_shift(offset, uv_scale));
-    }
-
-    Similarity read_similarity(const Node& node) {
-        node.object({"scale", "rotation", "translation"});
-        Similarity t;
-        if (node.has("scale")) t.scale = node["scale"].positive();
-        if (node.has("rotation")) {
-            Node r = node["rotation"];
-            r.object({"axis", "angle_deg"});
-            t.rotation = glm::angleAxis(glm::radians(r["angle_deg"].number()), r["axis"].axis());
-        }
-        if (node.has("translation")) t.translation = node["translation"].vec3();
-        return t;
-    }
-
     int material_named(const Node& node) {
         std::string material = node.string();
         auto found = material_index_.find(material);
@@ -421,25 +316,7 @@ private:
 
     void read_lights(const Node& node) {
         node.array();
-        for (std::size_t i = 0; i < node.size(); ++i) {
-            Node l = node.at(i);
-            std::string type = (l.raw().is_object() && l.has("type")) ? l["type"].one_of({"distant", "point"}) : "";
-            Light light;
-            if (type == "point") {
-                l.object({"type", "position", "intensity", "colour"});
-                light.kind = Light::Kind::Point;
-                glm::dvec3 position = l["position"].vec3() - scene_.anchor;
-                light.position = {l["position"].single(position.x), l["position"].single(position.y),
-                                  l["position"].single(position.z)};
-            } else {
-                l.object({"type", "direction", "intensity", "colour"});
-                l["type"];  // reports the missing type
-                light.direction = glm::vec3(l["direction"].axis());
-            }
-            light.intensity = l["intensity"].single(l["intensity"].non_negative());
-            if (l.has("colour")) light.colour = l["colour"].colour();
-            scene_.lights.push_back(light);
-        }
+        for (std::size_t i = 0; i < node.size(); ++i) scene_.lights.push_back(read_light(node.at(i), scene_.anchor));
     }
 
     void read_portals(const Node& node) {
@@ -486,41 +363,9 @@ private:
         for (std::size_t i = 0; i < node.size(); ++i) {
             Node r = node.at(i);
             // The fields first, so that a wrong one is named before the mesh is read.
-            Region region = region_fields(r, {"mesh"});
+            Region region = region_fields(r, {"mesh"}, scene_.anchor.y);
             add_region(r, std::move(region), read_mesh(r["mesh"]), r.pointer() + "/mesh", std::to_string(i));
         }
-    }
-
-    // A region's kind and parameters from r, whose other allowed fields are name, kind and extra.
-    Region region_fields(const Node& r, std::vector<const char*> extra) {
-        std::string kind = (r.raw().is_object() && r.has("kind")) ? r["kind"].one_of({"warped", "scaling", "rotating"}) : "";
-        auto allowed = [&](std::vector<const char*> fields) {
-            fields.insert(fields.end(), {"name", "kind"});
-            fields.insert(fields.end(), extra.begin(), extra.end());
-            return fields;
-        };
-        Region region{};
-        if (kind == "scaling") {
-            r.object(allowed({"axis", "final_size", "length", "ceiling"}));
-            region.kind = Region::Kind::Scaling;
-            region.scaling = {r["axis"].axis(), r["final_size"].positive(), r["length"].positive(),
-                              r["ceiling"].number() - scene_.anchor.y};
-        } else if (kind == "rotating") {
-            r.object(allowed({"axis", "angle_deg", "body_axis", "length"}));
-            region.kind = Region::Kind::Rotating;
-            region.rotating = {r["axis"].axis(), r["angle_deg"].number(), r["body_axis"].axis(), r["length"].positive()};
-        } else {
-            r.object(allowed({"axis", "mode", "intensity"}));
-            r["kind"];  // reports the missing kind
-            region.kind = Region::Kind::Warped;
-            bool compressed = r["mode"].one_of({"compressed", "stretched"}) == "compressed";
-            double intensity = r["intensity"].positive();
-            if (!compressed && intensity >= 1)
-                r["intensity"].fail("expected a stretched intensity below 1 (1 would be an endless tunnel)");
-            region.warped = {r["axis"].axis(), intensity, compressed};
-        }
-        region.name = r.has("name") ? r["name"].string() : kind + " region ";
-        return region;
     }
 
     void add_region(const Node& r, Region region, TriangleMesh mesh, const std::string& mesh_pointer,
@@ -595,29 +440,10 @@ private:
             } else {
                 if (!fields.has("name")) extras["name"] = name;
                 Node named(extras, place, pointer);
-                Region region = region_fields(named, {"bolyai"});
+                Region region = region_fields(named, {"bolyai"}, scene_.anchor.y);
                 add_region(named, std::move(region), std::move(mesh), pointer + " (its mesh)", "");
             }
         }
-    }
-
-    // Blender's custom properties are flat: "transform.translation" stands for
-    // {"transform": {"translation": ...}}, so that every field can be typed in its panel.
-    static json nested_at_dots(const json& flat, const Node& where) {
-        json nested = json::object();
-        for (const auto& item : flat.items()) {
-            json* target = &nested;
-            std::string key = item.key();
-            for (std::size_t dot; (dot = key.find('.')) != std::string::npos; key = key.substr(dot + 1)) {
-                json& inner = (*target)[key.substr(0, dot)];
-                if (inner.is_null()) inner = json::object();
-                if (!inner.is_object()) where.fail("'" + item.key() + "' and '" + key.substr(0, dot) + "' both set one field");
-                target = &inner;
-            }
-            if (target->contains(key)) where.fail("'" + item.key() + "' is given twice");
-            (*target)[key] = item.value();
-        }
-        return nested;
     }
 
     // glTF's base colour as the albedo (its factor baked into the texture, which replaces the

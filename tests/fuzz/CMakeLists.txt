@@ -42,13 +42,13 @@ function(bolyai_fuzz_target name)
 endfunction()
 
 bolyai_fuzz_target(scene_load
-  ${SERVER}/scene/load.cpp ${SERVER}/scene/mesh.cpp ${SERVER}/scene/obj.cpp ${SERVER}/scene/gltf.cpp ${SERVER}/image/image.cpp ${SERVER}/image/procedural.cpp
+  ${SERVER}/scene/load.cpp ${SERVER}/scene/scene_nodes.cpp ${SERVER}/scene/mesh.cpp ${SERVER}/scene/obj.cpp ${SERVER}/scene/gltf.cpp ${SERVER}/image/image.cpp ${SERVER}/image/procedural.cpp
   ${SERVER}/util/thread_pool.cpp)
 target_link_libraries(fuzz_scene_load PRIVATE fuzz_tinyobjloader PkgConfig::TURBOJPEG PkgConfig::STB TinyGLTF::TinyGLTF)
 
 bolyai_fuzz_target(obj_mtl ${SERVER}/scene/mesh.cpp ${SERVER}/scene/obj.cpp)
 target_link_libraries(fuzz_obj_mtl PRIVATE fuzz_tinyobjloader)
 
-bolyai_fuzz_target(thesis_import ${SERVER}/scene/thesis_import.cpp)
+bolyai_fuzz_target(thesis_import ${SERVER}/scene/thesis_files.cpp)
 
 bolyai_fuzz_target(protocol ${SERVER}/net/protocol.cpp)
