@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "bench/loopback_socket.h"
+#include "bench/ws_frame.h"
 
 namespace bolyai {
 
@@ -78,25 +79,11 @@ public:
     }
     // One frame as given; masked: as the protocol requires of clients (false breaks that rule).
     void send_frame(int opcode, const std::string& payload, bool masked = true) {
-        std::string frame;
-        frame += char(0x80 | opcode);
-        const char mask_bit = masked ? char(0x80) : 0;
-        if (payload.size() < 126) {
-            frame += char(mask_bit | payload.size());
-        } else if (payload.size() < 65536) {
-            frame += char(mask_bit | 126);
-            frame += char(payload.size() >> 8);
-            frame += char(payload.size() & 0xff);
-        } else {
-            frame += char(mask_bit | 127);
-            for (int i = 7; i >= 0; --i) frame += char((std::uint64_t(payload.size()) >> (8 * i)) & 0xff);
-        }
-        if (!masked) return write_all(frame + payload);
-        unsigned char mask[4];
+        const auto first_byte = std::uint8_t(0x80 | opcode);
+        if (!masked) return write_all(encode_ws_frame(first_byte, payload, nullptr));
+        std::uint8_t mask[4];
         for (auto& m : mask) m = std::uint8_t(random_());
-        frame.append(reinterpret_cast<char*>(mask), 4);
-        for (std::size_t i = 0; i < payload.size(); ++i) frame += char(payload[i] ^ mask[i % 4]);
-        write_all(frame);
+        write_all(encode_ws_frame(first_byte, payload, mask));
     }
 
     // The next message, or nothing after timeout_ms (or when the connection ended).

@@ -10,6 +10,8 @@
 #include <atomic>
 #include <cerrno>
 
+#include "bench/ws_frame.h"
+
 namespace bolyai::live {
 namespace {
 
@@ -77,33 +79,16 @@ void Connection::request_upgrade(const std::string& path, const std::string& ext
 }
 
 std::string Connection::frame_bytes(int opcode, std::string_view payload, const FrameOptions& options) {
-    std::string frame;
-    frame += char((options.fin ? 0x80 : 0) | ((options.rsv & 7) << 4) | (opcode & 0x0f));
-    const char mask_bit = options.masked ? char(0x80) : 0;
-    if (payload.size() < 126) {
-        frame += char(mask_bit | char(payload.size()));
-    } else if (payload.size() < 65536) {
-        frame += char(mask_bit | 126);
-        frame += char(payload.size() >> 8);
-        frame += char(payload.size() & 0xff);
-    } else {
-        frame += char(mask_bit | 127);
-        for (int i = 7; i >= 0; --i) frame += char((std::uint64_t(payload.size()) >> (8 * i)) & 0xff);
-    }
-    if (!options.masked) {
-        frame.append(payload);
-    } else {
+    const auto first_byte = std::uint8_t((options.fin ? 0x80 : 0) | ((options.rsv & 7) << 4) | (opcode & 0x0f));
+    std::uint8_t mask[4];
+    if (options.masked) {
         // xorshift32: masks need not be secret here, only varied.
         mask_state_ ^= mask_state_ << 13;
         mask_state_ ^= mask_state_ >> 17;
         mask_state_ ^= mask_state_ << 5;
-        unsigned char mask[4];
         for (int i = 0; i < 4; ++i) mask[i] = std::uint8_t(mask_state_ >> (8 * i));
-        frame.append(reinterpret_cast<const char*>(mask), 4);
-        std::size_t start = frame.size();
-        frame.append(payload);
-        for (std::size_t i = 0; i < payload.size(); ++i) frame[start + i] = char(frame[start + i] ^ mask[i % 4]);
     }
+    std::string frame = encode_ws_frame(first_byte, payload, options.masked ? mask : nullptr);
     if (options.truncate_to < frame.size()) frame.resize(options.truncate_to);
     return frame;
 }
