@@ -29,14 +29,36 @@ bool inside(const Bounds& box, const glm::vec3& p) {
     return glm::all(glm::greaterThan(p, box.min)) && glm::all(glm::lessThan(p, box.max));
 }
 
+constexpr int kRays = 20000;
+
+struct Sightings {
+    int in_sight = 0;       // rays that end on one of the objects looked for
+    int through_doors = 0;  // of those, the rays that crossed a portal first
+};
+
+// Traces kRays light paths, ray k from start_of(k), and counts those that end on the objects named.
+template <typename StartOf>
+Sightings sightings(const Scene& scene, const std::set<std::string>& objects, StartOf start_of) {
+    RayScene rays(scene);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    Sightings seen;
+    for (int ray = 0; ray < kRays; ++ray) {
+        const PathEnd end = trace_light_path(scene, rays, start_of(ray), scene.max_portal_depth, context);
+        if (end.kind != PathEndKind::Solid) continue;
+        const Surface& surface = rays.surface(end.geometry);
+        if (surface.kind != SurfaceKind::Object || !objects.count(scene.objects[surface.index].name)) continue;
+        ++seen.in_sight;
+        if (end.portal_crossings > 0) ++seen.through_doors;
+    }
+    return seen;
+}
+
 TEST_P(ShowcaseFarRooms, ShowOnlyThroughTheirDoors) {
     const FarRoom& room = GetParam();
     auto loaded = load_scene(kScenes / room.scene);
     ASSERT_TRUE(loaded.ok()) << loaded.error();
     const Scene& scene = loaded.value();
-    RayScene rays(scene);
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
 
     const SceneObject* earth = nullptr;
     for (const SceneObject& object : scene.objects)
@@ -59,8 +81,7 @@ TEST_P(ShowcaseFarRooms, ShowOnlyThroughTheirDoors) {
     ASSERT_FALSE(doors.empty());
     std::mt19937 random(26);
     std::uniform_real_distribution<float> unit(0, 1), sym(-1, 1);
-    int in_sight = 0, through_doors = 0;
-    for (int ray = 0; ray < 20000; ++ray) {
+    const Sightings seen = sightings(scene, room.objects, [&](int ray) {
         // A quarter of the rays aim at the earth's top, another at a door from a few door sizes
         // before it; the rest go anywhere.
         const Bounds& door = doors[std::size_t(ray / 4) % doors.size()];
@@ -73,16 +94,12 @@ TEST_P(ShowcaseFarRooms, ShowOnlyThroughTheirDoors) {
         if (ray % 4 == 1) direction = glm::vec3(ground.min.x, ground.max.y, ground.min.z) +
                                       glm::vec3(unit(random) * size.x, 0, unit(random) * size.z) - eye + 50.0f * direction;
         if (ray % 4 == 2) direction = door.min + glm::vec3(unit(random), unit(random), unit(random)) * (door.max - door.min) - eye;
-        const PathEnd end = trace_light_path(scene, rays, {eye, glm::normalize(direction), -1, 1}, scene.max_portal_depth, context);
-        if (end.kind != PathEndKind::Solid) continue;
-        const Surface& surface = rays.surface(end.geometry);
-        if (surface.kind != SurfaceKind::Object || !room.objects.count(scene.objects[surface.index].name)) continue;
-        ++in_sight;
-        if (end.portal_crossings > 0) ++through_doors;
-    }
-    std::printf("[ far room ] %s: %d of 20000 rays end in the far room, %d through a door\n", room.scene, in_sight, through_doors);
-    EXPECT_EQ(through_doors, in_sight) << "the far room is in sight from outside the earth";
-    EXPECT_GT(through_doors, 20) << "too few rays went through the doors for the test to tell";
+        return RayStart{eye, glm::normalize(direction), -1, 1};
+    });
+    std::printf("[ far room ] %s: %d of %d rays end in the far room, %d through a door\n", room.scene, seen.in_sight, kRays,
+                seen.through_doors);
+    EXPECT_EQ(seen.through_doors, seen.in_sight) << "the far room is in sight from outside the earth";
+    EXPECT_GT(seen.through_doors, 20) << "too few rays went through the doors for the test to tell";
 }
 
 // The glTF example's terrace stands in the open, but its room is closed: from anywhere inside,
@@ -91,30 +108,20 @@ TEST(ShowcaseFarRooms, TheGltfRoomShowsItsTerraceOnlyThroughItsDoorway) {
     auto loaded = load_scene(kScenes / "gltf-portal-room.json");
     ASSERT_TRUE(loaded.ok()) << loaded.error();
     const Scene& scene = loaded.value();
-    RayScene rays(scene);
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
     const Bounds room{{-790, -190, -1390}, {790, 590, 390}};  // inside its walls and roof
     const Bounds door = mesh_bounds(scene.portals[0].mesh);
     std::mt19937 random(26);
     std::uniform_real_distribution<float> unit(0, 1), sym(-1, 1);
-    int in_sight = 0, through_doors = 0;
-    for (int ray = 0; ray < 20000; ++ray) {
+    const Sightings seen = sightings(scene, {"Terrace", "Sphere"}, [&](int ray) {
         const glm::vec3 eye = room.min + glm::vec3(unit(random), unit(random), unit(random)) * (room.max - room.min);
         glm::vec3 direction(sym(random), sym(random), sym(random));
         if (ray % 2) direction = door.min + glm::vec3(unit(random), unit(random), unit(random)) * (door.max - door.min) - eye;
-        const PathEnd end = trace_light_path(scene, rays, {eye, glm::normalize(direction), warped_region_at(scene, eye), 1},
-                                             scene.max_portal_depth, context);
-        if (end.kind != PathEndKind::Solid || rays.surface(end.geometry).kind != SurfaceKind::Object) continue;
-        const std::string& name = scene.objects[rays.surface(end.geometry).index].name;
-        if (name != "Terrace" && name != "Sphere") continue;
-        ++in_sight;
-        if (end.portal_crossings > 0) ++through_doors;
-    }
-    std::printf("[ far room ] gltf-portal-room.json: %d of 20000 rays end on the terrace, %d through the doorway\n", in_sight,
-                through_doors);
-    EXPECT_EQ(through_doors, in_sight) << "the terrace is in sight from inside the room";
-    EXPECT_GT(through_doors, 20);
+        return RayStart{eye, glm::normalize(direction), warped_region_at(scene, eye), 1};
+    });
+    std::printf("[ far room ] gltf-portal-room.json: %d of %d rays end on the terrace, %d through the doorway\n", seen.in_sight,
+                kRays, seen.through_doors);
+    EXPECT_EQ(seen.through_doors, seen.in_sight) << "the terrace is in sight from inside the room";
+    EXPECT_GT(seen.through_doors, 20);
 }
 
 INSTANTIATE_TEST_SUITE_P(
