@@ -2,7 +2,9 @@
 // command line, and what it then does.
 #pragma once
 
+#include <cstdio>
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -12,5 +14,11 @@ struct Command {
     CLI::App* options;
     std::function<int()> run;  // returns the process's exit code
 };
+
+// What a command returns where it cannot go on: the error on stderr, then its exit code.
+inline int failure(const std::string& error, int exit_code) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return exit_code;
+}
 
 }  // namespace bolyai

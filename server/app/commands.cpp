@@ -55,21 +55,12 @@ private:
 
 int run_render(const RenderOptions& options) {
     auto scene = load_scene(options.scene);
-    if (!scene) {
-        std::fprintf(stderr, "%s\n", scene.error().c_str());
-        return 1;
-    }
+    if (!scene) return failure(scene.error(), 1);
     for (const std::string& warning : scene->warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
     const Expected<ImageSize> size = parse_size(options.size);
-    if (!size) {
-        std::fprintf(stderr, "--size: %s\n", size.error().c_str());
-        return 2;
-    }
+    if (!size) return failure("--size: " + size.error(), 2);
     const Expected<Camera> camera = camera_at_pose(*scene, options.pose);
-    if (!camera) {
-        std::fprintf(stderr, "%s\n", camera.error().c_str());
-        return 2;
-    }
+    if (!camera) return failure(camera.error(), 2);
     RenderSettings settings;
     settings.width = size->width;
     settings.height = size->height;
@@ -97,10 +88,8 @@ int run_render(const RenderOptions& options) {
         image = renderer.render(*camera, settings);
     }
     auto rendered = std::chrono::steady_clock::now();
-    if (auto written = write_image(options.out, image, options.jpeg_quality); !written) {
-        std::fprintf(stderr, "%s\n", written.error().c_str());
-        return 1;
-    }
+    const Expected<void> written = write_image(options.out, image, options.jpeg_quality);
+    if (!written) return failure(written.error(), 1);
     using ms = std::chrono::duration<double, std::milli>;
     std::printf("%s: %dx%d, %d spp, %s%s; scene set-up %.1f ms, render %.1f ms\n", options.out.c_str(), settings.width,
                 settings.height, settings.samples_per_pixel, options.shading.c_str(), options.reference ? ", reference" : "",
@@ -167,20 +156,11 @@ struct CompareOptions {
 // 2 where an image cannot be read or compared, 1 where they differ beyond the thresholds.
 int run_compare(const CompareOptions& options) {
     auto a = read_image(options.a);
-    if (!a) {
-        std::fprintf(stderr, "%s\n", a.error().c_str());
-        return 2;
-    }
+    if (!a) return failure(a.error(), 2);
     auto b = read_image(options.b);
-    if (!b) {
-        std::fprintf(stderr, "%s\n", b.error().c_str());
-        return 2;
-    }
+    if (!b) return failure(b.error(), 2);
     auto difference = compare_images(a.value(), b.value(), options.threshold);
-    if (!difference) {
-        std::fprintf(stderr, "%s\n", difference.error().c_str());
-        return 2;
-    }
+    if (!difference) return failure(difference.error(), 2);
     std::printf("psnr_db %.3f\nbad_fraction %.6f\n", difference->psnr_db, difference->bad_pixel_fraction);
     bool pass = difference->psnr_db >= options.min_psnr && difference->bad_pixel_fraction <= options.max_bad;
     if (!pass) std::fprintf(stderr, "compare: outside the thresholds (min psnr %.2f dB, max bad %.6f)\n", options.min_psnr,
@@ -203,10 +183,7 @@ Command add_compare(CLI::App& app) {
 
 int run_import_thesis(const std::string& resources, const std::string& out) {
     auto written = import_thesis(resources, out);
-    if (!written) {
-        std::fprintf(stderr, "%s\n", written.error().c_str());
-        return 1;
-    }
+    if (!written) return failure(written.error(), 1);
     for (const auto& path : written.value()) std::printf("%s\n", path.c_str());
     return 0;
 }
@@ -257,24 +234,15 @@ struct SimulateOptions {
 // 1 where the scene or the events cannot be read, 2 where --start is not a pose.
 int run_simulate(const SimulateOptions& options) {
     auto scene = load_scene(options.scene);
-    if (!scene) {
-        std::fprintf(stderr, "%s\n", scene.error().c_str());
-        return 1;
-    }
+    if (!scene) return failure(scene.error(), 1);
     auto events = read_input_events(options.inputs);
-    if (!events) {
-        std::fprintf(stderr, "%s\n", events.error().c_str());
-        return 1;
-    }
+    if (!events) return failure(events.error(), 1);
     RayScene rays(scene.value());
     BodySpace space(scene.value(), rays);
     BodyState start = space.start();
     if (!options.start.empty()) {
         const Expected<Pose> pose = parse_pose(options.start);
-        if (!pose) {
-            std::fprintf(stderr, "--start: %s\n", pose.error().c_str());
-            return 2;
-        }
+        if (!pose) return failure("--start: " + pose.error(), 2);
         start = space.at(pose->position - scene->anchor, pose->yaw_deg, pose->pitch_deg);
     }
     Simulation simulation = replay(scene.value(), space, events.value(), options.tick_hz, options.until, &start);

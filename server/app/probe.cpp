@@ -41,16 +41,10 @@ nlohmann::json xyz(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 int run_probe(const ProbeOptions& options) {
     auto scene = load_scene(options.scene);
-    if (!scene) {
-        std::fprintf(stderr, "%s\n", scene.error().c_str());
-        return 1;
-    }
+    if (!scene) return failure(scene.error(), 1);
     const auto [width, height] = parse_size(options.size).value();  // checked by kImageSize
     const Expected<Camera> pose = camera_at_pose(*scene, options.pose);
-    if (!pose) {
-        std::fprintf(stderr, "%s\n", pose.error().c_str());
-        return 2;
-    }
+    if (!pose) return failure(pose.error(), 2);
     const Camera& camera = *pose;
     const double x = options.pixel[0], y = options.pixel[1];
     if (!(x >= 0 && x < width && y >= 0 && y < height)) {

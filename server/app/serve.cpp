@@ -101,10 +101,7 @@ private:
 
 int run_server(const ServerConfig& config) {
     auto catalog = SceneCatalog::scan(config.scenes);
-    if (!catalog) {
-        std::fprintf(stderr, "%s\n", catalog.error().c_str());
-        return 1;
-    }
+    if (!catalog) return failure(catalog.error(), 1);
     if (!catalog->find(config.default_scene)) {
         std::fprintf(stderr, "default scene '%s' is not in %s\n", config.default_scene.c_str(), config.scenes.c_str());
         return 1;
