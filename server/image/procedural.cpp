@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -138,31 +139,65 @@ float turbulence(float u, float v, int period, int octaves, std::uint32_t seed) 
     return sum / total;
 }
 
-// Value noise in 3D, not periodic: the sky evaluates it on directions, which need no wrap.
-float value_noise(Vec3 p, std::uint32_t seed) {
-    float x0 = std::floor(p.x), y0 = std::floor(p.y), z0 = std::floor(p.z);
-    int ix = int(x0), iy = int(y0), iz = int(z0);
-    float sx = fade(p.x - x0), sy = fade(p.y - y0), sz = fade(p.z - z0);
-    std::uint32_t h = hash_start(seed);
-    auto edge = [&](std::uint32_t hxy) {  // along z
-        return lerp(2 * to_unit(hash_step(hxy, iz)) - 1, 2 * to_unit(hash_step(hxy, iz + 1)) - 1, sz);
-    };
-    auto face = [&](std::uint32_t hx) {  // across y
-        return lerp(edge(hash_step(hx, iy)), edge(hash_step(hx, iy + 1)), sy);
-    };
-    return lerp(face(hash_step(h, ix)), face(hash_step(h, ix + 1)), sx);
-}
+// Value noise in 3D, not periodic: the sky evaluates it on directions, which need no wrap. A
+// lattice keeps the values at the corners of the cell it was last asked in: the texels of a
+// row of the sky mostly fall in the cell of the one before, and hashing its corners again for
+// each was a third of the sky's time.
+class ValueNoise {
+public:
+    explicit ValueNoise(std::uint32_t seed) : start_(hash_start(seed)) {}
 
-float fbm3(Vec3 p, int octaves, std::uint32_t seed) {
-    float sum = 0, amplitude = 1, total = 0;
-    for (int i = 0; i < octaves; ++i, amplitude *= 0.5f) {
-        sum += amplitude * value_noise(p, mix32(seed + std::uint32_t(i)));
-        total += amplitude;
-        // A non-integer lacunarity keeps the octaves' lattices from lining up.
-        p = p * 2.03f;
+    float operator()(Vec3 p) {
+        float x0 = std::floor(p.x), y0 = std::floor(p.y), z0 = std::floor(p.z);
+        int ix = int(x0), iy = int(y0), iz = int(z0);
+        if (!filled_ || ix != ix_ || iy != iy_ || iz != iz_) fill(ix, iy, iz);
+        float sx = fade(p.x - x0), sy = fade(p.y - y0), sz = fade(p.z - z0);
+        auto edge = [&](int x, int y) { return lerp(corner_[x][y][0], corner_[x][y][1], sz); };  // along z
+        auto face = [&](int x) { return lerp(edge(x, 0), edge(x, 1), sy); };                      // across y
+        return lerp(face(0), face(1), sx);
     }
-    return sum / total;
-}
+
+private:
+    void fill(int ix, int iy, int iz) {
+        for (int x = 0; x < 2; ++x) {
+            const std::uint32_t hx = hash_step(start_, ix + x);
+            for (int y = 0; y < 2; ++y) {
+                const std::uint32_t hxy = hash_step(hx, iy + y);
+                for (int z = 0; z < 2; ++z) corner_[x][y][z] = 2 * to_unit(hash_step(hxy, iz + z)) - 1;
+            }
+        }
+        ix_ = ix, iy_ = iy, iz_ = iz, filled_ = true;
+    }
+
+    std::uint32_t start_;
+    bool filled_ = false;
+    int ix_ = 0, iy_ = 0, iz_ = 0;
+    float corner_[2][2][2];
+};
+
+// Fractal sum of octaves of value noise, each of its own seed and the lattice of the one
+// before scaled by 2.03; the octaves' cells kept from call to call.
+class Fbm3 {
+public:
+    Fbm3(std::uint32_t seed, int octaves) {
+        for (int i = 0; i < octaves; ++i) octaves_.emplace_back(mix32(seed + std::uint32_t(i)));
+    }
+
+    float operator()(Vec3 p) {
+        float sum = 0, amplitude = 1, total = 0;
+        for (ValueNoise& octave : octaves_) {
+            sum += amplitude * octave(p);
+            total += amplitude;
+            amplitude *= 0.5f;
+            // A non-integer lacunarity keeps the octaves' lattices from lining up.
+            p = p * 2.03f;
+        }
+        return sum / total;
+    }
+
+private:
+    std::vector<ValueNoise> octaves_;
+};
 
 // ---------------------------------------------------------------------------------------------
 // Textures. Colours are authored as they should display (sRGB-encoded) and stored as is.
@@ -381,40 +416,119 @@ Rgb star_colour(float temperature) {
     return mix(kPalette[i], kPalette[i + 1], t - i);
 }
 
-Rgb star_light(Vec3 d, const StarField& field) {
-    int cx = int(std::floor(d.x / field.cell)), cy = int(std::floor(d.y / field.cell)), cz = int(std::floor(d.z / field.cell));
-    Rgb sum = {0, 0, 0};
-    std::uint32_t h0 = hash_start(field.seed);
-    for (int ix = cx - 1; ix <= cx + 1; ++ix) {
-        std::uint32_t hx = hash_step(h0, ix);
-        for (int iy = cy - 1; iy <= cy + 1; ++iy) {
-            std::uint32_t hxy = hash_step(hx, iy);
-            for (int iz = cz - 1; iz <= cz + 1; ++iz) {
-                std::uint32_t h = hash_step(hxy, iz);
-                if (to_unit(h) >= kStarProbability) continue;
-                Vec3 p = {(ix + unit(h, 1)) * field.cell, (iy + unit(h, 2)) * field.cell, (iz + unit(h, 3)) * field.cell};
-                float radius = length(p);
-                if (std::abs(radius - 1) >= 0.5f * field.cell) continue;
-                Vec3 offset = d - p * (1 / radius);  // chord, which equals the angle at these scales
-                float distance2 = dot(offset, offset);
-                if (distance2 > kStarReach * kStarReach * field.texel * field.texel) continue;  // most stars: skip the maths
-                // Magnitude m in [0, M] (0 brightest) by inverting its distribution's CDF,
-                // (g^m - 1) / (g^M - 1).
-                float m = std::log(1 + unit(h, 4) * (std::pow(kCountGrowth, kStarMagnitudes) - 1)) / std::log(kCountGrowth);
-                float brightness = kBrightestStar * std::pow(10.0f, -0.4f * m);
-                float prominence = 1 - m / kStarMagnitudes;  // 1 for the brightest
-                // About a texel wide, so each star shows as a dot at any resolution; brighter
-                // ones bloom a little wider.
-                float sigma = field.texel * (kStarWidth + kStarBloom * prominence * prominence);
-                float falloff = std::exp(-distance2 / (2 * sigma * sigma));
-                sum = sum + star_colour(unit(h, 5)) * (brightness * falloff);
+// The stars that can light a direction, by the grid cell it falls in: the stars of the 27
+// cells around that cell, in the order star_light sums them. Hashing those cells again for
+// every texel was most of the sky's time.
+struct Star {
+    Vec3 p;  // in its cell, off the unit sphere
+    float inverse_radius;
+    std::uint32_t h;  // its cell's hash, which gives the star's other properties
+};
+
+class StarNeighbourhoods {
+public:
+    explicit StarNeighbourhoods(const StarField& field) : cell_(field.cell) {
+        // Directions are unit vectors, so their cells lie within these, with a cell either side
+        // for the neighbours and one for rounding.
+        first_ = int(std::floor(-1 / field.cell)) - 2;
+        side_ = int(std::floor(1 / field.cell)) + 2 - first_ + 1;
+        std::vector<int> star_of(std::size_t(side_) * side_ * side_, -1);
+        const std::uint32_t h0 = hash_start(field.seed);
+        for (int ix = first_; ix < first_ + side_; ++ix) {
+            const std::uint32_t hx = hash_step(h0, ix);
+            for (int iy = first_; iy < first_ + side_; ++iy) {
+                const std::uint32_t hxy = hash_step(hx, iy);
+                for (int iz = first_; iz < first_ + side_; ++iz) {
+                    const std::uint32_t h = hash_step(hxy, iz);
+                    if (to_unit(h) >= kStarProbability) continue;
+                    Vec3 p = {(ix + unit(h, 1)) * field.cell, (iy + unit(h, 2)) * field.cell, (iz + unit(h, 3)) * field.cell};
+                    float radius = length(p);
+                    if (std::abs(radius - 1) >= 0.5f * field.cell) continue;
+                    star_of[index(ix, iy, iz)] = int(stars_.size());
+                    stars_.push_back({p, 1 / radius, h});
+                }
             }
         }
+        // Lists for the cells within a cell of the sphere, which every unit direction's is
+        // (whatever the rounding of the direction and of its division by the cell); the
+        // others are never asked for and stay empty.
+        first_listed_.reserve(star_of.size() + 1);
+        for (int ix = first_; ix < first_ + side_; ++ix)
+            for (int iy = first_; iy < first_ + side_; ++iy)
+                for (int iz = first_; iz < first_ + side_; ++iz) {
+                    first_listed_.push_back(std::uint32_t(listed_.size()));
+                    if (!near_sphere(ix, iy, iz)) continue;
+                    for (int jx = ix - 1; jx <= ix + 1; ++jx)
+                        for (int jy = iy - 1; jy <= iy + 1; ++jy)
+                            for (int jz = iz - 1; jz <= iz + 1; ++jz)
+                                if (const int star = star_of[index(jx, jy, jz)]; star >= 0) listed_.push_back(std::uint32_t(star));
+                }
+        first_listed_.push_back(std::uint32_t(listed_.size()));
     }
+
+    // Calls light(star) for each star that can light direction d, in star_light's order.
+    template <class Light>
+    void for_each_near(Vec3 d, Light&& light) const {
+        const std::size_t at = index(int(std::floor(d.x / cell_)), int(std::floor(d.y / cell_)), int(std::floor(d.z / cell_)));
+        for (std::uint32_t i = first_listed_[at]; i < first_listed_[at + 1]; ++i) light(stars_[listed_[i]]);
+    }
+
+private:
+    std::size_t index(int ix, int iy, int iz) const {
+        return (std::size_t(ix - first_) * side_ + std::size_t(iy - first_)) * side_ + std::size_t(iz - first_);
+    }
+    // Whether the cell lies within a cell of the unit sphere, and is not on the table's edge.
+    bool near_sphere(int ix, int iy, int iz) const {
+        if (std::min({ix, iy, iz}) == first_ || std::max({ix, iy, iz}) == first_ + side_ - 1) return false;
+        double nearest = 0, farthest = 0;
+        for (int i : {ix, iy, iz}) {
+            const double low = double(i) * cell_, high = double(i + 1) * cell_;
+            const double near = low > 0 ? low : high < 0 ? high : 0;
+            nearest += near * near;
+            farthest += std::max(low * low, high * high);
+        }
+        return std::sqrt(nearest) <= 1 + cell_ && std::sqrt(farthest) >= 1 - cell_;
+    }
+
+    float cell_;
+    int first_, side_;
+    std::vector<Star> stars_;
+    std::vector<std::uint32_t> first_listed_;  // per cell, its list in listed_; one more at the end
+    std::vector<std::uint32_t> listed_;        // indices into stars_
+};
+
+Rgb star_light(Vec3 d, const StarField& field, const StarNeighbourhoods& stars) {
+    Rgb sum = {0, 0, 0};
+    stars.for_each_near(d, [&](const Star& star) {
+        Vec3 offset = d - star.p * star.inverse_radius;  // chord, which equals the angle at these scales
+        float distance2 = dot(offset, offset);
+        if (distance2 > kStarReach * kStarReach * field.texel * field.texel) return;  // most stars: skip the maths
+        // Magnitude m in [0, M] (0 brightest) by inverting its distribution's CDF,
+        // (g^m - 1) / (g^M - 1).
+        float m = std::log(1 + unit(star.h, 4) * (std::pow(kCountGrowth, kStarMagnitudes) - 1)) / std::log(kCountGrowth);
+        float brightness = kBrightestStar * std::pow(10.0f, -0.4f * m);
+        float prominence = 1 - m / kStarMagnitudes;  // 1 for the brightest
+        // About a texel wide, so each star shows as a dot at any resolution; brighter ones
+        // bloom a little wider.
+        float sigma = field.texel * (kStarWidth + kStarBloom * prominence * prominence);
+        float falloff = std::exp(-distance2 / (2 * sigma * sigma));
+        sum = sum + star_colour(unit(star.h, 5)) * (brightness * falloff);
+    });
     return sum;
 }
 
-Rgb sky_background(Vec3 d, std::uint32_t seed) {
+// The sky behind the stars, asked along a row of texels (its clouds' noise keeps its cells from
+// one texel to the next).
+class SkyBackground {
+public:
+    explicit SkyBackground(std::uint32_t seed) : nebula_(stream(seed, Stream::Nebula), 6) {}
+    Rgb operator()(Vec3 d);
+
+private:
+    Fbm3 nebula_;
+};
+
+Rgb SkyBackground::operator()(Vec3 d) {
     constexpr Rgb kZenith = {0.0006f, 0.0008f, 0.0025f};   // linear: a near-black navy
     constexpr Rgb kHorizon = {0.010f, 0.008f, 0.028f};     // faint blue-violet airglow
     constexpr Rgb kNebula = {0.024f, 0.012f, 0.050f};      // blue-violet clouds
@@ -425,7 +539,7 @@ Rgb sky_background(Vec3 d, std::uint32_t seed) {
     // Gaussian in elevation: smooth through the horizon, where exp(-|y|) would leave a crease.
     auto band = [&](float height) { return std::exp(-(d.y * d.y) / (height * height)); };
     Rgb colour = mix(kZenith, kHorizon, band(kGlowHeight));
-    float clouds = smoothstep(0.05f, 0.55f, fbm3(d * kNebulaScale, 6, stream(seed, Stream::Nebula)));
+    float clouds = smoothstep(0.05f, 0.55f, nebula_(d * kNebulaScale));
     return colour + kNebula * (clouds * clouds * band(kNebulaBand));
 }
 
@@ -491,17 +605,19 @@ Image8 generate_star_sky(int face_size, std::uint32_t seed) {
     float texel = 2.0f / face_size;
     StarField field{stream(seed, Stream::Stars), std::max(kCell, kMinCellTexels * texel), texel};
 
+    const StarNeighbourhoods stars(field);
     Image8 image(4 * face_size, 3 * face_size, 3);  // zero-filled, so unused cells are black
-    // Every scene load generates its sky: spread the rows of all faces over the pool.
+    // A scene's load waits for its sky: spread the rows of all faces over the pool.
     ThreadPool::shared().parallel_for(std::size_t(cube_face::kCount) * face_size, [&](std::size_t row, unsigned) {
         int face = int(row / face_size), j = int(row % face_size);
         const CubeCrossCell& cell = kCubeCrossCells[face];
+        SkyBackground background(seed);
         for (int i = 0; i < face_size; ++i) {
             float dir[3];
             cube_cross_direction(face, (i + 0.5f) / face_size, (j + 0.5f) / face_size, dir);
             Vec3 d = {dir[0], dir[1], dir[2]};
             d = d * (1 / length(d));
-            Rgb c = sky_background(d, seed) + star_light(d, field);
+            Rgb c = background(d) + star_light(d, field, stars);
             std::uint8_t* p = image.at(cell.column * face_size + i, cell.row * face_size + j);
             p[0] = to_byte(srgb_encode(c.r));
             p[1] = to_byte(srgb_encode(c.g));
@@ -509,6 +625,27 @@ Image8 generate_star_sky(int face_size, std::uint32_t seed) {
         }
     });
     return image;
+}
+
+std::shared_ptr<const Image8> shared_star_sky(int face_size, std::uint32_t seed) {
+    struct Kept {
+        int face_size;
+        std::uint32_t seed;
+        std::shared_ptr<const Image8> image;
+    };
+    // A handful: a server that loads scenes of many skies keeps the latest, not every one.
+    constexpr std::size_t kKept = 4;
+    static std::mutex mutex;
+    static std::vector<Kept> kept;  // the most recently asked for last
+    std::lock_guard lock(mutex);
+    auto found = std::find_if(kept.begin(), kept.end(), [&](const Kept& k) { return k.face_size == face_size && k.seed == seed; });
+    if (found == kept.end()) {
+        if (kept.size() == kKept) kept.erase(kept.begin());
+        kept.push_back({face_size, seed, std::make_shared<const Image8>(generate_star_sky(face_size, seed))});
+    } else {
+        std::rotate(found, found + 1, kept.end());
+    }
+    return kept.back().image;
 }
 
 }  // namespace bolyai

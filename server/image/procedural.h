@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string_view>
 
 #include "image/image.h"
@@ -82,5 +83,10 @@ inline int cube_cross_face(const float dir[3], float& u, float& v) {
 // edges; a faint blue-violet glow and nebula lie along the horizon. Deterministic for
 // (face_size, seed); returns an empty image for face_size <= 0.
 Image8 generate_star_sky(int face_size, std::uint32_t seed);
+
+// generate_star_sky's image, generated once for the process and shared: scenes of one starry
+// sky (the project's all have the default) do not generate it again when they load. The skies
+// of the last few (face_size, seed) asked for are kept.
+std::shared_ptr<const Image8> shared_star_sky(int face_size, std::uint32_t seed);
 
 }  // namespace bolyai

@@ -166,7 +166,7 @@ private:
         node["procedural"].one_of({"stars"});
         int size = node.has("size") ? int(node["size"].integer(8, 2048)) : 512;
         auto seed = node.has("seed") ? std::uint32_t(node["seed"].integer(0, 0xffffffffL)) : 1u;
-        scene_.sky.cube_cross = generate_star_sky(size, seed);
+        scene_.sky.cube_cross = *shared_star_sky(size, seed);
     }
 
     void read_textures(const Node& node) {

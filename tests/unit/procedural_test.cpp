@@ -95,6 +95,20 @@ TEST(Procedural, Sizes) {
     EXPECT_TRUE(generate_star_sky(-1, 7).pixels.empty());
 }
 
+// Scene loads take the sky from here: the generated image, made once while it is kept.
+TEST(Procedural, SharedStarSkyIsTheGeneratedOneMadeOnce) {
+    const std::shared_ptr<const Image8> first = shared_star_sky(48, 99);
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->pixels, generate_star_sky(48, 99).pixels);
+    EXPECT_EQ(shared_star_sky(48, 99).get(), first.get());
+    EXPECT_EQ(shared_star_sky(48, 100)->pixels, generate_star_sky(48, 100).pixels);
+    // Once many other skies were asked for, it is made again, the same.
+    for (std::uint32_t seed = 200; seed < 210; ++seed) shared_star_sky(8, seed);
+    const std::shared_ptr<const Image8> again = shared_star_sky(48, 99);
+    EXPECT_NE(again.get(), first.get());
+    EXPECT_EQ(again->pixels, first->pixels);
+}
+
 TEST(Procedural, DeterministicPerSeed) {
     for (ProceduralTexture kind : kNaturalKinds) {
         Image8 a = generate_texture(kind, 96, 1234);
