@@ -32,12 +32,94 @@ glm::vec2 corner_sample(float u, float v) {
     return {kCentre + (1 - kInside) * (u - kCentre), kCentre + (1 - kInside) * (v - kCentre)};
 }
 
+// Shadow rays from sample points, sixteen to a packet: one packet per light and side, each lane
+// offset along its own point's normal. A point's lights go to seen[side][its index].
+class SampleTracer {
+public:
+    SampleTracer(const Scene& scene, const RayScene& rays, std::array<std::uint8_t*, 2> seen)
+        : scene_(scene), rays_(rays), seen_(seen) {
+        rtcInitIntersectContext(&context_);
+    }
+    void add(const glm::vec3& position, const glm::vec3& front, std::size_t index) {
+        lanes_[filled_++] = {position, front, index};
+        if (filled_ == kPacketLanes) trace();
+    }
+    void finish() {
+        if (filled_ > 0) trace();
+    }
+
+private:
+    void trace() {
+        for (unsigned side = 0; side < 2; ++side)
+            for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
+                alignas(64) int valid[kPacketLanes] = {};
+                bool any = false;
+                empty_packet_rays(shadows_);
+                for (unsigned k = 0; k < filled_; ++k) {
+                    const glm::vec3 normal = side == 0 ? lanes_[k].front : -lanes_[k].front;
+                    const LightArrival arrival = light_arrival(scene_.lights[l], lanes_[k].position);
+                    if (light_cosine(arrival, normal.x, normal.y, normal.z) <= 0) continue;
+                    valid[k] = -1;
+                    any = true;
+                    set_packet_ray(shadows_, int(k), offset_ray_origin(lanes_[k].position, normal),
+                                   {arrival.tx, arrival.ty, arrival.tz}, arrival.distance, kSolidMask);
+                }
+                if (!any) continue;
+                occluded_packet(valid, rays_.handle(), context_, shadows_);
+                for (unsigned k = 0; k < filled_; ++k)
+                    if (valid[k] && shadows_.tfar[k] >= 0)  // -inf when occluded
+                        seen_[side][lanes_[k].index] |= std::uint8_t(1u << l);
+            }
+        filled_ = 0;
+    }
+
+    struct Lane {
+        glm::vec3 position, front;
+        std::size_t index;
+    };
+    const Scene& scene_;
+    const RayScene& rays_;
+    std::array<std::uint8_t*, 2> seen_;
+    RTCIntersectContext context_;
+    RTCRay16 shadows_{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
+    Lane lanes_[kPacketLanes];
+    unsigned filled_ = 0;
+};
+
 }  // namespace
 
 LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& rays) {
     if (scene.lights.size() > kMaxLights) return;
-    const std::vector<Corners> jobs = lay_out_grids(rays);
-    ThreadPool::shared().parallel_for(jobs.size(), [&](std::size_t job, unsigned) { see_lights(scene, rays, jobs[job]); });
+    const Layout layout = lay_out_grids(rays);
+    std::array<std::vector<std::uint8_t>, 2> vertex_seen;
+    for (auto& side : vertex_seen) side.assign(layout.vertex_samples.size(), 0);
+    const std::size_t vertex_runs = (layout.vertex_samples.size() + kCornersPerRun - 1) / kCornersPerRun;
+    sample_count_ = layout.grid_corners + layout.vertex_samples.size();
+    ThreadPool::shared().parallel_for(layout.runs.size() + vertex_runs, [&](std::size_t job, unsigned) {
+        if (job < layout.runs.size()) return see_lights(scene, rays, layout, layout.runs[job]);
+        SampleTracer tracer(scene, rays, {vertex_seen[0].data(), vertex_seen[1].data()});
+        const std::size_t first = (job - layout.runs.size()) * kCornersPerRun;
+        for (std::size_t s = first; s < std::min(first + kCornersPerRun, layout.vertex_samples.size()); ++s)
+            tracer.add(layout.vertex_samples[s].position, layout.vertex_samples[s].normal, s);
+        tracer.finish();
+    });
+    for (unsigned g = 0; g < grids_.size(); ++g) {
+        if (layout.shared[g].empty()) continue;
+        const std::vector<std::int32_t>& sample = layout.vertex_sample[g];
+        const std::vector<glm::uvec3>& triangles = rays.surface(g).mesh->triangles;
+        for (unsigned t = 0; t < triangles.size(); ++t) {
+            if (!layout.shared[g][t]) continue;
+            // The one cell's corners at barycentrics (0, 0), (1, 0), (0, 1), (1, 1): the vertices
+            // in order, then the second again (the fourth lies off the triangle).
+            const glm::uvec3& tri = triangles[t];
+            const std::size_t first = grids_[g][t].first;
+            for (int side = 0; side < 2; ++side) {
+                corners_[side][first] = vertex_seen[side][sample[tri.x]];
+                corners_[side][first + 1] = corners_[side][first + 3] = vertex_seen[side][sample[tri.y]];
+                corners_[side][first + 2] = vertex_seen[side][sample[tri.z]];
+            }
+        }
+    }
     for (auto& geometry : grids_)
         for (Grid& grid : geometry)
             for (int side = 0; side < 2; ++side) {
@@ -47,7 +129,7 @@ LightVisibilityCache::LightVisibilityCache(const Scene& scene, const RayScene& r
             }
 }
 
-std::vector<LightVisibilityCache::Corners> LightVisibilityCache::lay_out_grids(const RayScene& rays) {
+LightVisibilityCache::Layout LightVisibilityCache::lay_out_grids(const RayScene& rays) {
     // The grid spans each triangle's edge vectors from its first vertex: a parallelogram, of which
     // the triangle is half. Its cells are square-ish, of one size for the whole scene, chosen so
     // that the corners fit the budget.
@@ -63,85 +145,108 @@ std::vector<LightVisibilityCache::Corners> LightVisibilityCache::lay_out_grids(c
     if (area <= 0) return {};
     cell_size_ = float(std::sqrt(area / double(kCornerBudget)));
 
+    Layout layout;
     grids_.resize(rays.geometry_count());
-    std::vector<Corners> jobs;
+    layout.shared.resize(rays.geometry_count());
+    layout.vertex_sample.resize(rays.geometry_count());
     std::size_t corners = 0;
     for (unsigned g = 0; g < rays.geometry_count(); ++g) {
         const Surface& surface = rays.surface(g);
         if (surface.kind != SurfaceKind::Object) continue;
-        const auto& p = surface.mesh->positions;
+        const TriangleMesh& mesh = *surface.mesh;
+        const auto& p = mesh.positions;
+        auto cells = [&](const glm::vec3& edge) {
+            return unsigned(std::clamp(std::ceil(glm::length(edge) / cell_size_), 1.0f, 65535.0f));
+        };
+        grids_[g].reserve(mesh.triangles.size());
+        for (const auto& tri : mesh.triangles) grids_[g].push_back({0, cells(p[tri.y] - p[tri.x]), cells(p[tri.z] - p[tri.x])});
+        share_vertex_samples(surface, layout, g);
         std::size_t run_corners = 0;
-        for (unsigned t = 0; t < surface.mesh->triangles.size(); ++t) {
-            const auto& tri = surface.mesh->triangles[t];
-            auto cells = [&](const glm::vec3& edge) {
-                return unsigned(std::clamp(std::ceil(glm::length(edge) / cell_size_), 1.0f, 65535.0f));
-            };
-            Grid grid{corners, cells(p[tri.y] - p[tri.x]), cells(p[tri.z] - p[tri.x])};
+        for (unsigned t = 0; t < mesh.triangles.size(); ++t) {
+            Grid& grid = grids_[g][t];
+            grid.first = corners;
             const std::size_t count = std::size_t(grid.cells_u + 1) * (grid.cells_v + 1);
             corners += count;
-            grids_[g].push_back(grid);
-            if (jobs.empty() || jobs.back().geometry != g || run_corners >= kCornersPerRun) {
-                jobs.push_back({g, t, t + 1});
+            if (!layout.shared[g].empty() && layout.shared[g][t]) continue;
+            if (layout.runs.empty() || layout.runs.back().geometry != g || run_corners >= kCornersPerRun) {
+                layout.runs.push_back({g, t, t + 1});
                 run_corners = 0;
             } else {
-                jobs.back().end_primitive = t + 1;
+                layout.runs.back().end_primitive = t + 1;
             }
             run_corners += count;
+            layout.grid_corners += count;
         }
     }
     for (auto& side : corners_) side.assign(corners, 0);
-    return jobs;
+    return layout;
 }
 
-void LightVisibilityCache::see_lights(const Scene& scene, const RayScene& rays, const Corners& run) {
+void LightVisibilityCache::share_vertex_samples(const Surface& surface, Layout& layout, unsigned geometry) {
+    // A triangle whose edges are at most three cells long would have up to sixteen corners of
+    // its own; its vertices are shared with its neighbours' (about six to a vertex in a mesh), so
+    // a mesh of small triangles has half a sample per triangle, at most three cells apart. Only
+    // where the mesh is smooth there: a vertex's sample looks along the mean of its triangles'
+    // normals, and a corner of a box, say, would look along none of its faces'.
+    constexpr float kSharedCells = 3;
+    const float kSmooth = std::cos(glm::radians(20.0f));
+    std::vector<Grid>& grids = grids_[geometry];
+    const TriangleMesh& mesh = *surface.mesh;
+    const auto& p = mesh.positions;
+    const float longest_shared = kSharedCells * cell_size_;
+    std::vector<std::uint8_t> shared(grids.size(), 0);
+    std::vector<glm::vec3> vertex_normal;
+    for (unsigned t = 0; t < grids.size(); ++t) {
+        const glm::uvec3& tri = mesh.triangles[t];
+        if (std::max({glm::length(p[tri.y] - p[tri.x]), glm::length(p[tri.z] - p[tri.y]), glm::length(p[tri.x] - p[tri.z])}) >
+            longest_shared)
+            continue;
+        if (vertex_normal.empty()) vertex_normal.assign(p.size(), glm::vec3(0));
+        shared[t] = 1;
+        // Weighted by area: the cross product's length is twice it.
+        const glm::vec3 weighted = glm::cross(p[tri.y] - p[tri.x], p[tri.z] - p[tri.x]);
+        for (unsigned vertex : {tri.x, tri.y, tri.z}) vertex_normal[vertex] += weighted;
+    }
+    if (vertex_normal.empty()) return;
+    for (glm::vec3& normal : vertex_normal)
+        if (const float length = glm::length(normal); length > 0) normal /= length;
+    std::vector<std::int32_t> sample(mesh.positions.size(), -1);
+    for (unsigned t = 0; t < grids.size(); ++t) {
+        if (!shared[t]) continue;
+        const glm::uvec3& tri = mesh.triangles[t];
+        const glm::vec3& face = surface.normals[t];
+        shared[t] = glm::dot(face, vertex_normal[tri.x]) >= kSmooth && glm::dot(face, vertex_normal[tri.y]) >= kSmooth &&
+                    glm::dot(face, vertex_normal[tri.z]) >= kSmooth;
+        if (!shared[t]) continue;
+        grids[t].cells_u = grids[t].cells_v = 1;
+        for (unsigned vertex : {tri.x, tri.y, tri.z})
+            if (sample[vertex] < 0) {
+                sample[vertex] = std::int32_t(layout.vertex_samples.size());
+                layout.vertex_samples.push_back({p[vertex], vertex_normal[vertex]});
+            }
+    }
+    layout.shared[geometry] = std::move(shared);
+    layout.vertex_sample[geometry] = std::move(sample);
+}
+
+void LightVisibilityCache::see_lights(const Scene& scene, const RayScene& rays, const Layout& layout, const Corners& run) {
     const Surface& surface = rays.surface(run.geometry);
     const std::vector<Grid>& grids = grids_[run.geometry];
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    RTCRay16 shadows{};  // zeroed: Embree's AVX2 kernels check lanes the valid mask leaves out too
-    // The run's corners sixteen at a time, across its triangles: one packet of shadow rays per
-    // light and side, each lane offset along its own triangle's normal.
-    struct Lane {
-        glm::vec3 position, front;
-        std::size_t corner;  // in corners_
-    };
-    Lane lanes[kPacketLanes];
-    unsigned filled = 0;
-    const auto trace = [&] {
-        for (unsigned side = 0; side < 2; ++side)
-            for (std::size_t l = 0; l < scene.lights.size(); ++l) {
-                alignas(64) int valid[kPacketLanes] = {};
-                bool any = false;
-                empty_packet_rays(shadows);
-                for (unsigned k = 0; k < filled; ++k) {
-                    const glm::vec3 normal = side == 0 ? lanes[k].front : -lanes[k].front;
-                    const LightArrival arrival = light_arrival(scene.lights[l], lanes[k].position);
-                    if (light_cosine(arrival, normal.x, normal.y, normal.z) <= 0) continue;
-                    valid[k] = -1;
-                    any = true;
-                    set_packet_ray(shadows, int(k), offset_ray_origin(lanes[k].position, normal),
-                                   {arrival.tx, arrival.ty, arrival.tz}, arrival.distance, kSolidMask);
-                }
-                if (!any) continue;
-                occluded_packet(valid, rays.handle(), context, shadows);
-                for (unsigned k = 0; k < filled; ++k)
-                    if (valid[k] && shadows.tfar[k] >= 0)  // -inf when occluded
-                        corners_[side][lanes[k].corner] |= std::uint8_t(1u << l);
-            }
-        filled = 0;
-    };
+    const std::vector<std::uint8_t>& shared = layout.shared[run.geometry];
+    // The run's corners sixteen at a time, across its triangles.
+    SampleTracer tracer(scene, rays, {corners_[0].data(), corners_[1].data()});
     for (unsigned t = run.first_primitive; t < run.end_primitive; ++t) {
+        if (!shared.empty() && shared[t]) continue;
         const Grid& grid = grids[t];
         const auto& triangle = surface.mesh->triangles[t];
         const unsigned columns = grid.cells_u + 1, count = columns * (grid.cells_v + 1);
         for (unsigned corner = 0; corner < count; ++corner) {
             const glm::vec2 at = corner_sample(float(corner % columns) / float(grid.cells_u),
                                                float(corner / columns) / float(grid.cells_v));
-            lanes[filled++] = {point_at(*surface.mesh, triangle, at.x, at.y), surface.normals[t], grid.first + corner};
-            if (filled == kPacketLanes) trace();
+            tracer.add(point_at(*surface.mesh, triangle, at.x, at.y), surface.normals[t], grid.first + corner);
         }
     }
-    if (filled > 0) trace();
+    tracer.finish();
 }
 
 bool LightVisibilityCache::Grid::triangle_cells_agree(const std::uint8_t* corner) const {

@@ -3,7 +3,10 @@
 // around a point agree about a light, that is the answer; where they disagree a shadow edge
 // crosses the cell and the caller traces the ray. The answer is therefore exact except for an
 // occluder, or a gap between occluders, that falls between the corners of one cell; that error
-// is measured (tests/unit/light_cache_test.cpp and the accuracy benchmark).
+// is measured (tests/unit/light_cache_test.cpp and the accuracy benchmark). A triangle of at
+// most two cells a side, in a smooth part of a mesh, has one cell whose corners are its
+// vertices, sampled once for all the triangles around them: a mesh of a million such
+// triangles costs half a million samples rather than nine million.
 //
 // Nothing in a scene moves except the viewers' avatars, and avatars cast no shadows, so the
 // cache never needs to be invalidated.
@@ -23,8 +26,9 @@ class LightVisibilityCache {
 public:
     // Light bits are one per light, in scene order: at most this many lights are cached.
     static constexpr std::size_t kMaxLights = 8;
-    // About this many corners in all, whatever the scene's size: 2 MiB a side, built in a
-    // fraction of a second on two cores. Lookups miss the processor's caches all the same, and a
+    // About this many corners in all, whatever the scene's size (more where triangles are
+    // smaller than cells: four each, at least): 2 MiB a side, built in a fraction of a second on
+    // two cores. Lookups miss the processor's caches all the same, and a
     // finer grid is slower for no visible gain (docs/decisions/0002-light-visibility-cache.md).
     static constexpr std::size_t kCornerBudget = std::size_t(1) << 21;
 
@@ -82,6 +86,9 @@ public:
 
     float cell_size() const { return cell_size_; }
     std::size_t corner_count() const { return corners_[0].size(); }
+    // The points whose shadow rays were traced to build it: the grids' own corners and the
+    // shared vertices.
+    std::size_t sample_count() const { return sample_count_; }
 
 private:
     struct Grid {
@@ -110,11 +117,29 @@ private:
     struct Corners {
         unsigned geometry, first_primitive, end_primitive;
     };
-    // Sizes the cells, lays out every object triangle's grid (corners all unseen) and returns the
-    // runs of triangles to sample.
-    std::vector<Corners> lay_out_grids(const RayScene& rays);
+    // A vertex whose lights are sampled for the small triangles around it.
+    struct VertexSample {
+        glm::vec3 position, normal;
+    };
+    // What is to be sampled: the runs of triangles with corners of their own, and the vertices
+    // that the others' corners are copied from.
+    struct Layout {
+        std::vector<Corners> runs;
+        std::size_t grid_corners = 0;  // in the runs
+        std::vector<VertexSample> vertex_samples;
+        // Per Embree geometry, per triangle: nonzero where its corners are its vertices'
+        // samples (empty: none are); per vertex, its sample (-1: none).
+        std::vector<std::vector<std::uint8_t>> shared;
+        std::vector<std::vector<std::int32_t>> vertex_sample;
+    };
+    // Sizes the cells, lays out every object triangle's grid (corners all unseen) and says what
+    // to sample.
+    Layout lay_out_grids(const RayScene& rays);
+    // Gives the geometry's triangles of at most two cells a side, where its mesh is smooth, one
+    // cell whose corners are their vertices' samples.
+    void share_vertex_samples(const Surface& surface, Layout& layout, unsigned geometry);
     // Sets the bits of the lights each grid corner of the run's triangles sees, on each side.
-    void see_lights(const Scene& scene, const RayScene& rays, const Corners& run);
+    void see_lights(const Scene& scene, const RayScene& rays, const Layout& layout, const Corners& run);
 
     std::vector<std::vector<Grid>> grids_;  // per Embree geometry, per triangle; empty: not an object
     // Per side (front, back), per corner: bit l set when light l is seen from that side. The
@@ -122,6 +147,7 @@ private:
     // seen from one side.
     std::array<std::vector<std::uint8_t>, 2> corners_;
     float cell_size_ = 0;
+    std::size_t sample_count_ = 0;
 };
 
 }  // namespace bolyai

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -143,6 +144,74 @@ TEST(LightCache, LightsBeyondTheCacheAreTracedAndAllAgreeWithExactShadows) {
         EXPECT_NEAR(below.x, 0.5f * 0.1f, 1e-6);
         EXPECT_NEAR(beside.x, 0.5f + 0.05f, 1e-5);
     }
+}
+
+// A UV sphere as modellers make one, its vertices shared by the triangles around them (the
+// poles' rings one point each, so no triangle there has zero area).
+TriangleMesh uv_sphere(const glm::vec3& centre, float radius, int slices, int stacks) {
+    TriangleMesh mesh;
+    mesh.positions.push_back(centre + glm::vec3(0, radius, 0));
+    for (int ring = 1; ring < stacks; ++ring)
+        for (int slice = 0; slice < slices; ++slice) {
+            const float polar = float(M_PI) * float(ring) / float(stacks), azimuth = 2 * float(M_PI) * float(slice) / float(slices);
+            mesh.positions.push_back(centre + radius * glm::vec3(std::sin(polar) * std::cos(azimuth), std::cos(polar),
+                                                                 std::sin(polar) * std::sin(azimuth)));
+        }
+    mesh.positions.push_back(centre - glm::vec3(0, radius, 0));
+    const auto at = [&](int ring, int slice) { return unsigned(1 + (ring - 1) * slices + (slice % slices)); };
+    const unsigned south = unsigned(mesh.positions.size() - 1);
+    for (int slice = 0; slice < slices; ++slice) {
+        // Counter-clockwise seen from outside.
+        mesh.triangles.emplace_back(0, at(1, slice), at(1, slice + 1));
+        mesh.triangles.emplace_back(south, at(stacks - 1, slice + 1), at(stacks - 1, slice));
+        for (int ring = 1; ring + 1 < stacks; ++ring) {
+            mesh.triangles.emplace_back(at(ring, slice), at(ring + 1, slice + 1), at(ring, slice + 1));
+            mesh.triangles.emplace_back(at(ring, slice), at(ring + 1, slice), at(ring + 1, slice + 1));
+        }
+    }
+    return mesh;
+}
+
+// A fine sphere on a wide floor: the floor makes the cells wider than the sphere's triangles,
+// which share their vertices' samples rather than sample corners of their own, and the pictures
+// agree with exact shadows all the same (the sphere's shadow on the floor, its own dark side).
+TEST(LightCache, SmallTrianglesShareTheirVerticesSamplesAndAgreeWithExactShadows) {
+    Scene scene;
+    scene.name = "sphere on a floor";
+    Material grey;
+    grey.albedo = glm::vec3(0.6f);
+    grey.ks = 0.3f;
+    scene.materials.push_back(grey);
+    scene.objects.push_back({"floor", make_quad({-1000, 0, -1000}, {1000, 0, 1000}, 1, true, 0), 0});
+    scene.objects.push_back({"sphere", uv_sphere({0, 14, 0}, 10, 96, 48), 0});
+    for (const glm::vec3 position : {glm::vec3(-40, 60, 20), glm::vec3(50, 45, -10)}) {
+        Light light;
+        light.kind = Light::Kind::Point;
+        light.position = position;
+        light.intensity = 4e4f;
+        scene.lights.push_back(light);
+    }
+    scene.ambient = glm::vec3(0.1f);
+    const std::size_t sphere_triangles = scene.objects[1].mesh.triangles.size();
+
+    RayScene rays(scene);
+    LightVisibilityCache cache(scene, rays);
+    ASSERT_GT(cache.cell_size(), 3 * 0.7f);  // the sphere's edges are 0.65 long at most
+    // Four corners in memory for each of the sphere's triangles; half a sample traced.
+    EXPECT_GE(cache.corner_count() - cache.sample_count(), 3 * sphere_triangles);
+
+    Renderer renderer(scene);
+    Camera camera;
+    camera.position = {0, 26, 32};
+    camera.orientation = orientation_from_yaw_pitch(0, -25);
+    RenderSettings cached, exact;
+    cached.width = exact.width = 200;
+    cached.height = exact.height = 150;
+    exact.cached_shadows = false;
+    auto difference = compare_images(renderer.render(camera, cached), renderer.render(camera, exact));
+    ASSERT_TRUE(difference.ok()) << difference.error();
+    EXPECT_GE(difference->psnr_db, 45);
+    EXPECT_LE(difference->bad_pixel_fraction, 0.001);
 }
 
 // Embree picks its widest kernels at run time; narrower ones check packet lanes the valid mask
