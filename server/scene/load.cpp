@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -76,6 +77,7 @@ public:
                      "start", "ambient", "max_portal_depth", "exhausted_colour", "sky", "textures", "materials",
                      "objects", "imports", "lights", "portals", "regions"});
         if (root["format"].string() != "bolyai-scene/1") root["format"].fail("expected \"bolyai-scene/1\"");
+        read_ahead_obj_files(document);
         scene_.source_path = path_.string();
         scene_.name = root["name"].string();
         if (scene_.name.empty()) root["name"].fail("expected a non-empty name");
@@ -253,7 +255,7 @@ private:
             if (options.crease_deg > 180) node["crease_deg"].fail("expected an angle from 0 to 180 degrees");
         }
         const auto path = resolve(node["obj"]);
-        auto loaded = read_obj_file(path, options);
+        auto loaded = obj_read_ahead_ ? obj_read_ahead_->take(path, options) : read_obj_file(path, options);
         if (!loaded) throw SceneError{loaded.error()};
         scene_.warnings.insert(scene_.warnings.end(), loaded->warnings.begin(), loaded->warnings.end());
         const Similarity transform = node.has("transform") ? read_similarity(node["transform"]) : Similarity{};
@@ -264,6 +266,30 @@ private:
         std::vector<ObjPart> parts = std::move(loaded->parts);
         if (file_out) *file_out = std::move(loaded.value());
         return parts;
+    }
+
+    // Starts reading the objects' OBJ files, on threads of their own beside the sky and the rest
+    // of the scene; read_obj_parts takes them. Their nodes are checked there, in order, as ever:
+    // a node that will fail is simply not read ahead, or read for nothing.
+    void read_ahead_obj_files(const json& document) {
+        const auto objects = document.find("objects");
+        if (objects == document.end() || !objects->is_array()) return;
+        std::vector<ObjReadAhead::Request> requests;
+        for (const json& object : *objects) {
+            const auto mesh = object.is_object() ? object.find("mesh") : object.end();
+            if (mesh == object.end() || !mesh->is_object()) continue;
+            const auto obj = mesh->find("obj");
+            if (obj == mesh->end() || !obj->is_string()) continue;
+            ObjOptions options;
+            if (const auto crease = mesh->find("crease_deg"); crease != mesh->end()) {
+                if (!crease->is_number()) continue;
+                options.crease_deg = crease->get<double>();
+            }
+            const std::filesystem::path path = dir_ / std::filesystem::path(obj->get<std::string>());
+            std::error_code error;
+            if (std::filesystem::is_regular_file(path, error)) requests.push_back({path, options});
+        }
+        if (!requests.empty()) obj_read_ahead_.emplace(std::move(requests));
     }
 
     // The corners relative to offset (the anchor, or 0 for a mesh that is transformed later).
@@ -647,6 +673,7 @@ private:
 
     std::filesystem::path path_, dir_;
     Scene scene_;
+    std::optional<ObjReadAhead> obj_read_ahead_;
     std::map<std::string, int> texture_index_, material_index_;
     std::vector<std::string> region_places_;  // where each region was given, for messages
 };

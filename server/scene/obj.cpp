@@ -1,5 +1,7 @@
 #include "scene/obj.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -383,6 +385,41 @@ Expected<TriangleMesh> read_obj(const std::filesystem::path& path, const ObjOpti
     std::vector<const TriangleMesh*> meshes;
     for (const ObjPart& part : file->parts) meshes.push_back(&part.mesh);
     return merge_meshes(meshes);
+}
+
+ObjReadAhead::ObjReadAhead(std::vector<Request> requests) {
+    for (Request& request : requests) entries_.push_back({std::move(request), std::nullopt});
+    const std::size_t threads = std::min<std::size_t>(entries_.size(), std::max(1u, std::thread::hardware_concurrency()));
+    for (std::size_t i = 0; i < threads; ++i)
+        threads_.emplace_back([this] {
+            for (std::size_t e; (e = next_++) < entries_.size();) {
+                Entry& entry = entries_[e];
+                try {
+                    entry.result = read_obj_file(entry.request.path, entry.request.options);
+                } catch (const std::exception& failure) {  // out of memory: said of the file, not the process's end
+                    entry.result = Error{entry.request.path.string() + ": " + failure.what()};
+                }
+            }
+        });
+}
+
+ObjReadAhead::~ObjReadAhead() { wait(); }
+
+void ObjReadAhead::wait() {
+    for (std::thread& thread : threads_) thread.join();
+    if (!threads_.empty()) malloc_trim(0);
+    threads_.clear();
+}
+
+Expected<ObjFile> ObjReadAhead::take(const std::filesystem::path& path, const ObjOptions& options) {
+    wait();
+    for (Entry& entry : entries_)
+        if (entry.result && entry.request.path == path && entry.request.options.crease_deg == options.crease_deg) {
+            Expected<ObjFile> result = std::move(*entry.result);
+            entry.result.reset();
+            return result;
+        }
+    return read_obj_file(path, options);
 }
 
 }  // namespace bolyai

@@ -4,8 +4,11 @@
 // the statements; what they mean, and every check with its file:line, is here.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -48,5 +51,36 @@ struct ObjOptions {
 Expected<ObjFile> read_obj_file(const std::filesystem::path& path, const ObjOptions& options = {});
 // All of the file's faces as one mesh, for surfaces whose material the scene gives.
 Expected<TriangleMesh> read_obj(const std::filesystem::path& path, const ObjOptions& options = {});
+
+// OBJ files read on threads of their own (one per core at most) while the caller goes on with
+// the rest of a scene (its sky, say): a big scene's meshes are most of its load, and each file is
+// read on one core. take() hands each one over.
+class ObjReadAhead {
+public:
+    struct Request {
+        std::filesystem::path path;
+        ObjOptions options;
+    };
+    ObjReadAhead() = default;
+    explicit ObjReadAhead(std::vector<Request> requests);
+    ~ObjReadAhead();
+    ObjReadAhead(const ObjReadAhead&) = delete;
+    ObjReadAhead& operator=(const ObjReadAhead&) = delete;
+
+    // read_obj_file(path, options), once they are done: the file read ahead with these options
+    // (each once), or else read now.
+    Expected<ObjFile> take(const std::filesystem::path& path, const ObjOptions& options);
+
+private:
+    void wait();
+
+    struct Entry {
+        Request request;
+        std::optional<Expected<ObjFile>> result;  // empty: taken, or not read yet
+    };
+    std::vector<Entry> entries_;
+    std::atomic<std::size_t> next_{0};
+    std::vector<std::thread> threads_;
+};
 
 }  // namespace bolyai

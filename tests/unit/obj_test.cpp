@@ -197,6 +197,25 @@ TEST(Obj, BrokenFacesNameTheirLine) {
     }
 }
 
+// Read ahead, a file is what reading it then gives, once per request; others are read when asked.
+TEST(Obj, ReadAheadHandsOverWhatReadingGives) {
+    ObjText sphere(uv_sphere_obj(12, 24)), broken("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+    ObjReadAhead ahead({{sphere.path(), {}}, {sphere.path(), {0}}, {broken.path(), {}}});
+    auto normals_of = [](const Expected<ObjFile>& file) { return file->parts[0].mesh.normals; };
+    for (int twice = 0; twice < 2; ++twice) {
+        auto smooth = ahead.take(sphere.path(), {});
+        ASSERT_TRUE(smooth) << smooth.error();
+        EXPECT_EQ(normals_of(smooth), normals_of(read_obj_file(sphere.path())));
+        EXPECT_EQ(smooth->parts[0].mesh.positions, read_obj_file(sphere.path())->parts[0].mesh.positions);
+    }
+    auto flat = ahead.take(sphere.path(), {0});
+    ASSERT_TRUE(flat) << flat.error();
+    EXPECT_TRUE(flat->parts[0].mesh.normals.empty());
+    auto failed = ahead.take(broken.path(), {});
+    ASSERT_FALSE(failed);
+    EXPECT_EQ(failed.error(), read_obj_file(broken.path()).error());
+}
+
 // ---- meshes made elsewhere ------------------------------------------------------------------
 
 TEST(ObjFromElsewhere, SpotAsTrianglesAndAsQuadsIsOneSmoothSurface) {
