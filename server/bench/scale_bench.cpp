@@ -220,6 +220,11 @@ Expected<json> measure_scene(const std::filesystem::path& file, const Walk& walk
                    {"bvh_ms", bvh.wall_ms},
                    {"renderer_ms", shading.wall_ms},
                    {"setup_ms", parse.wall_ms + bvh.wall_ms + shading.wall_ms},
+                   // CPU time of all threads: the work, whatever else the machine's cores were doing.
+                   {"parse_cpu_ms", parse.cpu_ms},
+                   {"bvh_cpu_ms", bvh.cpu_ms},
+                   {"renderer_cpu_ms", shading.cpu_ms},
+                   {"setup_cpu_ms", parse.cpu_ms + bvh.cpu_ms + shading.cpu_ms},
                    {"resident_kib", resident_loaded - resident_before},
                    {"peak_resident_kib", process_status_kib("self", "VmHWM")},
                    {"render_ms_median", render},
@@ -284,12 +289,15 @@ std::string markdown(const json& report) {
     std::string md = "Measured " + report["date"].get<std::string>() + " on " + report["machine"].get<std::string>() + " with `" +
                      report["command"].get<std::string>() + "` (medians of " + std::to_string(report["frames"].get<int>()) +
                      " frames at " + report["size"].get<std::string>() + "):\n\n";
-    md += "| scene | triangles | set-up: parse + BVH + renderer | resident | fps | render | encode | bare rays | ray budget |\n";
-    md += "|---|---|---|---|---|---|---|---|---|\n";
+    md += "| scene | triangles | set-up: parse + BVH + renderer | its CPU time | resident | fps | render | encode | bare rays | ray budget |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& row : report["scenes"]) {
-        std::snprintf(line, sizeof line, "| %s | %ld | %.0f ms: %.0f + %.0f + %.0f | %.0f MiB | %.1f | %.1f ms | %.1f ms | %.1f ms | %.2f |\n",
+        std::snprintf(line, sizeof line,
+                      "| %s | %ld | %.0f ms: %.0f + %.0f + %.0f | %.0f ms: %.0f + %.0f + %.0f | %.0f MiB | %.1f | %.1f ms | %.1f ms | %.1f ms | %.2f |\n",
                       row["scene"].get<std::string>().c_str(), row["triangles"].get<long>(), row["setup_ms"].get<double>(),
                       row["parse_ms"].get<double>(), row["bvh_ms"].get<double>(), row["renderer_ms"].get<double>(),
+                      row["setup_cpu_ms"].get<double>(), row["parse_cpu_ms"].get<double>(), row["bvh_cpu_ms"].get<double>(),
+                      row["renderer_cpu_ms"].get<double>(),
                       row["resident_kib"].get<double>() / 1024, row["fps"].get<double>(), row["render_ms_median"].get<double>(),
                       row["encode_ms_median"].get<double>(), row["bare_rays_ms_median"].get<double>(),
                       row["ray_budget_ratio"].get<double>());
@@ -355,8 +363,8 @@ int run_scale_bench(const ScaleBenchOptions& options) {
     cases.push_back({"3-infinite-tunnel", options.scenes / "thesis/3-infinite-tunnel.json", {{0, 0, 0}, {0, 0, -600}, 0}, false});
 
     json rows = json::array();
-    std::printf("%-24s %9s %9s %8s %8s %9s %6s %8s %8s %6s\n", "scene", "triangles", "set-up", "parse", "BVH", "resident", "fps",
-                "render", "bare", "budget");
+    std::printf("%-24s %9s %9s %8s %8s %9s %9s %6s %8s %8s %6s\n", "scene", "triangles", "set-up", "parse", "BVH", "its CPU",
+                "resident", "fps", "render", "bare", "budget");
     for (const Case& c : cases) {
         auto measured = in_child_process(
             [&] { return measure_scene(c.file, c.walk, options, options.portal_depths, pictures / (c.name + ".png")); });
@@ -368,9 +376,10 @@ int run_scale_bench(const ScaleBenchOptions& options) {
         json row = measured.value();
         row["scene"] = c.name;
         row["generated"] = c.generated;
-        std::printf("%-24s %9ld %7.0fms %6.0fms %6.0fms %7.0fMiB %6.1f %6.1fms %6.1fms %6.2f\n", c.name.c_str(),
+        std::printf("%-24s %9ld %7.0fms %6.0fms %6.0fms %7.0fms %7.0fMiB %6.1f %6.1fms %6.1fms %6.2f\n", c.name.c_str(),
                     row["triangles"].get<long>(), row["setup_ms"].get<double>(), row["parse_ms"].get<double>(),
-                    row["bvh_ms"].get<double>(), row["resident_kib"].get<double>() / 1024, row["fps"].get<double>(),
+                    row["bvh_ms"].get<double>(), row["setup_cpu_ms"].get<double>(), row["resident_kib"].get<double>() / 1024,
+                    row["fps"].get<double>(),
                     row["render_ms_median"].get<double>(), row["bare_rays_ms_median"].get<double>(),
                     row["ray_budget_ratio"].get<double>());
         std::fflush(stdout);
