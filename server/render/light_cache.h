@@ -3,10 +3,10 @@
 // around a point agree about a light, that is the answer; where they disagree a shadow edge
 // crosses the cell and the caller traces the ray. The answer is therefore exact except for an
 // occluder, or a gap between occluders, that falls between the corners of one cell; that error
-// is measured (tests/unit/light_cache_test.cpp and the accuracy benchmark). A triangle of at
-// most two cells a side, in a smooth part of a mesh, has one cell whose corners are its
-// vertices, sampled once for all the triangles around them: a mesh of a million such
-// triangles costs half a million samples rather than nine million.
+// is measured (tests/unit/light_cache_test.cpp and the accuracy benchmark). A triangle whose
+// edges are at most three cells long, in a smooth part of a mesh, has one cell whose corners
+// are its vertices, sampled once for all the triangles around them: a mesh of a million such
+// triangles costs half a million samples rather than nine million corners.
 //
 // Nothing in a scene moves except the viewers' avatars, and avatars cast no shadows, so the
 // cache never needs to be invalidated.
@@ -135,8 +135,8 @@ private:
     // Sizes the cells, lays out every object triangle's grid (corners all unseen) and says what
     // to sample.
     Layout lay_out_grids(const RayScene& rays);
-    // Gives the geometry's triangles of at most two cells a side, where its mesh is smooth, one
-    // cell whose corners are their vertices' samples.
+    // Gives the geometry's triangles whose edges are at most three cells long, where its mesh is
+    // smooth, one cell whose corners are their vertices' samples.
     void share_vertex_samples(const Surface& surface, Layout& layout, unsigned geometry);
     // Sets the bits of the lights each grid corner of the run's triangles sees, on each side.
     void see_lights(const Scene& scene, const RayScene& rays, const Layout& layout, const Corners& run);
