@@ -26,7 +26,18 @@ using Clock = std::chrono::steady_clock;
 // The crossing limits tried; the scene's own is the default and left out.
 constexpr int kCrossingLimits[] = {2, 4, 8, 16, 32, 64, 256};
 
-std::vector<Setting> sweep_settings(const AccuracyOptions& options, int scene_crossing_limit) {
+// The chord bounds tried where rotating regions bend light (RenderSettings' chord_pixels, in
+// pixels, and chord_turn_deg): around the defaults, a third of a pixel and 20 degrees.
+constexpr double kChordPixels[] = {0.1, 1, 3};
+constexpr double kChordTurnsDeg[] = {5, 40};
+
+std::string short_number(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
+std::vector<Setting> sweep_settings(const AccuracyOptions& options, int scene_crossing_limit, bool turns_light) {
     Setting defaults{"default", "default", 0, Setting::Kind::Frame, {}, options.jpeg_quality};
     std::vector<Setting> settings{defaults};
     auto add = [&](std::string knob, std::string label, double value, auto&& turn) {
@@ -43,6 +54,12 @@ std::vector<Setting> sweep_settings(const AccuracyOptions& options, int scene_cr
         if (depth != scene_crossing_limit)
             add("crossing_limit", std::to_string(depth) + " crossings", depth, 
                 [&](Setting& s) { s.render.max_portal_depth = depth; });
+    if (turns_light) {
+        for (double pixels : kChordPixels)
+            add("chord_pixels", "chords " + short_number(pixels) + " px", pixels, [&](Setting& s) { s.render.chord_pixels = pixels; });
+        for (double turn : kChordTurnsDeg)
+            add("chord_turn", "chords " + short_number(turn) + " deg", turn, [&](Setting& s) { s.render.chord_turn_deg = turn; });
+    }
     for (Precision precision : {Precision::Float, Precision::Double}) {
         bool is_double = precision == Precision::Double;
         add("transport", is_double ? "scalar double" : "scalar float", is_double ? 64 : 32, [&](Setting& s) {
@@ -241,7 +258,8 @@ Expected<nlohmann::json> sweep_scene(const SceneViews& scene_views, const Accura
     auto scene = load_scene(scene_views.path);
     if (!scene) return Error{scene.error()};
     Renderer renderer(scene.value());
-    const std::vector<Setting> settings = sweep_settings(options, scene->max_portal_depth);
+    const bool turns_light = std::any_of(scene->regions.begin(), scene->regions.end(), [](const Region& r) { return r.turns_light(); });
+    const std::vector<Setting> settings = sweep_settings(options, scene->max_portal_depth, turns_light);
     SceneViews views = scene_views;
     std::vector<Image8> references;
     for (View& view : views.views) {
