@@ -16,6 +16,7 @@
 #include "space/laws.h"
 #include "space/ray_packet.h"
 #include "space/ray_scene.h"
+#include "util/lanes.h"
 
 namespace bolyai {
 
@@ -97,7 +98,7 @@ int warped_region_at(const Scene& scene, const glm::vec3& point);
 // avatar that ray k, (ox, oy, oz)[k] + t * (dx, dy, dz)[k] for t < t_max[k], enters first (from
 // outside: seen from within, one is not drawn), at t = t_hit[k], or -1 where it enters none. The
 // second form for rays from one origin (a camera's primary rays).
-inline constexpr int kAvatarTestLanes = 16;
+inline constexpr int kAvatarTestLanes = kLanes;
 void avatars_before(std::span<const Avatar> avatars, const float* ox, const float* oy, const float* oz, const float* dx,
                     const float* dy, const float* dz, const float* t_max, int* nearest, float* t_hit);
 void avatars_before(std::span<const Avatar> avatars, const glm::vec3& origin, const float* dx, const float* dy,
@@ -244,7 +245,7 @@ using LightPath = BasicLightPath<float>;
 // and the rest of the path.
 class LightPathPacket {
 public:
-    static constexpr int kLanes = 16;
+    static constexpr int kLanes = bolyai::kLanes;
 
     // What the packet needs of a scene, flattened once, so that each lane's lookups are gathers:
     // per geometry its kind, and for portals and warped region boundaries their triangles'
