@@ -191,6 +191,8 @@ private:
     double free_reach() const;
     // The next chord, given that reach.
     Chord next_chord(double free_reach) const;
+    // Where the regions turn the frame about different axes: the curve's way for that length.
+    glm::dvec3 way_in_steps(double length, double turn_rate) const;
     void end_chord(T length);  // the chord met nothing: on from its end
 
     const Scene* scene_ = nullptr;

@@ -27,6 +27,53 @@ std::pair<double, double> cos_sin(double angle) {
     return {cos, sin};
 }
 
+// A direction turning about a fixed axis by theta from where it is now: d(theta) = on_axis +
+// across cos theta + aside sin theta, and theta' per unit of length likewise.
+struct TurningDirection {
+    glm::dvec3 on_axis, across, aside;
+    double rate_on_axis, rate_across, rate_aside;
+    double rate(double cos, double sin) const { return rate_on_axis + rate_across * cos + rate_aside * sin; }
+};
+
+// The way along the curve for a turn of at most max_turn and a length of at most `length`: the
+// integral over theta of d / theta' (its length that of 1 / theta'), smooth where theta' keeps its
+// sign, by Gauss-Legendre quadrature on five nodes, whose error for such a turn is far below a
+// pixel, and no steps.
+glm::dvec3 way_about_one_axis(const TurningDirection& d, double length, double max_turn) {
+    static constexpr double kNodes[5] = {-0.9061798459386640, -0.5384693101056831, 0, 0.5384693101056831, 0.9061798459386640};
+    static constexpr double kWeights[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                           0.2369268850561891};
+    const double start_rate = d.rate_on_axis + d.rate_across;  // theta' here
+    // The first guess such that the curve's length by the trapezoid rule, from theta' here and at
+    // the guess's end, is just below the length asked for: most chords need no other.
+    double angle = std::clamp(start_rate * length, -max_turn, max_turn);
+    {
+        const auto [c, s] = cos_sin(angle);
+        const double end_rate = d.rate(c, s);
+        if (4 * end_rate * start_rate > start_rate * start_rate) {  // (else the loop halves it first)
+            const double trapezoid = angle / 2 * (1 / start_rate + 1 / end_rate);
+            if (trapezoid > 0.98 * length) angle *= 0.98 * length / trapezoid;
+        }
+    }
+    for (;;) {
+        double along = 0, cosines = 0, sines = 0, slowest = std::numeric_limits<double>::infinity(), fastest = 0;
+        for (int i = 0; i < 5; ++i) {
+            const auto [c, s] = cos_sin(angle / 2 * (1 + kNodes[i]));
+            const double rate = d.rate(c, s);
+            slowest = std::min(slowest, rate * start_rate), fastest = std::max(fastest, rate * start_rate);
+            const double weight = kWeights[i] / rate;
+            along += weight, cosines += weight * c, sines += weight * s;
+        }
+        // Where theta' nearly stops (the curve straightening out towards a direction the regions
+        // do not turn), a shorter turn, until it changes by at most a factor of two; and one whose
+        // curve is no longer than the length asked for, which the bounds hold.
+        const double arc = angle / 2 * along;
+        const bool smooth = slowest > 0 && fastest <= 4 * slowest;
+        if (smooth && arc <= length) return angle / 2 * (d.on_axis * along + d.across * cosines + d.aside * sines);
+        angle *= smooth ? std::max(0.5, 0.999 * length / arc) : 0.5;
+    }
+}
+
 // How much more a chord in free space may turn than a traced one: the ends of chords turning 60
 // degrees (the default's 20, three times) are the curve's to 1.2e-4 of their length where the
 // rate of turning varies fourfold along them (2.7e-5 at 20 degrees; where it varies less, far
@@ -166,71 +213,38 @@ typename BasicLightPath<T>::Chord BasicLightPath<T>::next_chord(double free_reac
     if (!traced) length = std::min(kFreeTurnPerMaxTurn * turn_length, free_reach);
     // The chord from here to where the curve is after that length (its end the curve's to far
     // below a pixel however long the chord; the straight chord strays from the curve between,
-    // within the bound).
-    glm::dvec3 way(0);
-    if (turn.holds) {
-        // The direction turns about the fixed world axis u by theta: d(theta) = on_axis + across
-        // cos theta + aside sin theta, and theta' = k . d(theta) per unit of length. So the
-        // chord's way is the integral over theta of d / theta', and its length of 1 / theta',
-        // smooth where theta' keeps its sign: Gauss-Legendre quadrature on five nodes, whose
-        // error for a turn of at most max_turn is far below a pixel, and no steps.
-        static constexpr double kNodes[5] = {-0.9061798459386640, -0.5384693101056831, 0, 0.5384693101056831, 0.9061798459386640};
-        static constexpr double kWeights[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
-                                               0.2369268850561891};
-        // The first guess such that the curve's length by the trapezoid rule, from theta' here
-        // and at the guess's end, is just below the length asked for: most chords need no other.
-        double angle = std::clamp(start_rate * length, -max_turn, max_turn);
-        {
-            const auto [c, s] = cos_sin(angle);
-            const double end_rate = turn.rate_on_axis + rate_across * c + rate_aside * s;
-            if (4 * end_rate * start_rate > start_rate * start_rate) {  // (else the loop halves it first)
-                const double trapezoid = angle / 2 * (1 / start_rate + 1 / end_rate);
-                if (trapezoid > 0.98 * length) angle *= 0.98 * length / trapezoid;
-            }
-        }
-        for (;;) {
-            double along = 0, cosines = 0, sines = 0, slowest = std::numeric_limits<double>::infinity(), fastest = 0;
-            for (int i = 0; i < 5; ++i) {
-                const auto [c, s] = cos_sin(angle / 2 * (1 + kNodes[i]));
-                const double rate = turn.rate_on_axis + rate_across * c + rate_aside * s;
-                slowest = std::min(slowest, rate * start_rate), fastest = std::max(fastest, rate * start_rate);
-                const double weight = kWeights[i] / rate;
-                along += weight, cosines += weight * c, sines += weight * s;
-            }
-            // Where theta' nearly stops (the curve straightening out towards a direction the
-            // regions do not turn), a shorter turn, until it changes by at most a factor of two;
-            // and one whose curve is no longer than the length asked for, which the bounds hold.
-            const double arc = angle / 2 * along;
-            const bool smooth = slowest > 0 && fastest <= 4 * slowest;
-            if (smooth && arc <= length) {
-                way = angle / 2 * (turn.on_axis * along + across * cosines + aside * sines);
-                break;
-            }
-            angle *= smooth ? std::max(0.5, 0.999 * length / arc) : 0.5;
-        }
-    } else {
-        // The curve followed in steps of at most kMaxTurnPerStep, each the secant by the classical
-        // Runge-Kutta rule (as a body's chords are found, space/body.cpp).
-        auto turned_by = [&](LookingFrame turned, const glm::dvec3& displacement) {
-            for (int i = 0; i < turning_.count; ++i) {
-                const RotatingRegion& rotating = scene_->regions[turning_.index[i]].rotating;
-                turned.frame = turn_after(rotating, turned.frame, glm::dot(rotating.axis, displacement));
-            }
-            return turned;
-        };
-        const int steps = int(std::ceil(length * turn_rate / kMaxTurnPerStep));
-        const double step = length / steps;
-        LookingFrame along = looking_;
-        for (int i = 0; i < steps; ++i) {
-            const glm::dvec3 v1 = along.direction(), v2 = turned_by(along, v1 * (step / 2)).direction();
-            const glm::dvec3 v3 = turned_by(along, v2 * (step / 2)).direction(), v4 = turned_by(along, v3 * step).direction();
-            const glm::dvec3 secant = step * (v1 + 2.0 * v2 + 2.0 * v3 + v4) / 6.0;
-            way += secant;
-            along = turned_by(along, secant);
-        }
-    }
+    // within the bound): where the regions turn about one axis, in closed form but for the
+    // quadrature, else in steps.
+    const glm::dvec3 way = turn.holds ? way_about_one_axis({turn.on_axis, across, aside, turn.rate_on_axis, rate_across, rate_aside},
+                                                           length, max_turn)
+                                      : way_in_steps(length, turn_rate);
     const double chord_length = glm::length(way);
     return {Vec3<T>(way / chord_length), T(chord_length), traced, crossing_length};
+}
+
+template <typename T>
+glm::dvec3 BasicLightPath<T>::way_in_steps(double length, double turn_rate) const {
+    // The curve followed in steps of at most kMaxTurnPerStep, each the secant by the classical
+    // Runge-Kutta rule (as a body's chords are found, space/body.cpp).
+    auto turned_by = [&](LookingFrame turned, const glm::dvec3& displacement) {
+        for (int i = 0; i < turning_.count; ++i) {
+            const RotatingRegion& rotating = scene_->regions[turning_.index[i]].rotating;
+            turned.frame = turn_after(rotating, turned.frame, glm::dot(rotating.axis, displacement));
+        }
+        return turned;
+    };
+    const int steps = int(std::ceil(length * turn_rate / kMaxTurnPerStep));
+    const double step = length / steps;
+    glm::dvec3 way(0);
+    LookingFrame along = looking_;
+    for (int i = 0; i < steps; ++i) {
+        const glm::dvec3 v1 = along.direction(), v2 = turned_by(along, v1 * (step / 2)).direction();
+        const glm::dvec3 v3 = turned_by(along, v2 * (step / 2)).direction(), v4 = turned_by(along, v3 * step).direction();
+        const glm::dvec3 secant = step * (v1 + 2.0 * v2 + 2.0 * v3 + v4) / 6.0;
+        way += secant;
+        along = turned_by(along, secant);
+    }
+    return way;
 }
 
 template <typename T>
@@ -257,6 +271,8 @@ template void BasicLightPath<float>::settle_turn();
 template void BasicLightPath<double>::settle_turn();
 template void BasicLightPath<float>::catch_up_frame();
 template void BasicLightPath<double>::catch_up_frame();
+template glm::dvec3 BasicLightPath<float>::way_in_steps(double, double) const;
+template glm::dvec3 BasicLightPath<double>::way_in_steps(double, double) const;
 template void BasicLightPath<float>::end_chord(float);
 template void BasicLightPath<double>::end_chord(double);
 

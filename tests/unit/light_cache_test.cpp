@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <utility>
 
 #include "image/compare.h"
 #include "image/image.h"
@@ -18,6 +19,20 @@
 
 namespace bolyai {
 namespace {
+
+// One view, looking down by the pitch, drawn with the light cache and with a shadow ray for every
+// lit point.
+std::pair<Image8, Image8> cached_and_exact(const Renderer& renderer, const glm::vec3& eye, double pitch_deg, int width,
+                                           int height) {
+    Camera camera;
+    camera.position = eye;
+    camera.orientation = orientation_from_yaw_pitch(0, pitch_deg);
+    RenderSettings cached;
+    cached.width = width, cached.height = height;
+    RenderSettings exact = cached;
+    exact.cached_shadows = false;
+    return {renderer.render(camera, cached), renderer.render(camera, exact)};
+}
 
 Scene roofed_floor(int light_count) {
     Scene scene;
@@ -129,15 +144,8 @@ TEST(LightCache, LightsBeyondTheCacheAreTracedAndAllAgreeWithExactShadows) {
         SCOPED_TRACE(lights);
         Scene scene = roofed_floor(lights);
         Renderer renderer(scene);
-        Camera camera;
-        camera.position = {0, 40, 30};
-        camera.orientation = orientation_from_yaw_pitch(0, -60);
-        RenderSettings cached, exact;
-        cached.width = exact.width = 160;
-        cached.height = exact.height = 120;
-        exact.cached_shadows = false;
-        Image8 image = renderer.render(camera, cached);
-        EXPECT_EQ(image.pixels, renderer.render(camera, exact).pixels);
+        const auto [cached, exact] = cached_and_exact(renderer, {0, 40, 30}, -60, 160, 120);
+        EXPECT_EQ(cached.pixels, exact.pixels);
         // The shadow is there: the point below the roof's centre is ambient only, one beside it lit.
         glm::vec3 below = renderer.trace({0, 1, 0}, {0, -1, 0}, 0.001f, Shading::Phong);
         glm::vec3 beside = renderer.trace({30, 1, 0}, {0, -1, 0}, 0.001f, Shading::Phong);
@@ -201,14 +209,8 @@ TEST(LightCache, SmallTrianglesShareTheirVerticesSamplesAndAgreeWithExactShadows
     EXPECT_GE(cache.corner_count() - cache.sample_count(), 3 * sphere_triangles);
 
     Renderer renderer(scene);
-    Camera camera;
-    camera.position = {0, 26, 32};
-    camera.orientation = orientation_from_yaw_pitch(0, -25);
-    RenderSettings cached, exact;
-    cached.width = exact.width = 200;
-    cached.height = exact.height = 150;
-    exact.cached_shadows = false;
-    auto difference = compare_images(renderer.render(camera, cached), renderer.render(camera, exact));
+    const auto [cached, exact] = cached_and_exact(renderer, {0, 26, 32}, -25, 200, 150);
+    auto difference = compare_images(cached, exact);
     ASSERT_TRUE(difference.ok()) << difference.error();
     EXPECT_GE(difference->psnr_db, 45);
     EXPECT_LE(difference->bad_pixel_fraction, 0.001);
