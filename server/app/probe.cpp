@@ -52,8 +52,7 @@ int run_probe(const ProbeOptions& options) {
         return 2;
     }
     RayScene rays(*scene);
-    const ChordBound chords{glm::radians(options.chord_turn_deg),
-                            options.chord_pixels * 2 * std::tan(glm::radians(camera.fov_deg) / 2) / height};
+    const ChordBound chords = ChordBound::for_view(options.chord_pixels, options.chord_turn_deg, camera.fov_deg, height);
     const int depth = options.max_portal_depth >= 0 ? options.max_portal_depth : scene->max_portal_depth;
     // The pixel's centre: probe 0 0 is the top left pixel's path.
     const PixelProbe probe = probe_pixel(*scene, rays, camera, x + 0.5, y + 0.5, width, height, chords, depth);

@@ -49,7 +49,7 @@ Image8 ReferenceRenderer::render_in(const Camera& camera, const ReferenceSetting
     const Vec3<T> origin(camera.position);
     const int eye_region = warped_region_at(renderer_.scene(), glm::vec3(origin));
     const TurningRegions turning = rotating_regions_beyond(renderer_.scene(), camera.position, camera.orientation * glm::dvec3(0, 0, -1));
-    const ChordBound chords{glm::radians(settings.chord_turn_deg), settings.chord_pixels * 2 * std::tan(glm::radians(camera.fov_deg) / 2) / height};
+    const ChordBound chords = ChordBound::for_view(settings.chord_pixels, settings.chord_turn_deg, camera.fov_deg, height);
     const Vec3<T> up(camera.up);
     // The renderer's footprint of a pixel, or none: the finest texture level.
     const float footprint = settings.exact_textures ? 0.0f : float(2 * tan_half_fov / T(height));

@@ -46,6 +46,16 @@ void distance_along(double* f, int n, int stride, std::vector<double>& line, std
 
 }  // namespace
 
+Bounds rotating_region_bounds(const Scene& scene) {
+    Bounds rotating;
+    for (const Region& region : scene.regions) {
+        if (!region.turns_light()) continue;
+        const Bounds bounds = mesh_bounds(region.mesh);
+        rotating.extend(bounds.min), rotating.extend(bounds.max);
+    }
+    return rotating;
+}
+
 FreeSpace::FreeSpace(std::span<const TriangleMesh* const> meshes, const Bounds& over) {
     const glm::dvec3 extent = glm::dvec3(over.max) - glm::dvec3(over.min);
     const double longest = std::max({extent.x, extent.y, extent.z});

@@ -15,6 +15,9 @@
 
 namespace bolyai {
 
+// The bounds of the scene's rotating regions together (empty if it has none).
+Bounds rotating_region_bounds(const Scene& scene);
+
 class FreeSpace {
 public:
     FreeSpace() = default;  // nothing known: no clearance anywhere

@@ -4,6 +4,7 @@
 // float for interactive frames, double for references (each segment goes to Embree as a float ray).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -28,6 +29,11 @@ namespace bolyai {
 struct ChordBound {
     double max_turn = 0.349;
     double max_stray_per_distance = 1.1e-3;
+    // The bound of a view `height` pixels high seeing fov_deg vertically: pixels of stray, and
+    // degrees of turn.
+    static ChordBound for_view(double pixels, double turn_deg, double fov_deg, int height) {
+        return {glm::radians(turn_deg), pixels * 2 * std::tan(glm::radians(fov_deg) / 2) / height};
+    }
 };
 
 template <typename T>

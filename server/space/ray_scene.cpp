@@ -51,10 +51,7 @@ RayScene::RayScene(const Scene& scene) : scene_(rtcNewScene(embree_device())) {
     if (turns_light_) {
         std::vector<const TriangleMesh*> meshes;
         for (const Surface& surface : surfaces_) meshes.push_back(surface.mesh);
-        Bounds rotating;
-        for (const Region& region : scene.regions)
-            if (region.turns_light()) rotating.extend(mesh_bounds(region.mesh).min), rotating.extend(mesh_bounds(region.mesh).max);
-        free_space_ = FreeSpace(meshes, rotating);
+        free_space_ = FreeSpace(meshes, rotating_region_bounds(scene));
     }
 }
 

@@ -35,9 +35,7 @@ TEST_P(FreeSpaceOf, ClearanceBoundsTheDistanceToEverySurfaceAndComesNearIt) {
     const Scene scene = load_scene(kScenes / GetParam()).value();
     const RayScene rays(scene);
     ASSERT_TRUE(rays.turns_light());
-    Bounds rotating;
-    for (const Region& region : scene.regions)
-        if (region.turns_light()) rotating.extend(mesh_bounds(region.mesh).min), rotating.extend(mesh_bounds(region.mesh).max);
+    const Bounds rotating = rotating_region_bounds(scene);
     std::mt19937 random(24);
     std::uniform_real_distribution<double> x(rotating.min.x, rotating.max.x), y(rotating.min.y, rotating.max.y),
         z(rotating.min.z, rotating.max.z);

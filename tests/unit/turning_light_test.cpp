@@ -21,7 +21,7 @@ const std::filesystem::path kScenes = std::filesystem::path(BOLYAI_SOURCE_DIR) /
 // Tight enough (chords of 0.02 degrees, straying a fiftieth of a pixel) that the comparison is
 // of the laws, not of the chords: at 0.1 degrees scene 8's ends are 1.2e-3 off.
 ChordBound tight_chords(const Camera& camera, int height) {
-    return {glm::radians(0.02), 0.02 * 2 * std::tan(glm::radians(camera.fov_deg) / 2) / height};
+    return ChordBound::for_view(0.02, 0.02, camera.fov_deg, height);
 }
 
 Camera camera_at(const Scene& scene, const glm::dvec3& eye, double yaw_deg, double pitch_deg) {
